@@ -1,0 +1,1 @@
+//! Step graph, robust cycles and the verdict (SPEC 6).

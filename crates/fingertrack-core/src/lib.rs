@@ -1,0 +1,29 @@
+//! # fingertrack-core
+//!
+//! Finger tracking, the planar in-hand rotation method of Rus, "On Dexterous Rotations of
+//! Polygons" (1992), as exact computational geometry. Pure Rust; the Python package
+//! `fingertrack` wraps it.
+//!
+//! | concept | paper | module |
+//! |---|---|---|
+//! | validated counter-clockwise polygon | Sec. 3 | [`polygon`] |
+//! | every orientation / side decision (exact) | - | [`predicates`], [`numeric`] |
+//! | edge shadows, extended shadow polygon | Defs 3.1, 3.2 | [`shadow`] |
+//! | pairing graph (literal, strict), weights | Defs 3.3, 3.4, 3.6, Prop 3.2 | [`pairing`] |
+//! | step graph, robust cycles, certificates, verdict | Defs 3.5, 3.6, Thm 3.7 | [`cycle`] |
+//!
+//! Conventions (SPEC 1): x right, y up, angles counter-clockwise; edge `e_i = (v_i, v_{i+1})`
+//! with inward normal `perp(t_i)`.
+#![warn(missing_docs)]
+
+pub mod cycle;
+pub mod error;
+pub mod geometry;
+pub mod numeric;
+pub mod pairing;
+pub mod polygon;
+pub mod predicates;
+pub mod shadow;
+
+pub use error::{Error, Result};
+pub use polygon::{Polygon, PolygonOptions};

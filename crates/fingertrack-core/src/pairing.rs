@@ -1,0 +1,1 @@
+//! Pairing graphs (SPEC 5).

@@ -1,0 +1,510 @@
+//! `Polygon`: validated, canonical counter-clockwise, f64 (SPEC 2).
+
+use crate::error::{Error, Result};
+use crate::geometry::{Point, Vector};
+use crate::predicates::{dot_sign, lex_cmp, orient, segments_intersect};
+
+/// Options of [`Polygon::with_options`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PolygonOptions {
+    /// Merge vertices with a straight (180-degree) angle instead of rejecting them.
+    pub merge_collinear: bool,
+}
+
+/// A simple polygon, validated and stored counter-clockwise (SPEC 1-2).
+///
+/// Edge `i` joins `v_i` and `v_{i+1 mod n}`; its inward normal is `perp(t_i)`.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::Polygon;
+/// // clockwise input is reversed, keeping the first vertex
+/// let p = Polygon::new(&[[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]]).unwrap();
+/// assert!(p.input_reversed());
+/// assert_eq!(p.vertices_array()[1], [1.0, 0.0]);
+/// assert_eq!(p.input_index(0), 2);
+/// assert!(p.is_convex());
+/// assert_eq!(p.area(), 0.5);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polygon {
+    vertices: Vec<Point>,
+    input_reversed: bool,
+    /// canonical edge -> first input edge it covers
+    input_edge: Vec<usize>,
+    convex: bool,
+}
+
+impl Polygon {
+    /// Validates `coords` (SPEC 2) with default options.
+    ///
+    /// # Errors
+    /// [`Error::TooFewVertices`], [`Error::NonFiniteCoordinate`], [`Error::DuplicateVertex`],
+    /// [`Error::CollinearVertices`], [`Error::SelfIntersection`], [`Error::ZeroArea`].
+    pub fn new(coords: &[[f64; 2]]) -> Result<Self> {
+        Self::with_options(coords, PolygonOptions::default())
+    }
+
+    /// Validates `coords` (SPEC 2).
+    ///
+    /// # Errors
+    /// As [`Polygon::new`].
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::{Polygon, PolygonOptions, Error};
+    /// let sq = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+    /// assert!(matches!(Polygon::new(&sq), Err(Error::CollinearVertices { index: 1, .. })));
+    /// let p = Polygon::with_options(&sq, PolygonOptions { merge_collinear: true }).unwrap();
+    /// assert_eq!(p.n(), 4);
+    /// ```
+    pub fn with_options(coords: &[[f64; 2]], opts: PolygonOptions) -> Result<Self> {
+        for (index, c) in coords.iter().enumerate() {
+            if !c[0].is_finite() || !c[1].is_finite() {
+                return Err(Error::NonFiniteCoordinate {
+                    index,
+                    x: c[0],
+                    y: c[1],
+                });
+            }
+        }
+        let mut n = coords.len();
+        if n >= 2 && coords[0] == coords[n - 1] {
+            n -= 1; // closing vertex
+        }
+        let pts: Vec<Point> = coords[..n].iter().map(|c| Point::new(c[0], c[1])).collect();
+        check_duplicates(&pts)?;
+        if n < 3 {
+            return Err(Error::TooFewVertices { got: n });
+        }
+        let kept = straight_angles(&pts, opts.merge_collinear)?;
+        if kept.len() < 3 {
+            return Err(Error::ZeroArea { n });
+        }
+        let m = kept.len();
+        let at = |a: usize| &pts[kept[a % m]];
+        let turns: Vec<i8> = (0..m)
+            .map(|a| orient(at(a + m - 1), at(a), at(a + 1)))
+            .collect();
+        let all_left = turns.iter().all(|&o| o > 0);
+        let all_right = turns.iter().all(|&o| o < 0);
+        let mut convex = false;
+        let ccw = if (all_left || all_right) && winding_of_directions(&pts, &kept).abs() == 1 {
+            convex = true;
+            all_left
+        } else {
+            check_simple(&pts, &kept)?;
+            // orientation at the lexicographically smallest vertex decides for a simple polygon
+            let low = (0..m)
+                .min_by(|&a, &b| lex_cmp(at(a), at(b)).cmp(&0))
+                .unwrap_or(0);
+            turns[low] > 0
+        };
+        let (vertices, input_edge) = if ccw {
+            let v: Vec<Point> = kept.iter().map(|&k| pts[k]).collect();
+            (v, kept.clone())
+        } else {
+            // v_i = w_{k_{(m-i) mod m}}; edge i runs from kept[(m-i)%m] back to kept[m-i-1]
+            let v: Vec<Point> = (0..m).map(|i| pts[kept[(m - i) % m]]).collect();
+            let e: Vec<usize> = (0..m)
+                .map(|i| {
+                    let from = kept[(m - i) % m];
+                    (from + n - 1) % n
+                })
+                .collect();
+            (v, e)
+        };
+        Ok(Polygon {
+            vertices,
+            input_reversed: !ccw,
+            input_edge,
+            convex,
+        })
+    }
+
+    /// Number of vertices (and edges).
+    #[inline]
+    pub fn n(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// The canonical counter-clockwise vertices.
+    #[inline]
+    pub fn vertices(&self) -> &[Point] {
+        &self.vertices
+    }
+
+    /// The canonical vertices as `[x, y]` rows.
+    pub fn vertices_array(&self) -> Vec<[f64; 2]> {
+        self.vertices.iter().map(|p| [p.x, p.y]).collect()
+    }
+
+    /// Vertex `i mod n`.
+    #[inline]
+    pub fn vertex(&self, i: usize) -> &Point {
+        &self.vertices[i % self.vertices.len()]
+    }
+
+    /// The endpoints `(v_i, v_{i+1})` of edge `i mod n`.
+    #[inline]
+    pub fn edge(&self, i: usize) -> (&Point, &Point) {
+        (self.vertex(i), self.vertex(i + 1))
+    }
+
+    /// `v_{i+1} - v_i` in f64 (rounded; exact decisions use the endpoints).
+    #[inline]
+    pub fn edge_vector(&self, i: usize) -> Vector {
+        let (a, b) = self.edge(i);
+        b - a
+    }
+
+    /// Length of edge `i`.
+    #[inline]
+    pub fn edge_length(&self, i: usize) -> f64 {
+        let (a, b) = self.edge(i);
+        (b.x - a.x).hypot(b.y - a.y)
+    }
+
+    /// Unit inward normal of edge `i`: `perp(t_i)`.
+    #[inline]
+    pub fn inward_normal(&self, i: usize) -> Vector {
+        let d = self.edge_vector(i);
+        Vector::new(-d.y, d.x) / d.norm()
+    }
+
+    /// Is the polygon convex? Exact (every turn tested with `orient2d`).
+    #[inline]
+    pub fn is_convex(&self) -> bool {
+        self.convex
+    }
+
+    /// Was the input clockwise (and so reversed)?
+    #[inline]
+    pub fn input_reversed(&self) -> bool {
+        self.input_reversed
+    }
+
+    /// The caller's edge index of canonical edge `i` (the first input edge it covers when
+    /// collinear vertices were merged).
+    #[inline]
+    pub fn input_index(&self, i: usize) -> usize {
+        self.input_edge[i % self.input_edge.len()]
+    }
+
+    /// Area (shoelace, f64, positive).
+    pub fn area(&self) -> f64 {
+        let n = self.n();
+        let o = self.vertices[0];
+        let mut s = 0.0;
+        for i in 1..n - 1 {
+            let a = self.vertices[i] - o;
+            let b = self.vertices[i + 1] - o;
+            s += a.x * b.y - a.y * b.x;
+        }
+        0.5 * s
+    }
+
+    /// Diameter: the largest distance between two vertices (rotating calipers on the
+    /// convex hull, O(n log n)).
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::Polygon;
+    /// let p = Polygon::new(&[[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]).unwrap();
+    /// assert_eq!(p.diameter(), 5.0);
+    /// ```
+    pub fn diameter(&self) -> f64 {
+        let hull = if self.convex {
+            self.vertices.clone()
+        } else {
+            convex_hull(&self.vertices)
+        };
+        let h = hull.len();
+        if h < 2 {
+            return 0.0;
+        }
+        let mut best = 0.0f64;
+        let mut j = 1;
+        let area2 =
+            |a: &Point, b: &Point, c: &Point| ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
+        for i in 0..h {
+            let a = &hull[i];
+            let b = &hull[(i + 1) % h];
+            while area2(a, b, &hull[(j + 1) % h]) > area2(a, b, &hull[j % h]) {
+                j += 1;
+            }
+            best = best
+                .max((hull[j % h] - a).norm())
+                .max((hull[j % h] - b).norm());
+        }
+        best
+    }
+}
+
+/// Andrew's monotone chain (exact orientation), counter-clockwise, no collinear points.
+fn convex_hull(points: &[Point]) -> Vec<Point> {
+    let mut p: Vec<Point> = points.to_vec();
+    p.sort_by(|a, b| lex_cmp(a, b).cmp(&0));
+    let mut lower: Vec<Point> = Vec::new();
+    for q in &p {
+        while lower.len() >= 2 && orient(&lower[lower.len() - 2], &lower[lower.len() - 1], q) <= 0 {
+            lower.pop();
+        }
+        lower.push(*q);
+    }
+    let mut upper: Vec<Point> = Vec::new();
+    for q in p.iter().rev() {
+        while upper.len() >= 2 && orient(&upper[upper.len() - 2], &upper[upper.len() - 1], q) <= 0 {
+            upper.pop();
+        }
+        upper.push(*q);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+fn check_duplicates(pts: &[Point]) -> Result<()> {
+    let mut idx: Vec<usize> = (0..pts.len()).collect();
+    idx.sort_by(|&a, &b| lex_cmp(&pts[a], &pts[b]).cmp(&0).then(a.cmp(&b)));
+    let mut found: Option<(usize, usize)> = None;
+    for w in idx.windows(2) {
+        if pts[w[0]] == pts[w[1]] {
+            let pair = (w[0].min(w[1]), w[0].max(w[1]));
+            found = Some(match found {
+                Some(f) if f <= pair => f,
+                _ => pair,
+            });
+        }
+    }
+    match found {
+        Some((first, second)) => Err(Error::DuplicateVertex {
+            first,
+            second,
+            x: pts[first].x,
+            y: pts[first].y,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Returns the input indices of the vertices kept after removing (merge) or rejecting
+/// straight angles; spikes (a 0-degree turn back along the edge) are self-touching.
+fn straight_angles(pts: &[Point], merge: bool) -> Result<Vec<usize>> {
+    let n = pts.len();
+    if (0..n).all(|k| orient(&pts[(k + n - 1) % n], &pts[k], &pts[(k + 1) % n]) == 0) {
+        return Err(Error::ZeroArea { n });
+    }
+    // doubly linked list over the input indices
+    let mut prev: Vec<usize> = (0..n).map(|k| (k + n - 1) % n).collect();
+    let mut next: Vec<usize> = (0..n).map(|k| (k + 1) % n).collect();
+    let mut alive = vec![true; n];
+    let mut count = n;
+    let mut stack: Vec<usize> = (0..n).rev().collect();
+    while let Some(k) = stack.pop() {
+        if !alive[k] || count < 3 {
+            continue;
+        }
+        let (a, b) = (prev[k], next[k]);
+        if orient(&pts[a], &pts[k], &pts[b]) != 0 {
+            continue;
+        }
+        if dot_sign(&pts[a], &pts[k], &pts[k], &pts[b]) < 0 {
+            // a spike: edges (a,k) and (k,b) fold onto each other
+            return Err(Error::SelfIntersection {
+                edge_a: a,
+                edge_b: k,
+            });
+        }
+        if !merge {
+            return Err(Error::CollinearVertices {
+                index: k,
+                prev: a,
+                next: b,
+                x: pts[k].x,
+                y: pts[k].y,
+            });
+        }
+        alive[k] = false;
+        count -= 1;
+        next[a] = b;
+        prev[b] = a;
+        stack.push(a);
+        stack.push(b);
+    }
+    Ok((0..n).filter(|&k| alive[k]).collect())
+}
+
+/// Number of times the edge directions turn around (exact, for polygons whose turns all
+/// have one sign): counts the crossings of direction angle 0.
+fn winding_of_directions(pts: &[Point], kept: &[usize]) -> i64 {
+    let m = kept.len();
+    // half 0: angle in [0, pi), half 1: [pi, 2 pi); signs of float differences are exact
+    let half = |a: usize| {
+        let p = &pts[kept[a % m]];
+        let q = &pts[kept[(a + 1) % m]];
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        if dy > 0.0 || (dy == 0.0 && dx > 0.0) {
+            0
+        } else {
+            1
+        }
+    };
+    let mut up = 0i64;
+    let mut down = 0i64;
+    for a in 0..m {
+        let (h0, h1) = (half(a), half(a + 1));
+        if h0 == 1 && h1 == 0 {
+            up += 1;
+        } else if h0 == 0 && h1 == 1 {
+            down += 1;
+        }
+    }
+    // all-left polygons cross angle 0 upward once per turn; all-right ones downward
+    let left = orient(&pts[kept[m - 1]], &pts[kept[0]], &pts[kept[1 % m]]) > 0;
+    if left {
+        up
+    } else {
+        -down
+    }
+}
+
+/// Exact simplicity test: every pair of non-adjacent edges is disjoint. A sweep over the
+/// edges sorted by their lowest x, testing only edges whose x-ranges overlap.
+fn check_simple(pts: &[Point], kept: &[usize]) -> Result<()> {
+    let m = kept.len();
+    let seg = |e: usize| (&pts[kept[e]], &pts[kept[(e + 1) % m]]);
+    let xmin = |e: usize| {
+        let (a, b) = seg(e);
+        a.x.min(b.x)
+    };
+    let xmax = |e: usize| {
+        let (a, b) = seg(e);
+        a.x.max(b.x)
+    };
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| xmin(a).total_cmp(&xmin(b)));
+    let mut active: Vec<usize> = Vec::new();
+    let mut worst: Option<(usize, usize)> = None;
+    for &e in &order {
+        let x0 = xmin(e);
+        active.retain(|&f| xmax(f) >= x0);
+        for &f in &active {
+            let adjacent = (e + 1) % m == f || (f + 1) % m == e;
+            if adjacent && m > 3 {
+                continue;
+            }
+            if m == 3 {
+                continue; // a triangle with no straight angle is simple
+            }
+            let (a, b) = seg(e);
+            let (c, d) = seg(f);
+            if segments_intersect(a, b, c, d) {
+                let pair = (kept[e.min(f)], kept[e.max(f)]);
+                worst = Some(match worst {
+                    Some(w) if w <= pair => w,
+                    _ => pair,
+                });
+            }
+        }
+        active.push(e);
+    }
+    match worst {
+        Some((edge_a, edge_b)) => Err(Error::SelfIntersection { edge_a, edge_b }),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_bad_value() {
+        assert_eq!(
+            Polygon::new(&[[0.0, 0.0], [1.0, 0.0]]),
+            Err(Error::TooFewVertices { got: 2 })
+        );
+        assert!(matches!(
+            Polygon::new(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]]),
+            Err(Error::NonFiniteCoordinate { index: 1, .. })
+        ));
+        assert!(matches!(
+            Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 0.0]]),
+            Err(Error::DuplicateVertex {
+                first: 1,
+                second: 3,
+                ..
+            })
+        ));
+        assert_eq!(
+            Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+            Err(Error::ZeroArea { n: 3 })
+        );
+        // bow-tie
+        assert!(matches!(
+            Polygon::new(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]),
+            Err(Error::SelfIntersection { .. })
+        ));
+    }
+
+    #[test]
+    fn closing_vertex_is_dropped() {
+        let p = Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]).unwrap();
+        assert_eq!(p.n(), 3);
+        assert!(!p.input_reversed());
+    }
+
+    #[test]
+    fn clockwise_mapping() {
+        let w = [[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [2.0, 0.0]];
+        let p = Polygon::new(&w).unwrap();
+        assert!(p.input_reversed());
+        assert_eq!(
+            p.vertices_array(),
+            vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]
+        );
+        for i in 0..4 {
+            assert_eq!(p.input_index(i), (4 - 1 - i) % 4);
+        }
+    }
+
+    #[test]
+    fn nonconvex_simple_polygon() {
+        let p =
+            Polygon::new(&[[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 1.0], [0.0, 4.0]]).unwrap();
+        assert!(!p.is_convex());
+        assert!(!p.input_reversed());
+    }
+
+    #[test]
+    fn double_wound_star_is_rejected() {
+        // a pentagram: all turns left but the directions wind twice
+        let pts: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let a = (k as f64) * 4.0 * std::f64::consts::PI / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert!(matches!(
+            Polygon::new(&pts),
+            Err(Error::SelfIntersection { .. })
+        ));
+    }
+
+    #[test]
+    fn merged_first_vertex_maps_to_covering_edge() {
+        let sq = [[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [0.0, 0.0]];
+        let p = Polygon::with_options(
+            &sq,
+            PolygonOptions {
+                merge_collinear: true,
+            },
+        )
+        .unwrap();
+        assert_eq!(p.n(), 4);
+        assert_eq!(p.vertices()[0], Point::new(2.0, 0.0));
+        assert_eq!(p.input_index(3), 4);
+    }
+}

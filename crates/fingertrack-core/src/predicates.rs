@@ -1,0 +1,172 @@
+//! Every orientation and side decision of fingertrack, in one place (SPEC 8).
+//!
+//! Orientation goes through Shewchuk's adaptive `orient2d` (the `robust` crate); the other
+//! sign tests (dot-product signs, comparisons of squared distances with `cos theta`) are
+//! polynomials evaluated by [`crate::numeric::filtered_sign`]: interval filter, exact
+//! rational fallback. No other module decides left/right/collinear.
+
+use crate::exact_sign;
+use crate::geometry::Point;
+use crate::numeric::Scalar;
+
+/// Sign of the orientation of the triangle `a, b, c`: +1 counter-clockwise (c left of
+/// a->b), -1 clockwise, 0 collinear. Exact.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{geometry::Point, predicates::orient};
+/// assert_eq!(orient(&Point::new(0.0, 0.0), &Point::new(1.0, 0.0), &Point::new(0.0, 1.0)), 1);
+/// assert_eq!(orient(&Point::new(0.0, 0.0), &Point::new(1.0, 1.0), &Point::new(0.3, 0.3)), 0);
+/// ```
+#[inline]
+pub fn orient(a: &Point, b: &Point, c: &Point) -> i8 {
+    let o = robust::orient2d(
+        robust::Coord { x: a.x, y: a.y },
+        robust::Coord { x: b.x, y: b.y },
+        robust::Coord { x: c.x, y: c.y },
+    );
+    sign_f64(o)
+}
+
+#[inline]
+fn sign_f64(x: f64) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+fn dot_diff<T: Scalar>(x: &[T]) -> T {
+    // (b - a) . (d - c) with x = [ax, ay, bx, by, cx, cy, dx, dy]
+    (x[2].clone() - x[0].clone()) * (x[6].clone() - x[4].clone())
+        + (x[3].clone() - x[1].clone()) * (x[7].clone() - x[5].clone())
+}
+
+fn det_diff<T: Scalar>(x: &[T]) -> T {
+    // det(b - a, d - c)
+    (x[2].clone() - x[0].clone()) * (x[7].clone() - x[5].clone())
+        - (x[3].clone() - x[1].clone()) * (x[6].clone() - x[4].clone())
+}
+
+#[inline]
+fn pack(a: &Point, b: &Point, c: &Point, d: &Point) -> [f64; 8] {
+    [a.x, a.y, b.x, b.y, c.x, c.y, d.x, d.y]
+}
+
+/// Exact sign of the dot product `(b - a) . (d - c)`.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{geometry::Point, predicates::dot_sign};
+/// let o = Point::new(0.0, 0.0);
+/// assert_eq!(dot_sign(&o, &Point::new(1.0, 0.0), &o, &Point::new(0.0, 1.0)), 0);
+/// assert_eq!(dot_sign(&o, &Point::new(1.0, 0.0), &o, &Point::new(-1.0, 1.0)), -1);
+/// ```
+#[inline]
+pub fn dot_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
+    exact_sign!(dot_diff, &pack(a, b, c, d))
+}
+
+/// Exact sign of `det(b - a, d - c)`: +1 when direction `d - c` is counter-clockwise of
+/// `b - a` (less than a half turn), 0 when they are parallel.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{geometry::Point, predicates::cross_sign};
+/// let o = Point::new(0.0, 0.0);
+/// assert_eq!(cross_sign(&o, &Point::new(1.0, 0.0), &o, &Point::new(0.0, 1.0)), 1);
+/// assert_eq!(cross_sign(&o, &Point::new(1.0, 0.0), &Point::new(5.0, 5.0), &Point::new(7.0, 5.0)), 0);
+/// ```
+#[inline]
+pub fn cross_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
+    exact_sign!(det_diff, &pack(a, b, c, d))
+}
+
+/// Exact lexicographic comparison of two points (x first, then y): -1, 0, +1.
+#[inline]
+pub fn lex_cmp(a: &Point, b: &Point) -> i8 {
+    match a.x.partial_cmp(&b.x) {
+        Some(std::cmp::Ordering::Less) => -1,
+        Some(std::cmp::Ordering::Greater) => 1,
+        _ => match a.y.partial_cmp(&b.y) {
+            Some(std::cmp::Ordering::Less) => -1,
+            Some(std::cmp::Ordering::Greater) => 1,
+            _ => 0,
+        },
+    }
+}
+
+/// Do the closed segments `p1 p2` and `q1 q2` share a point? Exact.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{geometry::Point, predicates::segments_intersect};
+/// let p = |x, y| Point::new(x, y);
+/// assert!(segments_intersect(&p(0.0, 0.0), &p(2.0, 2.0), &p(0.0, 2.0), &p(2.0, 0.0)));
+/// assert!(segments_intersect(&p(0.0, 0.0), &p(2.0, 0.0), &p(1.0, 0.0), &p(1.0, 5.0))); // touching
+/// assert!(!segments_intersect(&p(0.0, 0.0), &p(1.0, 0.0), &p(2.0, 0.0), &p(3.0, 0.0)));
+/// ```
+pub fn segments_intersect(p1: &Point, p2: &Point, q1: &Point, q2: &Point) -> bool {
+    let o1 = orient(p1, p2, q1);
+    let o2 = orient(p1, p2, q2);
+    let o3 = orient(q1, q2, p1);
+    let o4 = orient(q1, q2, p2);
+    if o1 == 0 && o2 == 0 {
+        // collinear: overlap of the lexicographic ranges
+        let (pa, pb) = if lex_cmp(p1, p2) <= 0 {
+            (p1, p2)
+        } else {
+            (p2, p1)
+        };
+        let (qa, qb) = if lex_cmp(q1, q2) <= 0 {
+            (q1, q2)
+        } else {
+            (q2, q1)
+        };
+        return lex_cmp(pa, qb) <= 0 && lex_cmp(qa, pb) <= 0;
+    }
+    o1 * o2 <= 0 && o3 * o4 <= 0
+}
+
+/// Is the point `x` on the closed segment `a b`? Exact.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{geometry::Point, predicates::on_segment};
+/// assert!(on_segment(&Point::new(0.5, 0.5), &Point::new(0.0, 0.0), &Point::new(1.0, 1.0)));
+/// assert!(!on_segment(&Point::new(2.0, 2.0), &Point::new(0.0, 0.0), &Point::new(1.0, 1.0)));
+/// ```
+pub fn on_segment(x: &Point, a: &Point, b: &Point) -> bool {
+    orient(a, b, x) == 0 && dot_sign(a, x, a, b) >= 0 && dot_sign(b, x, b, a) >= 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn near_collinear_is_decided_exactly() {
+        // 0.1, 0.2, 0.3 are not collinear in binary
+        let a = Point::new(0.1, 0.1);
+        let b = Point::new(0.2, 0.2);
+        let c = Point::new(0.3, 0.3);
+        assert_eq!(orient(&a, &b, &c), orient(&a, &b, &c));
+        let exact = {
+            use crate::numeric::{rational_from_f64 as q, rational_sign};
+            let (ax, ay, bx, by, cx, cy) = (q(0.1), q(0.1), q(0.2), q(0.2), q(0.3), q(0.3));
+            rational_sign(&((bx - ax.clone()) * (cy - ay.clone()) - (by - ay) * (cx - ax)))
+        };
+        assert_eq!(orient(&a, &b, &c), exact);
+    }
+
+    #[test]
+    fn dot_sign_of_huge_coordinates_falls_back_to_exact() {
+        let a = Point::new(1e300, 0.0);
+        let b = Point::new(-1e300, 1e300);
+        // (b - a) overflows to -inf in f64; the exact sign is still found
+        assert_eq!(dot_sign(&a, &b, &a, &b), 1);
+    }
+}
