@@ -9,6 +9,7 @@
 //! | validated counter-clockwise polygon | Sec. 3 | [`polygon`] |
 //! | every orientation / side decision (exact) | - | [`predicates`], [`numeric`] |
 //! | edge shadows, extended shadow polygon | Defs 3.1, 3.2 | [`shadow`] |
+//! | wedge of a pair: apex, rays, exact pairing predicates | Defs 3.3, Prop 3.2 | [`wedge`] |
 //! | pairing graph (literal, strict), weights | Defs 3.3, 3.4, 3.6, Prop 3.2 | [`pairing`] |
 //! | step graph, robust cycles, certificates, verdict | Defs 3.5, 3.6, Thm 3.7 | [`cycle`] |
 //!
@@ -24,6 +25,7 @@ pub mod pairing;
 pub mod polygon;
 pub mod predicates;
 pub mod shadow;
+pub mod wedge;
 
 pub use error::{Error, Result};
 pub use polygon::{Polygon, PolygonOptions};
