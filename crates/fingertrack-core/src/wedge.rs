@@ -261,10 +261,10 @@ pub fn weight_intervals(g: &WedgeGeometry) -> ((f64, f64), (f64, f64)) {
 ///
 /// # Examples
 /// ```
-/// use fingertrack_core::{Polygon, wedge::exact_apex};
+/// use fingertrack_core::{Polygon, wedge::exact_apex, numeric::{Rational, Scalar}};
 /// let t = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
 /// let (x, y) = exact_apex(&t, 0, 1).unwrap();
-/// assert_eq!((x, y), (6.into(), 0.into()));
+/// assert_eq!((x, y), (Rational::from_i64(6), Rational::from_i64(0)));
 /// ```
 pub fn exact_apex(p: &Polygon, i: usize, j: usize) -> Option<(Rational, Rational)> {
     let q = |v: f64| <Rational as Scalar>::from_f64(v);
