@@ -1,0 +1,91 @@
+//! Robust termination, "blocking" (Prop 2.12, Cor 2.13 as corrected in SPEC 3): a step ends
+//! when the grip centre reaches the leading fixed contact, i.e. when `g` (object frame)
+//! reaches that contact's edge line. Since `|V g| = rho` is constant, this happens when `g`
+//! turns onto the line through the apex; the angle is the signed angle between `G - V` and
+//! the edge direction, taken modulo `pi` in the direction of rotation.
+
+use super::exact::Query;
+use super::{Direction, Grip, Role};
+use std::f64::consts::PI;
+
+/// The blocking event of a step: the rotation magnitude at which the grip centre reaches
+/// the fixed contact of `role` (on `edge`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockEvent {
+    /// Rotation magnitude (radians, `> 0` unless the centre starts within rounding of it).
+    pub angle: f64,
+    /// The fixed contact reached (`Fixed0` or `Fixed1`): the leading contact.
+    pub role: Role,
+    /// Its edge.
+    pub edge: usize,
+}
+
+impl Grip {
+    /// Does the grip centre sit on the fixed contact of `role` at pose 0? Exactly, or within
+    /// [`super::GripOptions::on_edge_tol`] times the contact's edge length (a contact placed
+    /// at the rounded foot of the intended grip centre, as at the start of every robust step,
+    /// puts `G` within rounding of it).
+    pub fn sits_on(&self, role: Role) -> bool {
+        if role == Role::Tracker {
+            return false;
+        }
+        if self.sign_of(Query::Rate(role.which())) == 0 {
+            return true;
+        }
+        let c = &self.fixed()[role.index()];
+        (self.centre() - c.point).norm()
+            <= self.options().on_edge_tol * self.polygon().edge_length(c.edge)
+    }
+
+    /// The first rotation in direction `dir` at which the grip centre reaches a fixed
+    /// contact other than one it sits on at pose 0, ignoring the edges' ends.
+    pub fn block_candidate(&self, dir: Direction) -> Option<BlockEvent> {
+        let w0 = self.w0();
+        let mut best: Option<BlockEvent> = None;
+        for role in [Role::Fixed0, Role::Fixed1] {
+            if self.sits_on(role) {
+                continue;
+            }
+            let s = self.sign_of(Query::Rate(role.which()));
+            let e = self.edge_of(role);
+            let d = self.dir(e);
+            let delta_abs = crate::geometry::det(&w0, &d).abs().atan2(w0.dot(&d));
+            // signed angle from w0 to d is s * delta_abs
+            let u = match (dir, s > 0) {
+                (Direction::Ccw, true) | (Direction::Cw, false) => delta_abs,
+                _ => PI - delta_abs,
+            };
+            if best.is_none_or(|b| u < b.angle) {
+                best = Some(BlockEvent {
+                    angle: u,
+                    role,
+                    edge: e,
+                });
+            }
+        }
+        best
+    }
+
+    /// **Robust termination angle** (SPEC 3, 9 `block_angle`): the first rotation magnitude
+    /// in direction `dir` at which the grip centre reaches a fixed contact other than one it
+    /// sits on at pose 0, or None if a contact leaves its edge first
+    /// ([`Grip::limit`] smaller than the event).
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::{Polygon, geometry::Point, grip::{Grip, Direction, Role}};
+    /// let tri = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+    /// let g = Grip::new(&tri, [(0, Point::new(2.5, 0.0)), (2, Point::new(0.9, 2.25))], 1).unwrap();
+    /// let ccw = g.block_angle(Direction::Ccw).unwrap(); // TV1: pi/2 - angle APQ, G reaches Q
+    /// assert!((ccw.angle - 0.6181442259351871).abs() < 1e-12);
+    /// assert_eq!(ccw.role, Role::Fixed1);
+    /// ```
+    pub fn block_angle(&self, dir: Direction) -> Option<BlockEvent> {
+        let ev = self.block_candidate(dir)?;
+        if ev.angle <= self.limit(dir).angle {
+            Some(ev)
+        } else {
+            None
+        }
+    }
+}
