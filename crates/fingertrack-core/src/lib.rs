@@ -12,6 +12,7 @@
 //! | wedge of a pair: apex, rays, exact pairing predicates | Defs 3.3, Prop 3.2 | [`wedge`] |
 //! | pairing graph (literal, strict), weights | Defs 3.3, 3.4, 3.6, Prop 3.2 | [`pairing`] |
 //! | step graph, robust cycles, certificates, verdict | Defs 3.5, 3.6, Thm 3.7 | [`cycle`] |
+//! | seeded test polygons: random convex (Valtr), arc over a long edge, pizza slice | SPEC 4, 5, 9 | [`random`] |
 //! | grips: centre, apex, circle, pose, icr, pusher, sense, one-step limits, blocking | Props 2.1-2.8, 2.12, Cor 2.13 | [`grip`] |
 //!
 //! Conventions (SPEC 1): x right, y up, angles counter-clockwise; edge `e_i = (v_i, v_{i+1})`
@@ -26,6 +27,7 @@ pub mod numeric;
 pub mod pairing;
 pub mod polygon;
 pub mod predicates;
+pub mod random;
 pub mod shadow;
 pub mod wedge;
 
