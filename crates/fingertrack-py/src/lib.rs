@@ -1,1 +1,32 @@
-//! bindings
+//! `fingertrack._fingertrack`: thin pyo3 bindings of `fingertrack-core`.
+//!
+//! Only `python/fingertrack/*.py` imports this module; users see `fingertrack`.
+//! Conventions: shape and dtype checks in [`convert`], core errors mapped in [`errors`],
+//! every binding body inside [`errors::guard`] (no panic reaches Python), the GIL released
+//! around real work (`py.detach`).
+
+mod convert;
+mod errors;
+mod grip;
+mod polygon;
+mod random;
+
+use pyo3::prelude::*;
+
+/// Panics on purpose, inside the panic guard: lets the tests check that a Rust panic
+/// arrives in Python as `fingertrack.errors.InternalError`. Not part of the API.
+#[pyfunction]
+fn _debug_panic(message: &str) -> PyResult<()> {
+    errors::guard(|| -> PyResult<()> { panic!("{message}") })
+}
+
+/// The extension module.
+#[pymodule]
+fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<polygon::PyPolygon>()?;
+    random::register(m)?;
+    grip::register(m)?;
+    m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,115 @@
+//! numpy <-> core conversion: every shape and dtype check of the bindings lives here.
+//!
+//! Inputs are numpy arrays (the Python layer converts lists with
+//! `numpy.asarray(x, dtype=numpy.float64)` first). An `(n, 2)` array of any real dtype is
+//! accepted (non-`float64` ones are converted, on a copy), any memory layout is read through
+//! its strides, and the caller's array is never modified.
+
+use numpy::ndarray::Array2;
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyReadonlyArray2, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
+use pyo3::prelude::*;
+
+use fingertrack_core::geometry::Point;
+
+use crate::errors::{invalid_input, invalid_input_type};
+
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [one] => format!("({one},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Checks that `obj` is a numpy array of real numbers and returns it as `float64`
+/// (the same object when it already is, a converted copy otherwise).
+fn as_float_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let arr = obj.downcast::<PyUntypedArray>().map_err(|_| {
+        invalid_input_type(format!(
+            "{what} must be a numpy array, got {}",
+            obj.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_else(|_| "an unknown type".into())
+        ))
+    })?;
+    let dtype = arr.dtype();
+    match dtype.kind() {
+        b'f' if dtype.is_equiv_to(&numpy::dtype::<f64>(obj.py())) => Ok(arr.clone()),
+        b'f' | b'i' | b'u' => {
+            let converted = arr.call_method1("astype", ("float64",))?;
+            Ok(converted.downcast_into::<PyUntypedArray>()?)
+        }
+        _ => Err(invalid_input_type(format!(
+            "{what} must hold real numbers, got an array of dtype {}",
+            dtype.str().map(|s| s.to_string()).unwrap_or_default()
+        ))),
+    }
+}
+
+/// Reads an `(n, 2)` array of coordinates into `[x, y]` rows.
+///
+/// A one-dimensional empty array (from `[]`) is read as zero vertices, so that the core
+/// reports the polygon error ("needs at least 3 vertices, got 0").
+///
+/// # Errors
+/// `InvalidInputTypeError` for a non-array or a non-numeric dtype; `InvalidInputError`
+/// naming the shape for any shape other than `(n, 2)`.
+pub fn coords(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 2]>> {
+    let arr = as_float_array(obj, what)?;
+    let shape = arr.shape().to_vec();
+    if shape == [0] {
+        return Ok(Vec::new());
+    }
+    if shape.len() != 2 || shape[1] != 2 {
+        return Err(invalid_input(format!(
+            "{what} must have shape (n, 2), got shape {}",
+            shape_text(&shape)
+        )));
+    }
+    let typed: PyReadonlyArray2<'_, f64> = arr.extract()?;
+    let view = typed.as_array();
+    Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+/// Points as a new `(n, 2)` float64 array.
+pub fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
+    rows_to_array(py, flat)
+}
+
+/// `[x, y]` rows as a new `(n, 2)` float64 array.
+pub fn pairs_to_array<'py>(py: Python<'py>, rows: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.iter().flat_map(|r| [r[0], r[1]]).collect();
+    rows_to_array(py, flat)
+}
+
+fn rows_to_array(py: Python<'_>, flat: Vec<f64>) -> Bound<'_, PyArray2<f64>> {
+    let n = flat.len() / 2;
+    // the length is 2n by construction
+    let arr = Array2::from_shape_vec((n, 2), flat).unwrap_or_else(|_| Array2::zeros((0, 2)));
+    arr.into_pyarray(py)
+}
+
+/// Integers as a new int64 array.
+pub fn usize_to_array<'py>(py: Python<'py>, values: &[usize]) -> Bound<'py, PyArray1<i64>> {
+    let v: Vec<i64> = values.iter().map(|&x| x as i64).collect();
+    PyArray1::from_vec(py, v)
+}
+
+/// Floats as a new float64 array.
+pub fn f64_to_array<'py>(py: Python<'py>, values: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, values)
+}

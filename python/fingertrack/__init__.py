@@ -1,0 +1,52 @@
+"""fingertrack: finger tracking (Rus 1992) as exact computational geometry.
+
+Can a polygonal part held by frictionless point fingers be rotated robustly forever by
+finger tracking, and how? fingertrack answers with exact predicates in a Rust core and
+gives the answer back as numpy arrays, networkx graphs and small dataclasses.
+
+Examples
+--------
+>>> import fingertrack as ft
+>>> P = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+>>> P.n, P.is_convex, P.area
+(3, True, 15.0)
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
+
+from fingertrack import errors
+from fingertrack._fingertrack import __version__ as _core_version
+from fingertrack.errors import (
+    FingertrackError,
+    InternalError,
+    InvalidGripError,
+    InvalidInputError,
+    InvalidInputTypeError,
+    InvalidPolygonError,
+    NotConvexError,
+)
+from fingertrack.geometry import Polygon, arc_over_long_edge, pizza_slice, random_convex_polygon
+
+try:
+    __version__: str = _version("fingertrack")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = _core_version
+
+__all__ = [
+    "FingertrackError",
+    "InternalError",
+    "InvalidGripError",
+    "InvalidInputError",
+    "InvalidInputTypeError",
+    "InvalidPolygonError",
+    "NotConvexError",
+    "Polygon",
+    "__version__",
+    "arc_over_long_edge",
+    "errors",
+    "pizza_slice",
+    "random_convex_polygon",
+]

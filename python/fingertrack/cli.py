@@ -1,0 +1,355 @@
+"""The ``fingertrack`` command line (also ``python -m fingertrack``), SPEC 10.
+
+Commands
+--------
+``fingertrack demo [--out DIR]``
+    The main job on built-in example parts: prints a table of results (and writes them,
+    as ``demo.json``, to ``DIR``).
+``fingertrack analyze FILE... [--format table|json|jsonl|csv] [--id-field NAME]``
+    Analyses the polygons of each file: JSON (``[[x, y], ...]`` or a list of such rings),
+    GeoJSON (geometry, Feature or FeatureCollection), WKT (one ``POLYGON`` per line) or CSV
+    (header ``id,x,y``). Rows of JSON lists and WKT lines are named ``FILE:INDEX``.
+
+Exit status: 0 when every polygon was analysed, 1 when some polygon (or file) failed, 2 for
+a usage error. Bad data never gives a traceback: it gives a row with its error.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from fingertrack.errors import FingertrackError
+from fingertrack.geometry import Polygon, _exterior_of_geojson, random_convex_polygon
+
+__all__ = ["DEMO_PARTS", "analyse_polygon", "main", "read_polygons"]
+
+#: Row fields of ``analyze`` output, in order.
+FIELDS = ("id", "source", "n", "convex", "area", "seconds", "error")
+
+#: Columns of the ``demo`` table.
+DEMO_COLUMNS = ("id", "n", "convex", "area")
+
+#: The built-in parts of ``fingertrack demo``: name -> coordinates (or a factory).
+DEMO_PARTS: dict[str, Callable[[], Any]] = {
+    # TV1 of shared/vectors: the acute triangle A(0,0), B(6,0), C(2,5)
+    "TV1 triangle": lambda: [[0, 0], [6, 0], [2, 5]],
+    # TV4 scaled by 20 to integers: a corner-cut triangle (exact parallels)
+    "TV4 hexagon": lambda: [[12, 0], [102, 0], [108, 15], [48, 90], [36, 90], [4, 10]],
+    # angle at (0, 0) about 124 degrees: no robust cycle (SPEC 3, Thm 2.14)
+    "obtuse triangle": lambda: [[0, 0], [10, 0], [-2, 3]],
+    "random convex (n=10, seed=2024)": lambda: random_convex_polygon(10, seed=2024),
+}
+
+
+@dataclass
+class Item:
+    """One polygon read from an input: its id, where it came from, and its data (or the
+    error met while reading it)."""
+
+    id: str
+    source: str
+    data: Any = None
+    error: str | None = None
+
+
+# ---------------------------------------------------------------------------- reading
+def _json_items(path: Path, data: Any, id_field: str) -> Iterator[Item]:
+    src = str(path)
+    if isinstance(data, dict):
+        if data.get("type") == "FeatureCollection":
+            features = data.get("features")
+            if not isinstance(features, list):
+                yield Item(f"{src}:0", src, error="InvalidInputError: no 'features' list")
+                return
+            for k, feature in enumerate(features):
+                yield _geojson_item(src, k, feature, id_field)
+            return
+        yield _geojson_item(src, 0, data, id_field)
+        return
+    if isinstance(data, list) and data and isinstance(data[0], list) and data[0]:
+        if isinstance(data[0][0], list):  # a list of rings
+            for k, ring in enumerate(data):
+                yield Item(f"{src}:{k}", src, data=ring)
+            return
+    yield Item(f"{src}:0", src, data=data)
+
+
+def _geojson_item(src: str, k: int, obj: Any, id_field: str) -> Item:
+    ident = f"{src}:{k}"
+    if isinstance(obj, dict):
+        if obj.get("id") is not None:
+            ident = str(obj["id"])
+        else:
+            props = obj.get("properties")
+            if isinstance(props, dict) and props.get(id_field) is not None:
+                ident = str(props[id_field])
+        try:
+            return Item(ident, src, data=_exterior_of_geojson(obj))
+        except FingertrackError as e:
+            return Item(ident, src, error=_error_text(e))
+    return Item(ident, src, error="InvalidInputError: a GeoJSON object must be a JSON object")
+
+
+def _wkt_items(path: Path, text: str) -> Iterator[Item]:
+    src = str(path)
+    k = 0
+    for line in text.splitlines():
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        try:
+            yield Item(f"{src}:{k}", src, data=Polygon.from_wkt(line))
+        except FingertrackError as e:
+            yield Item(f"{src}:{k}", src, error=_error_text(e))
+        k += 1
+
+
+def _csv_items(path: Path, text: str) -> Iterator[Item]:
+    src = str(path)
+    reader = csv.reader(io.StringIO(text))
+    header = [h.strip().lower() for h in next(reader, [])]
+    if header != ["id", "x", "y"]:
+        yield Item(src, src, error=f"InvalidInputError: CSV header must be id,x,y, got {header}")
+        return
+    rings: dict[str, list[list[float]]] = {}
+    bad: dict[str, str] = {}
+    for line_no, row in enumerate(reader, start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        ident = row[0].strip()
+        ring = rings.setdefault(ident, [])
+        try:
+            if len(row) != 3:
+                raise ValueError(f"expected 3 fields, got {len(row)}")
+            ring.append([float(row[1]), float(row[2])])
+        except ValueError as e:
+            bad.setdefault(ident, f"InvalidInputError: line {line_no}: {e}")
+    for ident, ring in rings.items():
+        if ident in bad:
+            yield Item(ident, src, error=bad[ident])
+        else:
+            yield Item(ident, src, data=ring)
+
+
+def read_polygons(path: Path | str, id_field: str = "id") -> list[Item]:
+    """Read every polygon of one input file.
+
+    The format follows the extension (``.json``/``.geojson``, ``.wkt``, ``.csv``); other
+    files are read as JSON, else as WKT. A file that cannot be read gives one item with
+    its error.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    id_field : str, default "id"
+        GeoJSON property naming a feature when it has no ``id``.
+
+    Returns
+    -------
+    list of Item
+    """
+    path = Path(path)
+    src = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        return [Item(src, src, error=f"cannot read {src}: {e.__class__.__name__}: {e}")]
+    suffix = path.suffix.lower()
+    if suffix == ".wkt":
+        return list(_wkt_items(path, text))
+    if suffix == ".csv":
+        return list(_csv_items(path, text))
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        if suffix in (".json", ".geojson") or not text.lstrip().upper().startswith("POLYGON"):
+            return [Item(src, src, error=f"InvalidInputError: invalid JSON in {src}: {e}")]
+        return list(_wkt_items(path, text))
+    return list(_json_items(path, data, id_field))
+
+
+# ---------------------------------------------------------------------------- analysis
+def _error_text(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+def analyse_polygon(ident: str, source: str, data: Any) -> dict[str, Any]:
+    """One output row for one polygon (its fields are :data:`FIELDS`).
+
+    Parameters
+    ----------
+    ident, source : str
+        The row's id and input file.
+    data : array_like or Polygon
+        The polygon.
+
+    Returns
+    -------
+    dict
+        ``error`` is None when the polygon was analysed, else ``"ClassName: message"``.
+
+    Examples
+    --------
+    >>> row = analyse_polygon("t", "-", [[0, 0], [6, 0], [2, 5]])
+    >>> row["n"], row["convex"], row["area"], row["error"]
+    (3, True, 15.0, None)
+    >>> analyse_polygon("bad", "-", [[0, 0], [1, 1]])["error"]
+    'TooFewVerticesError: polygon needs at least 3 vertices, got 2'
+    """
+    row: dict[str, Any] = dict.fromkeys(FIELDS)
+    row.update(id=ident, source=source)
+    start = time.perf_counter()
+    try:
+        P = data if isinstance(data, Polygon) else Polygon(data)
+        row.update(n=P.n, convex=P.is_convex, area=P.area)
+    except FingertrackError as e:
+        row["error"] = _error_text(e)
+    row["seconds"] = time.perf_counter() - start
+    return row
+
+
+def _rows(items: Iterable[Item]) -> Iterator[dict[str, Any]]:
+    for item in items:
+        if item.error is not None:
+            row: dict[str, Any] = dict.fromkeys(FIELDS)
+            row.update(id=item.id, source=item.source, error=item.error, seconds=0.0)
+            yield row
+        else:
+            yield analyse_polygon(item.id, item.source, item.data)
+
+
+# ---------------------------------------------------------------------------- output
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.6g}" if math.isfinite(value) else str(value)
+    if isinstance(value, (list, tuple)):
+        return " ".join(_cell(v) for v in value)
+    return str(value)
+
+
+def render_table(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
+    """Rows as an aligned text table (``-`` for missing values).
+
+    Examples
+    --------
+    >>> print(render_table([{"id": "a", "n": 3}, {"id": "bb", "n": None}], ["id", "n"]))
+    id  n
+    --  -
+    a   3
+    bb  -
+    """
+    cells = [[_cell(r.get(c)) for c in columns] for r in rows]
+    widths = [max([len(c)] + [len(row[k]) for row in cells]) for k, c in enumerate(columns)]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(columns, widths, strict=True)).rstrip()]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += [
+        "  ".join(v.ljust(w) for v, w in zip(row, widths, strict=True)).rstrip() for row in cells
+    ]
+    return "\n".join(lines)
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
+
+
+def _write(rows: list[dict[str, Any]], fmt: str, out: Any) -> None:
+    if fmt == "table":
+        cols = [c for c in FIELDS if c not in ("source", "seconds")]
+        out.write(render_table(rows, cols) + "\n")
+    elif fmt == "json":
+        clean = [{k: _jsonable(v) for k, v in r.items()} for r in rows]
+        out.write(json.dumps(clean, indent=2) + "\n")
+    elif fmt == "jsonl":
+        for r in rows:
+            out.write(json.dumps({k: _jsonable(v) for k, v in r.items()}) + "\n")
+    else:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(FIELDS)
+        for r in rows:
+            writer.writerow(
+                ["" if r.get(c) is None else _cell(r[c]) if c == "cycle" else r[c] for c in FIELDS]
+            )
+
+
+# ---------------------------------------------------------------------------- commands
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="fingertrack", prog_name="fingertrack")
+def main() -> None:
+    """fingertrack: can a polygon be rotated robustly forever by finger tracking?"""
+
+
+@main.command()
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Directory for the results (demo.json).",
+)
+def demo(out: Path | None) -> None:
+    """Analyse the built-in example parts and print the results."""
+    rows = []
+    for name, make in DEMO_PARTS.items():
+        rows.append(analyse_polygon(name, "demo", make()))
+    click.echo(render_table(rows, DEMO_COLUMNS))
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        polygons = {name: Polygon(make()).vertices.tolist() for name, make in DEMO_PARTS.items()}
+        doc = {
+            "rows": [{k: _jsonable(v) for k, v in r.items()} for r in rows],
+            "polygons": polygons,
+        }
+        (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+        click.echo(f"wrote {out / 'demo.json'}")
+    if any(r["error"] for r in rows):
+        sys.exit(1)
+
+
+@main.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "jsonl", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format.",
+)
+@click.option(
+    "--id-field",
+    default="id",
+    show_default=True,
+    help="GeoJSON property naming a feature that has no id.",
+)
+def analyze(files: tuple[Path, ...], fmt: str, id_field: str) -> None:
+    """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV)."""
+    items = [item for path in files for item in read_polygons(path, id_field)]
+    rows = list(_rows(items))
+    out = click.get_text_stream("stdout")
+    _write(rows, fmt, out)
+    failed = sum(1 for r in rows if r["error"])
+    if failed:
+        click.echo(f"{failed} of {len(rows)} polygon(s) failed", err=True)
+        sys.exit(1)

@@ -1,0 +1,199 @@
+"""Hypothesis strategies for polygons (needs ``hypothesis``, from the ``test`` extra).
+
+Every strategy draws coordinates as a float64 ``(n, 2)`` numpy array (not a
+:class:`~fingertrack.Polygon`), so that tests can also feed it to the validation. The
+polygons are well conditioned: exactly representable, integer coordinates (triangles,
+lattice polygons) or points of a circle with angular gaps of at least ``min_gap``; so their
+combinatorial properties survive rotation and rescaling in floating point.
+
+Examples
+--------
+>>> from hypothesis import given
+>>> import fingertrack as ft
+>>> @given(acute_triangles())
+... def test_acute(t):
+...     assert ft.Polygon(t).is_convex
+>>> test_acute()
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import strategies as st
+from numpy.typing import NDArray
+
+__all__ = [
+    "acute_triangles",
+    "convex_polygons",
+    "lattice_convex_polygons",
+    "obtuse_triangles",
+    "simple_polygons",
+    "triangles",
+]
+
+Coords = NDArray[np.float64]
+
+
+def _orient(a: tuple[int, int], b: tuple[int, int], c: tuple[int, int]) -> int:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _angle_signs(t: list[tuple[int, int]]) -> list[int]:
+    """Sign of the dot product at each vertex (+ acute, 0 right, - obtuse), exact."""
+    signs = []
+    for k in range(3):
+        a, b, c = t[k], t[(k + 1) % 3], t[(k + 2) % 3]
+        d = (b[0] - a[0]) * (c[0] - a[0]) + (b[1] - a[1]) * (c[1] - a[1])
+        signs.append((d > 0) - (d < 0))
+    return signs
+
+
+def _integer_triangles(bound: int) -> st.SearchStrategy[list[tuple[int, int]]]:
+    coord = st.integers(-bound, bound)
+    return st.lists(st.tuples(coord, coord), min_size=3, max_size=3, unique=True).filter(
+        lambda t: _orient(t[0], t[1], t[2]) != 0
+    )
+
+
+def triangles(bound: int = 1000) -> st.SearchStrategy[Coords]:
+    """Non-degenerate triangles with integer coordinates in ``[-bound, bound]``, in either
+    orientation.
+
+    Examples
+    --------
+    >>> from hypothesis import given
+    >>> @given(triangles())
+    ... def check(t):
+    ...     assert t.shape == (3, 2)
+    >>> check()
+    """
+    return _integer_triangles(bound).map(lambda t: np.array(t, dtype=np.float64))
+
+
+def acute_triangles(bound: int = 1000) -> st.SearchStrategy[Coords]:
+    """Triangles whose three angles are strictly acute (decided exactly)."""
+    return (
+        _integer_triangles(bound)
+        .filter(lambda t: all(s > 0 for s in _angle_signs(t)))
+        .map(lambda t: np.array(t, dtype=np.float64))
+    )
+
+
+def obtuse_triangles(bound: int = 1000) -> st.SearchStrategy[Coords]:
+    """Triangles with one strictly obtuse angle (decided exactly)."""
+    return (
+        _integer_triangles(bound)
+        .filter(lambda t: any(s < 0 for s in _angle_signs(t)))
+        .map(lambda t: np.array(t, dtype=np.float64))
+    )
+
+
+@st.composite
+def _circle_angles(draw: st.DrawFn, min_n: int, max_n: int, min_gap: float) -> list[float]:
+    n = draw(st.integers(min_n, max_n))
+    gap = min(min_gap, 2 * math.pi / (2 * n))
+    # n positive weights -> gaps summing to 2 pi, each at least `gap`
+    weights = draw(st.lists(st.floats(1.0, 10.0), min_size=n, max_size=n))
+    free = 2 * math.pi - n * gap
+    total = sum(weights)
+    start = draw(st.floats(0.0, 2 * math.pi))
+    angles, a = [], start
+    for w in weights:
+        angles.append(a)
+        a += gap + free * w / total
+    return angles
+
+
+def convex_polygons(
+    min_vertices: int = 3,
+    max_vertices: int = 12,
+    *,
+    min_gap: float = 0.05,
+    ccw: bool | None = None,
+) -> st.SearchStrategy[Coords]:
+    """Strictly convex polygons: points of an ellipse with angular gaps >= `min_gap` (rad).
+
+    Parameters
+    ----------
+    min_vertices, max_vertices : int
+        Range of the number of vertices.
+    min_gap : float
+        Smallest angle between consecutive vertices, seen from the centre (capped at
+        ``pi / n``); keeps every turn well away from a straight angle.
+    ccw : bool, optional
+        Orientation of the vertex order; both when None.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> from hypothesis import given
+    >>> @given(convex_polygons(ccw=True))
+    ... def check(v):
+    ...     P = ft.Polygon(v)
+    ...     assert P.is_convex and not P.input_reversed
+    >>> check()
+    """
+
+    @st.composite
+    def build(draw: st.DrawFn) -> Coords:
+        angles = np.array(draw(_circle_angles(min_vertices, max_vertices, min_gap)))
+        a = draw(st.floats(0.5, 4.0))
+        b = draw(st.floats(0.5, 4.0))
+        tilt = draw(st.floats(0.0, math.pi))
+        cx, cy = draw(st.floats(-10.0, 10.0)), draw(st.floats(-10.0, 10.0))
+        x, y = a * np.cos(angles), b * np.sin(angles)
+        c, s = math.cos(tilt), math.sin(tilt)
+        pts = np.stack([cx + c * x - s * y, cy + s * x + c * y], axis=1)
+        reverse = draw(st.booleans()) if ccw is None else not ccw
+        return pts[::-1].copy() if reverse else pts
+
+    return build()
+
+
+def lattice_convex_polygons(
+    min_vertices: int = 3, max_vertices: int = 30
+) -> st.SearchStrategy[Coords]:
+    """Strictly convex polygons with integer coordinates
+    (:func:`fingertrack.random_convex_polygon` with a drawn `n` and seed)."""
+
+    def build(args: tuple[int, int]) -> Coords:
+        from fingertrack.geometry import random_convex_polygon
+
+        n, seed = args
+        return np.array(random_convex_polygon(n, seed=seed).vertices)
+
+    return st.tuples(st.integers(min_vertices, max_vertices), st.integers(0, 2**32 - 1)).map(build)
+
+
+def simple_polygons(
+    min_vertices: int = 3, max_vertices: int = 16, *, min_gap: float = 0.05
+) -> st.SearchStrategy[Coords]:
+    """Simple polygons, convex or not: star-shaped around a centre, with vertex angles
+    (seen from the centre) at least `min_gap` apart and radii in ``[0.3, 3]``.
+
+    Radii are chosen so that no three consecutive vertices are collinear; the polygon is
+    simple because it is star-shaped with strictly increasing angles.
+    """
+
+    @st.composite
+    def build(draw: st.DrawFn) -> Coords:
+        from fingertrack.errors import InvalidPolygonError
+        from fingertrack.geometry import Polygon
+
+        angles = np.array(draw(_circle_angles(min_vertices, max_vertices, min_gap)))
+        radii = np.array(
+            draw(st.lists(st.floats(0.3, 3.0), min_size=len(angles), max_size=len(angles)))
+        )
+        pts = np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=1)
+        try:
+            Polygon(pts)
+        except InvalidPolygonError:
+            # a straight angle by chance (probability zero for floats, but possible)
+            from hypothesis import reject
+
+            reject()
+        return pts
+
+    return build()

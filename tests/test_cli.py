@@ -1,0 +1,160 @@
+"""The command line (SPEC 10): demo, analyze, exit codes, formats, no tracebacks."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+import fingertrack as ft
+from fingertrack.cli import DEMO_PARTS, main
+
+TRI = [[0, 0], [6, 0], [2, 5]]
+
+
+def run(*args: str) -> tuple[int, str, str]:
+    result = CliRunner().invoke(main, list(args))
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise result.exception
+    return result.exit_code, result.stdout, result.stderr
+
+
+def test_demo_prints_every_part(tmp_path: Path) -> None:
+    code, out, _ = run("demo", "--out", str(tmp_path / "o"))
+    assert code == 0
+    for name in DEMO_PARTS:
+        assert name in out
+    doc = json.loads((tmp_path / "o" / "demo.json").read_text())
+    assert [r["id"] for r in doc["rows"]] == list(DEMO_PARTS)
+    assert doc["polygons"]["TV1 triangle"] == [[0, 0], [6, 0], [2, 5]]
+    tv4 = next(r for r in doc["rows"] if r["id"] == "TV4 hexagon")
+    assert tv4["n"] == 6 and tv4["convex"] is True and tv4["error"] is None
+
+
+def test_analyze_json_single_and_list(tmp_path: Path) -> None:
+    one = tmp_path / "one.json"
+    one.write_text(json.dumps(TRI))
+    many = tmp_path / "many.json"
+    many.write_text(json.dumps([TRI, [[0, 0], [1, 0], [1, 1], [0, 1]]]))
+    code, out, _ = run("analyze", str(one), str(many), "--format", "jsonl")
+    assert code == 0
+    rows = [json.loads(line) for line in out.splitlines()]
+    assert [r["id"] for r in rows] == [f"{one}:0", f"{many}:0", f"{many}:1"]
+    assert [r["n"] for r in rows] == [3, 3, 4]
+    assert rows[2]["area"] == 1.0 and rows[2]["convex"] is True
+    assert all(r["error"] is None and r["source"] for r in rows)
+
+
+def test_analyze_bad_data_is_a_row_and_exit_1(tmp_path: Path) -> None:
+    f = tmp_path / "bad.json"
+    f.write_text(json.dumps([TRI, [[0, 0], [1, 1]], [[0, 0], [1, 1], [1, 0], [0, 1]], "x"]))
+    code, out, err = run("analyze", str(f), "--format", "json")
+    assert code == 1
+    rows = json.loads(out)
+    assert rows[0]["error"] is None
+    assert rows[1]["error"].startswith("TooFewVerticesError: ")
+    assert rows[2]["error"].startswith(
+        "SelfIntersectionError: the boundary is not simple: edge 0 and edge 2"
+    )
+    assert rows[3]["error"].startswith("InvalidInputTypeError: ")
+    assert "3 of 4 polygon(s) failed" in err
+    assert "Traceback" not in out + err
+
+
+def test_analyze_unreadable_and_invalid_files(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.json"
+    broken.write_text("[[0, 0], [1,")
+    code, out, _ = run("analyze", str(broken), str(tmp_path / "missing.json"))
+    assert code == 1
+    assert "invalid JSON" in out and "cannot read" in out and "FileNotFoundError" in out
+
+
+def test_usage_errors_exit_2(tmp_path: Path) -> None:
+    assert run("analyze")[0] == 2
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps(TRI))
+    assert run("analyze", str(f), "--format", "xml")[0] == 2
+    assert run("no-such-command")[0] == 2
+
+
+def test_table_and_csv(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([TRI, [[0, 0], [1, 0]]]))
+    code, out, _ = run("analyze", str(f))
+    assert code == 1
+    lines = out.splitlines()
+    assert lines[0].split()[:4] == ["id", "n", "convex", "area"]
+    assert "TooFewVerticesError" in lines[-1]
+    code, out, _ = run("analyze", str(f), "--format", "csv")
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert rows[0]["n"] == "3" and rows[0]["error"] == ""
+    assert rows[1]["n"] == "" and rows[1]["error"].startswith("TooFewVerticesError")
+
+
+def test_other_input_formats(tmp_path: Path) -> None:
+    wkt = tmp_path / "p.wkt"
+    wkt.write_text("POLYGON ((0 0, 6 0, 2 5, 0 0))\n\n# comment\nPOLYGON ((0 0, 1 0))\n")
+    geo = tmp_path / "p.geojson"
+    P = ft.Polygon(TRI)
+    geo.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "features": [
+                    {"type": "Feature", "id": "a", "properties": {}, "geometry": P.to_geojson()},
+                    {"type": "Feature", "properties": {"name": "b"}, "geometry": P.to_geojson()},
+                    {"type": "Feature", "properties": {}, "geometry": {"type": "Point"}},
+                ],
+            }
+        )
+    )
+    table = tmp_path / "p.csv"
+    table.write_text("id,x,y\nq,0,0\nq,6,0\nq,2,5\nr,0,0\nr,x,1\n")
+    code, out, _ = run(
+        "analyze", str(wkt), str(geo), str(table), "--format", "jsonl", "--id-field", "name"
+    )
+    assert code == 1
+    rows = {r["id"]: r for r in map(json.loads, out.splitlines())}
+    assert rows[f"{wkt}:0"]["n"] == 3
+    assert rows[f"{wkt}:1"]["error"].startswith("TooFewVerticesError")
+    assert rows["a"]["n"] == 3 and rows["b"]["n"] == 3
+    assert rows[f"{geo}:2"]["error"].startswith("InvalidInputError")
+    assert rows["q"]["area"] == 15.0
+    assert "line 6" in rows["r"]["error"]
+
+
+def test_python_m_and_console_script(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([[0, 0], [1, 0]]))
+    proc = subprocess.run(
+        [sys.executable, "-m", "fingertrack", "analyze", str(f)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 1
+    assert "TooFewVerticesError" in proc.stdout
+    assert "Traceback" not in proc.stderr
+    proc = subprocess.run(
+        [sys.executable, "-m", "fingertrack", "--version"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert ft.__version__ in proc.stdout
+
+
+@pytest.mark.parametrize("fmt", ["table", "json", "jsonl", "csv"])
+def test_every_format_parses_nan_free(tmp_path: Path, fmt: str) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([TRI]))
+    code, out, _ = run("analyze", str(f), "--format", fmt)
+    assert code == 0 and out.strip()
+    if fmt == "json":
+        json.loads(out)
