@@ -155,8 +155,8 @@ class Grip:
     >>> round(r, 12)
     1.486783440855
     >>> phi, t = g.pose(0.3)
-    >>> np.round(t, 12)
-    array([ 0.672867672446, -0.565198261746])
+    >>> [round(float(x), 12) for x in t]
+    [0.672867672446, -0.565198261746]
     >>> g.contacts([0.0, 0.1]).shape
     (2, 3, 2)
     """
@@ -355,7 +355,8 @@ class Grip:
 
     def __repr__(self) -> str:
         i, j, k = self.edges
-        return f"Grip(fixed edges ({i}, {j}), tracker {k}, centre {tuple(self.centre)})"
+        c = self.centre
+        return f"Grip(fixed edges ({i}, {j}), tracker {k}, centre ({c[0]:.12g}, {c[1]:.12g}))"
 
 
 def _edge_index(e: Any, n: int, what: str) -> int:

@@ -1,0 +1,1367 @@
+"""Finger tracking protocols (paper Sections 2.4-2.5 and 3.1, SPEC 7), as data.
+
+Every protocol returns a :class:`Plan`: a list of one-step trackings (:class:`Step`), each with
+its fixed fingers, its tracker, its signed rotation, its start and end contacts and the rule
+that ended it. Plans are computed from the grip kinematics of the Rust core
+(:class:`fingertrack.Grip`) and replayed by :func:`fingertrack.replay`.
+
+* :func:`three_finger` -- Algorithm 2.1 with its index bug fixed: the tracker cycles through all
+  three fingers, ``t = (t + 1) mod 3``, starting with f0 tracking on E_2, f1 on E_0, f2 on E_1.
+* :func:`four_finger` -- Algorithm 2.2: the roles "push, fixed, fixed, free" rotate through the
+  four fingers (the paper's ``l = (l + 1) mod 3`` never frees f3 again; the correct release is
+  ``l = (l + 3) mod 4``, the finger fixed longest).
+* :func:`exact_cycle` -- Lemma 2.11's exact 3-cycle for any triangle (acute or obtuse) and any
+  grip centre whose feet lie on the edges; for a polygon, on any equilibrium triple (Thm 3.1).
+* :func:`robust` / :func:`robust_triangle` -- the robust protocol of Theorem 2.14 (blocking
+  termination only) with :func:`robust_start_interval`, its exact valid start interval.
+* :func:`equilibrium_triples`, :func:`transition_graph` and :func:`polygon_rotation` --
+  Algorithm 3.1: the set ``V``, the graph ``S`` (networkx) and a plan for a target rotation.
+* :func:`force_closure` and :func:`equilibrium_grasp` -- the grasp tests of SPEC 3 (three
+  frictionless fingers are never force closure; four can be).
+
+Conventions: the triangle's canonical CCW vertices are ``A = v0``, ``B = v1``, ``C = v2`` and its
+edges ``E0 = AB``, ``E1 = BC``, ``E2 = CA``. Contacts in a plan are object-frame points unless
+the name says ``world``; the object frame is the world frame at the start of the plan.
+
+Examples
+--------
+>>> import fingertrack as ft
+>>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+>>> plan = ft.protocols.robust_triangle(T, laps=1)
+>>> [round(s.rotation, 12) for s in plan.steps]   # the apex angles A, C, B
+[1.190289949683, 1.055247319336, 0.896055384571]
+>>> round(plan.total_rotation / 3.141592653589793, 12)
+1.0
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fingertrack.errors import InvalidGripError, InvalidInputError, NotConvexError
+from fingertrack.geometry import Polygon, as_polygon
+from fingertrack.grip import Grip, LimitReason
+
+__all__ = [
+    "Failure",
+    "Plan",
+    "StartInterval",
+    "Step",
+    "equilibrium_grasp",
+    "equilibrium_triples",
+    "exact_cycle",
+    "force_closure",
+    "four_finger",
+    "polygon_rotation",
+    "robust",
+    "robust_start_interval",
+    "robust_triangle",
+    "shadow_region",
+    "three_finger",
+    "transition_graph",
+]
+
+_TERMINATIONS = ("block", "angle", "fraction")
+
+
+# ------------------------------------------------------------------------------------------
+# data
+# ------------------------------------------------------------------------------------------
+def _listify(x: Any) -> Any:
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, dict):
+        return {k: _listify(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_listify(v) for v in x]
+    if isinstance(x, np.floating | np.integer):
+        return x.item()
+    if hasattr(x, "to_dict"):
+        return x.to_dict()
+    return x
+
+
+@dataclass(frozen=True, eq=False)
+class Step:
+    """One-step finger tracking inside a plan.
+
+    Attributes
+    ----------
+    index : int
+        Position in the plan.
+    fixed : ((finger, edge), (finger, edge))
+        The fixed fingers and their edges, in role order (the rows of ``start_contacts``).
+    tracker : (finger, edge)
+        The tracking finger and its edge.
+    free : int or None
+        A finger holding nothing during the step (four-finger protocols).
+    direction : "ccw" or "cw"
+        The sense of the object's rotation.
+    rotation : float
+        Signed rotation of the object (counter-clockwise positive).
+    termination : str
+        What ended the step: "block" (the grip centre reached the leading fixed contact, the
+        robust rule), "angle" (a prescribed rotation), "fraction" (a fraction of the exact
+        one-step limit), "target" (the remaining rotation of the plan's target).
+    apex : (2,) array
+        The apex of the fixed edges (object frame).
+    start_pose, end_pose : (phi, t)
+        World pose of the object at the start and at the end of the step.
+    start_contacts, end_contacts : (3, 2) arrays
+        Object-frame contacts (rows fixed, fixed, tracker).
+    grip_centre_start, grip_centre_end : (2,) arrays
+        Object-frame grip centre.
+    blocked_by : str or None
+        For a blocked step, the role ("fixed0"/"fixed1") of the contact the centre reached.
+    handoff : dict or None
+        What the hand does after the step: ``{"release": finger, "place": {"finger", "edge",
+        "point"}}`` (the placed finger goes where the next step needs it).
+    """
+
+    index: int
+    fixed: tuple[tuple[int, int], tuple[int, int]]
+    tracker: tuple[int, int]
+    free: int | None
+    direction: str
+    rotation: float
+    termination: str
+    apex: NDArray[np.float64]
+    start_pose: tuple[float, NDArray[np.float64]]
+    end_pose: tuple[float, NDArray[np.float64]]
+    start_contacts: NDArray[np.float64]
+    end_contacts: NDArray[np.float64]
+    grip_centre_start: NDArray[np.float64]
+    grip_centre_end: NDArray[np.float64]
+    blocked_by: str | None = None
+    handoff: dict[str, Any] | None = None
+
+    @property
+    def edges(self) -> tuple[int, int, int]:
+        """The edges in role order (fixed, fixed, tracker)."""
+        return self.fixed[0][1], self.fixed[1][1], self.tracker[1]
+
+    def start_contacts_world(self) -> NDArray[np.float64]:
+        """The start contacts in world coordinates."""
+        return _apply(self.start_pose, self.start_contacts)
+
+    def end_contacts_world(self) -> NDArray[np.float64]:
+        """The end contacts in world coordinates (the fixed rows equal the start's)."""
+        return _apply(self.end_pose, self.end_contacts)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The step as plain data (lists and numbers)."""
+        return {
+            "index": self.index,
+            "fixed": [{"finger": f, "edge": e} for f, e in self.fixed],
+            "tracker": {"finger": self.tracker[0], "edge": self.tracker[1]},
+            "free": self.free,
+            "direction": self.direction,
+            "rotation": self.rotation,
+            "termination": self.termination,
+            "apex": _listify(self.apex),
+            "start_pose": {"phi": self.start_pose[0], "t": _listify(self.start_pose[1])},
+            "end_pose": {"phi": self.end_pose[0], "t": _listify(self.end_pose[1])},
+            "start_contacts": _listify(self.start_contacts),
+            "end_contacts": _listify(self.end_contacts),
+            "grip_centre_start": _listify(self.grip_centre_start),
+            "grip_centre_end": _listify(self.grip_centre_end),
+            "blocked_by": self.blocked_by,
+            "handoff": _listify(self.handoff),
+        }
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Why a protocol could not go on: at step ``step`` the rule could not be met because a
+    finger would leave its edge first (``reason``) or the grip was invalid (``message``)."""
+
+    step: int
+    message: str
+    reason: LimitReason | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The failure as plain data."""
+        return {
+            "step": self.step,
+            "message": self.message,
+            "reason": None if self.reason is None else self.reason.to_dict(),
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A finger tracking plan: the steps of a protocol, in order.
+
+    ``failure`` is None when every requested step could be carried out; otherwise it says
+    where and why the protocol stopped (the steps before it are valid). ``info`` holds the
+    protocol's own quantities (start interval, cycle angles, ...).
+    """
+
+    protocol: str
+    polygon: Polygon
+    steps: tuple[Step, ...]
+    fingers: int
+    failure: Failure | None = None
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def total_rotation(self) -> float:
+        """The object's net signed rotation over the plan."""
+        return float(sum(s.rotation for s in self.steps))
+
+    @property
+    def ok(self) -> bool:
+        """True when the protocol ran to its end without a failure."""
+        return self.failure is None
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plan as plain data (JSON-serialisable)."""
+        return {
+            "protocol": self.protocol,
+            "polygon": self.polygon.vertices.tolist(),
+            "fingers": self.fingers,
+            "total_rotation": self.total_rotation,
+            "steps": [s.to_dict() for s in self.steps],
+            "failure": None if self.failure is None else self.failure.to_dict(),
+            "info": _listify(self.info),
+        }
+
+
+# ------------------------------------------------------------------------------------------
+# geometry helpers
+# ------------------------------------------------------------------------------------------
+def _rot(phi: float, v: NDArray[np.float64]) -> NDArray[np.float64]:
+    c, s = math.cos(phi), math.sin(phi)
+    v = np.asarray(v, dtype=np.float64)
+    return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], axis=-1)
+
+
+def _apply(pose: tuple[float, NDArray[np.float64]], x: NDArray[np.float64]) -> NDArray[np.float64]:
+    return _rot(pose[0], x) + pose[1]
+
+
+def _compose(
+    a: tuple[float, NDArray[np.float64]], b: tuple[float, NDArray[np.float64]]
+) -> tuple[float, NDArray[np.float64]]:
+    """``a ∘ b``: first b, then a."""
+    return a[0] + b[0], _rot(a[0], b[1]) + a[1]
+
+
+def _foot(P: Polygon, e: int, x: NDArray[np.float64]) -> NDArray[np.float64]:
+    a, b = P.edge(e)
+    d = b - a
+    return a + d * (float(np.dot(x - a, d)) / float(np.dot(d, d)))
+
+
+def _foot_param(P: Polygon, e: int, x: NDArray[np.float64]) -> float:
+    a, b = P.edge(e)
+    d = b - a
+    return float(np.dot(x - a, d)) / float(np.dot(d, d))
+
+
+def _line_meet(P: Polygon, i: int, j: int) -> NDArray[np.float64]:
+    ai, bi = P.edge(i)
+    aj, bj = P.edge(j)
+    di, dj = bi - ai, bj - aj
+    den = di[0] * dj[1] - di[1] * dj[0]
+    if den == 0:
+        raise InvalidGripError(f"edges {i} and {j} are parallel: their lines do not meet")
+    w = aj - ai
+    s = (w[0] * dj[1] - w[1] * dj[0]) / den
+    return ai + s * di
+
+
+def _signed_angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> float:
+    return math.atan2(u[0] * v[1] - u[1] * v[0], float(np.dot(u, v)))
+
+
+def _triangle(P: Polygon) -> Polygon:
+    if P.n != 3:
+        raise InvalidInputError(f"this protocol needs a triangle, got a polygon with {P.n} vertices")
+    return P
+
+
+def _is_acute(P: Polygon) -> bool:
+    """Exact: are all three angles of the triangle below pi/2?"""
+    v = [(Fraction(float(x)), Fraction(float(y))) for x, y in P.vertices]
+    for m in range(3):
+        a, b, c = v[m], v[(m + 1) % 3], v[(m + 2) % 3]
+        if (b[0] - a[0]) * (c[0] - a[0]) + (b[1] - a[1]) * (c[1] - a[1]) <= 0:
+            return False
+    return True
+
+
+def _angles_of(P: Polygon) -> NDArray[np.float64]:
+    v = P.vertices
+    out = np.empty(3)
+    for m in range(3):
+        a, b, c = v[m], v[(m + 1) % 3], v[(m + 2) % 3]
+        out[m] = abs(_signed_angle(b - a, c - a))
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# the step engine
+# ------------------------------------------------------------------------------------------
+class _Runner:
+    """Carries the object pose, the object-frame grip centre and the fingers' contacts
+    through a sequence of one-step trackings."""
+
+    def __init__(self, P: Polygon, g0: NDArray[np.float64], on_edge_tol: float) -> None:
+        self.P = P
+        self.pose: tuple[float, NDArray[np.float64]] = (0.0, np.zeros(2))
+        self.g = np.asarray(g0, dtype=np.float64)
+        self.steps: list[Step] = []
+        self.tol = on_edge_tol
+
+    def grip(self, e0: int, e1: int, k: int, at: NDArray[np.float64] | None = None) -> Grip:
+        g = self.g if at is None else at
+        p0 = _foot(self.P, e0, g)
+        p1 = _foot(self.P, e1, g)
+        return Grip(self.P, fixed=[(e0, p0), (e1, p1)], tracker=k, on_edge_tol=self.tol)
+
+    def step(
+        self,
+        fixed: tuple[tuple[int, int], tuple[int, int]],
+        tracker: tuple[int, int],
+        direction: str,
+        termination: str,
+        value: float | None = None,
+        free: int | None = None,
+        remaining: float | None = None,
+    ) -> Failure | None:
+        """Runs one step; returns a Failure instead of raising when the rule cannot be met."""
+        index = len(self.steps)
+        try:
+            grip = self.grip(fixed[0][1], fixed[1][1], tracker[1])
+        except InvalidGripError as exc:
+            return Failure(index, f"invalid grip at the start of step {index}: {exc}")
+        sign = 1.0 if direction == "ccw" else -1.0
+        lim = grip.limit(direction)
+        blocked_by = None
+        if termination == "block":
+            ev = grip.block_event(direction)
+            if ev is None:
+                cand = grip._core.block_candidate(direction)
+                when = "" if cand is None else f" (the centre would reach it after {cand[0]:.12g})"
+                return Failure(
+                    index,
+                    f"step {index}: a finger leaves its edge after a rotation of "
+                    f"{lim.angle:.12g}, before the grip centre reaches a fixed contact{when}",
+                    lim.reason,
+                )
+            mag = ev.angle
+            blocked_by = ev.role
+        elif termination == "angle":
+            mag = float(value if value is not None else 0.0)
+        elif termination == "fraction":
+            mag = float(value if value is not None else 0.5) * lim.angle
+        else:  # pragma: no cover - checked by the callers
+            raise InvalidInputError(f"unknown termination {termination!r}")
+        rule = termination
+        if remaining is not None and mag >= remaining:
+            mag = remaining
+            rule = "target" if termination != "angle" or mag != value else termination
+            blocked_by = blocked_by if rule == "block" else None
+        if mag < 0:
+            raise InvalidInputError(f"a step's rotation magnitude must be >= 0, got {mag}")
+        if mag > lim.angle:
+            return Failure(
+                index,
+                f"step {index}: a rotation of {mag:.12g} exceeds the one-step limit "
+                f"{lim.angle:.12g} in direction {direction}",
+                lim.reason,
+            )
+        psi = sign * mag
+        start = grip.contacts(0.0, frame="object")
+        end = grip.contacts(psi, frame="object")
+        g_end = grip.grip_centre_object(psi)
+        gphi, gt = grip.pose(psi)
+        end_pose = _compose(self.pose, (gphi, gt))
+        self.steps.append(
+            Step(
+                index=index,
+                fixed=fixed,
+                tracker=tracker,
+                free=free,
+                direction=direction,
+                rotation=psi,
+                termination=rule,
+                apex=grip.apex,
+                start_pose=self.pose,
+                end_pose=end_pose,
+                start_contacts=start,
+                end_contacts=end,
+                grip_centre_start=self.g.copy(),
+                grip_centre_end=g_end,
+                blocked_by=blocked_by,
+            )
+        )
+        self.pose = end_pose
+        self.g = g_end
+        return None
+
+    def set_handoff(self, handoff: dict[str, Any]) -> None:
+        s = self.steps[-1]
+        object.__setattr__(s, "handoff", handoff)
+
+
+def _check_direction(direction: str) -> str:
+    if direction not in ("ccw", "cw"):
+        raise InvalidInputError(f'direction must be "ccw" or "cw", got {direction!r}')
+    return direction
+
+
+def _check_termination(termination: str, value: float | None) -> None:
+    if termination not in _TERMINATIONS:
+        raise InvalidInputError(f"termination must be one of {_TERMINATIONS}, got {termination!r}")
+    if termination == "angle" and (value is None or not value >= 0):
+        raise InvalidInputError("termination='angle' needs angle= (a non-negative rotation)")
+    if termination == "fraction" and value is not None and not 0 < value <= 1:
+        raise InvalidInputError(f"fraction must be in (0, 1], got {value}")
+
+
+def _step_budget(steps: int | None, target: float | None) -> tuple[int, float | None]:
+    if target is not None:
+        t = float(target)
+        if not (t >= 0 and math.isfinite(t)):
+            raise InvalidInputError(f"target must be a finite non-negative rotation, got {target}")
+        return (steps if steps is not None else 100000), t
+    if steps is None:
+        return 3, None
+    if int(steps) != steps or steps < 0:
+        raise InvalidInputError(f"steps must be a non-negative integer, got {steps}")
+    return int(steps), None
+
+
+def _incircle(P: Polygon) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Incentre and the tangent lengths ``x_m = s - (side opposite v_m)``."""
+    v = P.vertices
+    side = np.array([np.linalg.norm(v[(m + 2) % 3] - v[(m + 1) % 3]) for m in range(3)])
+    centre = (side[:, None] * v).sum(axis=0) / side.sum()
+    s = side.sum() / 2
+    return centre, s - side
+
+
+def _start_point(P: Polygon, start: ArrayLike | None, default: NDArray[np.float64]) -> NDArray[np.float64]:
+    if start is None:
+        return default
+    g0 = np.asarray(start, dtype=np.float64)
+    if g0.shape != (2,) or not np.all(np.isfinite(g0)):
+        raise InvalidInputError(f"start must be a finite grip centre (x, y), got {start!r}")
+    return g0
+
+
+# ------------------------------------------------------------------------------------------
+# Algorithms 2.1 and 2.2
+# ------------------------------------------------------------------------------------------
+def three_finger(
+    P: Polygon | ArrayLike,
+    start: ArrayLike | None = None,
+    *,
+    steps: int | None = None,
+    target: float | None = None,
+    termination: str = "block",
+    angle: float | None = None,
+    fraction: float | None = None,
+    direction: str = "cw",
+    on_edge_tol: float = 1e-12,
+) -> Plan:
+    """Algorithm 2.1 (three fingers on a triangle), with the index bug fixed.
+
+    Finger f0 starts tracking on E_2 with f1 fixed on E_0 and f2 fixed on E_1; after every
+    step the tracker index advances ``t = (t + 1) mod 3`` (the paper's ``t = (n + 1) mod 3``
+    tracks with 0, 2, 0, 1, 2, ...). The fingers never leave their edges, so the apexes come
+    ``v1, v2, v0, ...``: with the robust rule this is the clockwise robust protocol.
+
+    Parameters
+    ----------
+    start : (2,) array_like, optional
+        Object-frame grip centre at the start; the contacts are its feet on the edges.
+        Default: for ``termination="block"`` the incircle touch point on E_0 (the periodic
+        robust start), else the incentre.
+    steps, target : int, float
+        Run ``steps`` steps (default 3), or until the rotation magnitude reaches ``target``
+        (the last step then stops at the target: "While r != theta").
+    termination : "block", "angle" or "fraction"
+        The rule ending each step: blocking (robust), a fixed ``angle``, or ``fraction`` of the
+        exact one-step limit.
+    direction : "ccw" or "cw"
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> plan = ft.protocols.three_finger(T, steps=6)
+    >>> [s.tracker for s in plan.steps]
+    [(0, 2), (1, 0), (2, 1), (0, 2), (1, 0), (2, 1)]
+    >>> round(plan.total_rotation, 12)
+    -6.283185307180
+    """
+    P = _triangle(as_polygon(P))
+    _check_direction(direction)
+    value = angle if termination == "angle" else fraction
+    _check_termination(termination, value)
+    n_steps, remaining = _step_budget(steps, target)
+    incentre, x = _incircle(P)
+    if start is None and termination == "block":
+        # G on E0 at the tangent length from its end vertex v1 (clockwise: apex v1 first),
+        # or from v0 for counter-clockwise
+        v = P.vertices
+        if direction == "cw":
+            default = v[1] + (v[0] - v[1]) * (x[1] / np.linalg.norm(v[0] - v[1]))
+        else:
+            default = v[1] + (v[2] - v[1]) * (x[1] / np.linalg.norm(v[2] - v[1]))
+    else:
+        default = incentre
+    g0 = _start_point(P, start, default)
+    edge_of = {0: 2, 1: 0, 2: 1}  # finger -> edge
+    run = _Runner(P, g0, on_edge_tol)
+    failure: Failure | None = None
+    t = 0
+    total = 0.0
+    for _ in range(n_steps):
+        if remaining is not None and total >= remaining:
+            break
+        others = [(t + 1) % 3, (t + 2) % 3]
+        fixed = ((others[0], edge_of[others[0]]), (others[1], edge_of[others[1]]))
+        failure = run.step(
+            fixed,
+            (t, edge_of[t]),
+            direction,
+            termination,
+            value,
+            remaining=None if remaining is None else remaining - total,
+        )
+        if failure is not None:
+            break
+        total += abs(run.steps[-1].rotation)
+        t = (t + 1) % 3
+    return Plan(
+        "three_finger",
+        P,
+        tuple(run.steps),
+        3,
+        failure,
+        {"algorithm": "2.1", "tracker_update": "t = (t + 1) mod 3", "start": g0},
+    )
+
+
+def four_finger(
+    P: Polygon | ArrayLike,
+    start: ArrayLike | None = None,
+    *,
+    steps: int | None = None,
+    target: float | None = None,
+    termination: str = "block",
+    angle: float | None = None,
+    fraction: float | None = None,
+    direction: str = "ccw",
+    on_edge_tol: float = 1e-12,
+) -> Plan:
+    """Algorithm 2.2 (four fingers on a triangle): the roles "push, fixed, fixed, free"
+    rotate through the fingers.
+
+    f0 tracks on E_2 with f1 on E_0 and f2 on E_1 fixed and f3 free. After each step the free
+    finger becomes the tracker, placed on the edge of the finger released, which is the one
+    fixed longest: ``t = l; l = (l + 3) mod 4`` (the paper's ``mod 3`` never frees f3 again).
+    The tracker's edge goes E_2, E_1, E_0, ..., so the apexes come ``v1, v0, v2``: with the
+    robust rule this is the counter-clockwise robust protocol. Each step's ``handoff`` says
+    which finger is released and where the free one is placed.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> plan = ft.protocols.four_finger(T, steps=8)
+    >>> [s.tracker[0] for s in plan.steps], [s.free for s in plan.steps]
+    ([0, 3, 2, 1, 0, 3, 2, 1], [3, 2, 1, 0, 3, 2, 1, 0])
+    """
+    P = _triangle(as_polygon(P))
+    _check_direction(direction)
+    value = angle if termination == "angle" else fraction
+    _check_termination(termination, value)
+    n_steps, remaining = _step_budget(steps, target)
+    incentre, x = _incircle(P)
+    v = P.vertices
+    if start is None and termination == "block":
+        if direction == "ccw":  # apex v1 first, G starts on E1
+            default = v[1] + (v[2] - v[1]) * (x[1] / np.linalg.norm(v[2] - v[1]))
+        else:
+            default = v[1] + (v[0] - v[1]) * (x[1] / np.linalg.norm(v[0] - v[1]))
+    else:
+        default = incentre
+    g0 = _start_point(P, start, default)
+    edge_of: dict[int, int | None] = {0: 2, 1: 0, 2: 1, 3: None}
+    run = _Runner(P, g0, on_edge_tol)
+    failure: Failure | None = None
+    t, l = 0, 3
+    total = 0.0
+    for _ in range(n_steps):
+        if remaining is not None and total >= remaining:
+            break
+        holding = [f for f in range(4) if f not in (t, l)]
+        # role order: the finger fixed longer first (the next to be released)
+        holding.sort(key=lambda f: (f - l) % 4, reverse=True)
+        fixed = tuple((f, int(edge_of[f])) for f in holding)  # type: ignore[arg-type]
+        tracker = (t, int(edge_of[t]))  # type: ignore[arg-type]
+        failure = run.step(
+            fixed,  # type: ignore[arg-type]
+            tracker,
+            direction,
+            termination,
+            value,
+            free=l,
+            remaining=None if remaining is None else remaining - total,
+        )
+        if failure is not None:
+            break
+        total += abs(run.steps[-1].rotation)
+        new_t, new_l = l, (l + 3) % 4
+        released_edge = edge_of[new_l]
+        assert released_edge is not None
+        place_point = _foot(P, released_edge, run.g)
+        run.set_handoff(
+            {
+                "release": new_l,
+                "place": {"finger": new_t, "edge": released_edge, "point": place_point},
+            }
+        )
+        edge_of[new_t] = released_edge
+        edge_of[new_l] = None
+        t, l = new_t, new_l
+    return Plan(
+        "four_finger",
+        P,
+        tuple(run.steps),
+        4,
+        failure,
+        {"algorithm": "2.2", "release_update": "t = l; l = (l + 3) mod 4", "start": g0},
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Lemma 2.11 / Theorem 3.1: the exact 3-cycle
+# ------------------------------------------------------------------------------------------
+def _triple_triangle(
+    P: Polygon, edges: Sequence[int]
+) -> tuple[tuple[int, int, int], NDArray[np.float64]]:
+    """Orders a triple of edges counter-clockwise by direction (as E0, E1, E2 of a triangle,
+    rotated so that the smallest index comes first) and returns it with the vertices A, B, C of the triangle their lines bound
+    (A = line(E2) ∩ line(E0), B = line(E0) ∩ line(E1), C = line(E1) ∩ line(E2))."""
+    if len(edges) != 3 or len(set(edges)) != 3:
+        raise InvalidInputError(f"edges must be three distinct edge indices, got {edges!r}")
+    for e in edges:
+        if not 0 <= int(e) < P.n:
+            raise InvalidInputError(f"edge {e} is out of range (the polygon has {P.n} edges)")
+    ang = []
+    for e in edges:
+        a, b = P.edge(int(e))
+        ang.append(math.atan2(b[1] - a[1], b[0] - a[0]))
+    order = [int(edges[m]) for m in sorted(range(3), key=lambda m: ang[m])]
+    first = order.index(min(order))
+    e0, e1, e2 = order[first:] + order[:first]
+    A = _line_meet(P, e2, e0)
+    B = _line_meet(P, e0, e1)
+    C = _line_meet(P, e1, e2)
+    return (e0, e1, e2), np.array([A, B, C])
+
+
+def _cycle_angles(
+    T: NDArray[np.float64], g0: NDArray[np.float64], alpha: float
+) -> tuple[float, float, float] | None:
+    A, B, C = T
+    g1 = A + _rot(alpha, g0 - A)
+    r1 = float(np.linalg.norm(g1 - B))
+    r2 = float(np.linalg.norm(g0 - C))
+    d = float(np.linalg.norm(C - B))
+    if d == 0 or r1 + r2 < d or abs(r1 - r2) > d:
+        return None
+    a = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
+    h2 = r1 * r1 - a * a
+    h = math.sqrt(max(h2, 0.0))
+    u = (C - B) / d
+    base = B + a * u
+    cands = [base + h * np.array([-u[1], u[0]]), base - h * np.array([-u[1], u[0]])]
+    g2 = min(cands, key=lambda p: float(np.linalg.norm(p - g1)))
+    beta = _signed_angle(g1 - B, g2 - B)
+    gamma = _signed_angle(g2 - C, g0 - C)
+    return alpha, beta, gamma
+
+
+def exact_cycle(
+    P: Polygon | ArrayLike,
+    g0: ArrayLike | None = None,
+    alpha: float | None = None,
+    *,
+    edges: Sequence[int] | None = None,
+    cycles: int = 1,
+    on_edge_tol: float = 1e-12,
+) -> Plan:
+    """Lemma 2.11's exact 3-cycle (any triangle, acute or obtuse), or Theorem 3.1's on a
+    triple of a polygon's edges.
+
+    With A, B, C the vertices of the triangle (for a polygon: of the triangle bounded by the
+    three edges' lines) and ``g0`` the grip centre, the steps are (1) fixed on AB and CA,
+    track on BC, apex A, rotation ``alpha``: ``g1 = A + rot(alpha)(g0 - A)``; (2) fixed on AB
+    and BC, track on CA, apex B, rotation ``beta``; (3) fixed on CA and BC, track on AB, apex
+    C, rotation ``gamma``, where ``g2`` is the intersection of circle(B, |B g1|) and
+    circle(C, |C g0|) nearest ``g1``. The grip centre returns to ``g0``, so every contact
+    returns to its start; the net rotation is ``alpha + beta + gamma`` (> 0 for small
+    ``alpha > 0`` and ``g0`` inside the triangle).
+
+    Parameters
+    ----------
+    g0 : (2,), optional
+        Object-frame grip centre; its feet on the three edges must lie on them. Default: the
+        incentre for a triangle, the centroid of the three shadows' common region otherwise.
+    alpha : float, optional
+        First step's rotation. Default: the largest of ``0.9 * limit / 2^m`` (m = 0, 1, ...)
+        for which all three steps stay within their one-step limits.
+    edges : three edge indices, optional
+        For a polygon: the triple to cycle on (default (0, 1, 2) for a triangle).
+    cycles : int
+        Repeat the 3-cycle this many times.
+
+    Examples
+    --------
+    TV2 of the shared vectors:
+
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> plan = ft.protocols.exact_cycle(T, g0=(2.5, 1.61), alpha=0.1)
+    >>> [round(s.rotation, 12) for s in plan.steps]
+    [0.1, 0.07285048893, 0.087524936693]
+    >>> bool(np.allclose(plan.steps[-1].grip_centre_end, (2.5, 1.61)))
+    True
+    """
+    P = as_polygon(P)
+    if edges is None:
+        if P.n != 3:
+            raise InvalidInputError("exact_cycle on a polygon needs edges=(i, j, k)")
+        edges = (0, 1, 2)
+    (e0, e1, e2), T = _triple_triangle(P, edges)
+    if g0 is None:
+        if P.n == 3:
+            g0a, _ = _incircle(P)
+        else:
+            region = shadow_region(P, (e0, e1, e2))
+            if region is None:
+                raise InvalidGripError(f"the shadows of edges {(e0, e1, e2)} share no point")
+            g0a = region.mean(axis=0)
+    else:
+        g0a = _start_point(P, g0, np.zeros(2))
+    for e in (e0, e1, e2):
+        s = _foot_param(P, e, g0a)
+        if not -on_edge_tol <= s <= 1 + on_edge_tol:
+            raise InvalidGripError(
+                f"the foot of the grip centre {tuple(g0a)} on edge {e} is off the edge "
+                f"(parameter {s:.6g})"
+            )
+    # steps: apex A = (E0, E2), tracker E1; apex B = (E0, E1), tracker E2; apex C = (E2, E1)
+    roles = [((e0, e2), e1), ((e0, e1), e2), ((e2, e1), e0)]
+    finger = {e0: 0, e1: 1, e2: 2}
+
+    def attempt(a: float) -> tuple[Plan | None, tuple[float, float, float] | None]:
+        angs = _cycle_angles(T, g0a, a)
+        if angs is None:
+            return None, None
+        run = _Runner(P, g0a, on_edge_tol)
+        for _ in range(cycles):
+            for ((fa, fb), k), psi in zip(roles, angs, strict=True):
+                d = "ccw" if psi >= 0 else "cw"
+                fail = run.step(
+                    ((finger[fa], fa), (finger[fb], fb)), (finger[k], k), d, "angle", abs(psi)
+                )
+                if fail is not None:
+                    return None, angs
+        info = {
+            "lemma": "2.11",
+            "edges": (e0, e1, e2),
+            "triangle": T,
+            "g0": g0a,
+            "alpha": angs[0],
+            "beta": angs[1],
+            "gamma": angs[2],
+            "net_rotation_per_cycle": float(sum(angs)),
+        }
+        return Plan("exact_cycle", P, tuple(run.steps), 3, None, info), angs
+
+    if alpha is not None:
+        plan, angs = attempt(float(alpha))
+        if plan is None:
+            raise InvalidGripError(
+                f"alpha = {alpha} gives no valid exact cycle from g0 = {tuple(g0a)}"
+                + (" (the circles do not meet)" if angs is None else " (a finger leaves its edge)")
+            )
+        return plan
+    first = Grip(
+        P, fixed=[(e0, _foot(P, e0, g0a)), (e2, _foot(P, e2, g0a))], tracker=e1,
+        on_edge_tol=on_edge_tol,
+    )
+    a = 0.9 * first.limit("ccw").angle
+    for _ in range(60):
+        plan, _angs = attempt(a)
+        if plan is not None:
+            return plan
+        a /= 2
+    raise InvalidGripError(f"no valid exact cycle found from g0 = {tuple(g0a)}")
+
+
+# ------------------------------------------------------------------------------------------
+# Theorem 2.14: the robust triangle protocol
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class StartInterval:
+    """The valid start distances ``|A X0|`` of the robust triangle protocol: an interval
+    from ``lo`` to ``hi`` whose ends are included when ``closed_lo`` / ``closed_hi``."""
+
+    lo: float
+    hi: float
+    closed_lo: bool
+    closed_hi: bool
+
+    def __contains__(self, x: object) -> bool:
+        if not isinstance(x, int | float):
+            return False
+        above = x >= self.lo if self.closed_lo else x > self.lo
+        below = x <= self.hi if self.closed_hi else x < self.hi
+        return bool(above and below)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The interval as plain data."""
+        return {
+            "lo": self.lo,
+            "hi": self.hi,
+            "closed_lo": self.closed_lo,
+            "closed_hi": self.closed_hi,
+        }
+
+
+def _robust_sequence(direction: str) -> list[tuple[int, int, int, int]]:
+    """Per step: (apex vertex, edge G leaves, edge G lands on, tracker edge) for the
+    triangle A=v0, B=v1, C=v2 with E0=AB, E1=BC, E2=CA, starting with G on E0."""
+    if direction == "ccw":  # apexes A, C, B
+        return [(0, 0, 2, 1), (2, 2, 1, 0), (1, 1, 0, 2)]
+    return [(1, 0, 1, 2), (2, 1, 2, 0), (0, 2, 0, 1)]  # apexes B, C, A
+
+
+def robust_start_interval(P: Polygon | ArrayLike, direction: str = "ccw") -> StartInterval | None:
+    """The exact set of start distances ``x0 = |A X0|`` (G = X0 on AB) from which the robust
+    triangle protocol runs forever (Theorem 2.14), or None when there is none: every obtuse
+    or right triangle (at an apex angle >= pi/2 the contact G leaves reaches the vertex).
+
+    For an acute triangle each step at apex V keeps ``rho = |VG|`` and lands G at distance
+    ``rho`` from V on the other edge, so the landing distances are affine in ``x0``; one lap
+    maps ``x0 -> 2x* - x0`` (``x* = s - a``, the incircle tangent length at A) and the run is
+    6-periodic. It is valid iff every step of two laps has ``0 < rho <= min`` of the two
+    sides at its apex. TV3: ``(0, 2x*) = (0, 4.98204056970)``.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> iv = ft.protocols.robust_start_interval(ft.Polygon([[0, 0], [6, 0], [2, 5]]))
+    >>> round(iv.lo, 12), round(iv.hi, 11), iv.closed_lo, iv.closed_hi
+    (0.0, 4.9820405697, False, False)
+    """
+    P = _triangle(as_polygon(P))
+    _check_direction(direction)
+    if not _is_acute(P):
+        return None
+    v = P.vertices
+    L = [float(np.linalg.norm(v[(e + 1) % 3] - v[e])) for e in range(3)]
+    # distance of G from the apex of each step: rho = sg * x0 + c
+    lo, hi = -math.inf, math.inf
+    closed_lo, closed_hi = False, True
+    sg, c = 1.0, 0.0  # distance of G from vertex A along E0 is x0
+    seq = _robust_sequence(direction)
+    # position of G on its current edge, measured from the edge's start vertex
+    pos_s, pos_c = 1.0, 0.0
+
+    def clip_lower(s: float, k: float, strict: bool) -> None:
+        # s * x0 + k > 0 (strict) or >= 0
+        nonlocal lo, hi, closed_lo, closed_hi
+        if s > 0:
+            b = -k / s
+            if b > lo or (b == lo and strict):
+                lo, closed_lo = b, not strict
+        else:
+            b = -k / s
+            if b < hi or (b == hi and strict):
+                hi, closed_hi = b, not strict
+
+    for _lap in range(2):
+        for apex, leave, land, _trk in seq:
+            edge_len = L[leave]
+            # distance of G from the apex along the leaving edge
+            if apex == leave:  # apex is the edge's start vertex
+                sg, c = pos_s, pos_c
+            else:  # apex is the edge's end vertex
+                sg, c = -pos_s, edge_len - pos_c
+            m = min(L[leave], L[land])
+            clip_lower(sg, c, strict=True)  # rho > 0
+            clip_lower(-sg, m - c, strict=False)  # rho <= min(sides)
+            # landing: at distance rho from the apex on the landing edge
+            if apex == land:
+                pos_s, pos_c = sg, c
+            else:
+                pos_s, pos_c = -sg, L[land] - c
+    if lo > hi or (lo == hi and not (closed_lo and closed_hi)):
+        return None
+    return StartInterval(float(lo), float(hi), closed_lo, closed_hi)
+
+
+def robust_triangle(
+    P: Polygon | ArrayLike,
+    x0: float | None = None,
+    *,
+    direction: str = "ccw",
+    laps: int = 1,
+    on_edge_tol: float = 1e-12,
+) -> Plan:
+    """The robust protocol of Theorem 2.14 on a triangle: blocking termination only.
+
+    G starts at ``X0`` on AB with ``|A X0| = x0`` (default ``x* = s - a``, the incircle touch
+    point: the unique 3-periodic start), the second fixed finger at the foot of X0 on the next
+    edge and the tracker at its foot on the third. Each step rotates by exactly its apex
+    angle; counter-clockwise the apexes come A, C, B (clockwise: B, C, A), and three fingers
+    suffice (the finger released is already where the next tracker is needed). Obtuse
+    triangles fail within one lap: ``plan.failure`` then says where and why.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> plan = ft.protocols.robust_triangle(ft.Polygon([[0, 0], [10, 0], [1, 1]]))
+    >>> plan.ok, plan.failure.step <= 2
+    (False, True)
+    """
+    P = _triangle(as_polygon(P))
+    _check_direction(direction)
+    if int(laps) != laps or laps < 0:
+        raise InvalidInputError(f"laps must be a non-negative integer, got {laps}")
+    _incentre, x = _incircle(P)
+    v = P.vertices
+    xs = float(x[0]) if x0 is None else float(x0)
+    cab = float(np.linalg.norm(v[1] - v[0]))
+    if not 0 <= xs <= cab:
+        raise InvalidGripError(f"x0 = {xs} is not on edge AB (length {cab})")
+    g0 = v[0] + (v[1] - v[0]) * (xs / cab)
+    run = _Runner(P, g0, on_edge_tol)
+    failure: Failure | None = None
+    finger = {0: 0, 1: 1, 2: 2}  # finger m stays on edge m
+    seq = _robust_sequence(direction)
+    for _lap in range(int(laps)):
+        for _apex, leave, land, trk in seq:
+            failure = run.step(
+                ((finger[leave], leave), (finger[land], land)), (finger[trk], trk), direction, "block"
+            )
+            if failure is not None:
+                break
+        if failure is not None:
+            break
+    info = {
+        "theorem": "2.14",
+        "x0": xs,
+        "x_star": float(x[0]),
+        "start_interval": robust_start_interval(P, direction),
+        "apex_angles": _angles_of(P),
+    }
+    return Plan("robust_triangle", P, tuple(run.steps), 3, failure, info)
+
+
+def robust(
+    P: Polygon | ArrayLike, cycle: Any = None, *, laps: int = 1, on_edge_tol: float = 1e-12
+) -> Plan:
+    """The robust protocol on a certified cycle (SPEC 7): start with the grip centre at
+    ``cycle.grip_centres[0]`` and repeat the cycle's steps with the robust termination only.
+    Without a cycle, ``P`` must be a triangle and this is :func:`robust_triangle`.
+
+    ``cycle`` is a :class:`fingertrack.RobustCycle` (anything with its attributes ``edges``,
+    ``direction`` and ``grip_centres``). Each step has fixed fingers on ``E_k`` (where G
+    sits) and ``E_{k+1}``, and the tracker on ``E_{k+2}``; for ``m > 3`` a fourth finger is
+    placed on the next tracker's edge (``handoff``).
+    """
+    P = as_polygon(P)
+    if cycle is None:
+        return robust_triangle(P, laps=laps, on_edge_tol=on_edge_tol)
+    edges = [int(e) for e in cycle.edges]
+    m = len(edges)
+    direction = str(cycle.direction)
+    _check_direction(direction)
+    g0 = np.asarray(cycle.grip_centres, dtype=np.float64)[0]
+    run = _Runner(P, g0, on_edge_tol)
+    failure: Failure | None = None
+    fingers = 3 if m == 3 else 4
+    # finger bookkeeping: which finger is on which edge
+    on_edge: dict[int, int] = {edges[0]: 0, edges[1 % m]: 1, edges[2 % m]: 2}
+    spare = 3
+    for _lap in range(int(laps)):
+        for k in range(m):
+            ek, ek1, ek2 = edges[k], edges[(k + 1) % m], edges[(k + 2) % m]
+            if ek2 not in on_edge:
+                on_edge[ek2] = spare
+            failure = run.step(
+                ((on_edge[ek], ek), (on_edge[ek1], ek1)), (on_edge[ek2], ek2), direction, "block"
+            )
+            if failure is not None:
+                break
+            if m > 3:
+                released = on_edge.pop(ek)
+                ek3 = edges[(k + 3) % m]
+                run.set_handoff(
+                    {
+                        "release": released,
+                        "place": {"finger": released, "edge": ek3, "point": _foot(P, ek3, run.g)},
+                    }
+                )
+                on_edge[ek3] = released
+        if failure is not None:
+            break
+    info = {"cycle_edges": edges, "direction": direction}
+    return Plan("robust", P, tuple(run.steps), fingers, failure, info)
+
+
+# ------------------------------------------------------------------------------------------
+# grasp tests (SPEC 3, FINDINGS 9)
+# ------------------------------------------------------------------------------------------
+def _wrenches(P: Polygon, contacts: Sequence[tuple[int, ArrayLike]]) -> list[tuple[Fraction, ...]]:
+    """Exact planar wrenches ``(n, det(x, n))`` of frictionless contacts, with the unnormalised
+    inward normal ``perp(d)`` (a positive scale does not change positive spanning)."""
+    out = []
+    for e, x in contacts:
+        e = int(e)
+        if not 0 <= e < P.n:
+            raise InvalidInputError(f"edge {e} is out of range (the polygon has {P.n} edges)")
+        a, b = P.edge(e)
+        dx, dy = Fraction(float(b[0])) - Fraction(float(a[0])), Fraction(float(b[1])) - Fraction(float(a[1]))
+        nx, ny = -dy, dx
+        px, py = (Fraction(float(c)) for c in np.asarray(x, dtype=np.float64))
+        out.append((nx, ny, px * ny - py * nx))
+    return out
+
+
+def _cross3(u: Sequence[Fraction], v: Sequence[Fraction]) -> tuple[Fraction, Fraction, Fraction]:
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def _dot3(u: Sequence[Fraction], v: Sequence[Fraction]) -> Fraction:
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+def _full_rank(ws: list[tuple[Fraction, ...]]) -> bool:
+    """Do the wrenches span R^3 (some three have a non-zero triple product)?"""
+    return any(_dot3(u, _cross3(v, w)) != 0 for u, v, w in itertools.combinations(ws, 3))
+
+
+def force_closure(P: Polygon | ArrayLike, contacts: Sequence[tuple[int, ArrayLike]]) -> bool:
+    """Is the grasp by frictionless point contacts force closure (SPEC 3)? Exact.
+
+    ``contacts`` are ``(edge, point)`` pairs; each finger pushes along its edge's inward
+    normal. The grasp is force closure iff the wrenches ``(n, x × n)`` positively span R^3.
+    Closed form (no LP): they do iff they have rank 3 and, for every pair whose cross product
+    ``c`` is non-zero, some wrench lies strictly on each side of the plane ``c . w = 0`` (an
+    extreme ray of the dual cone is such a ``c``). Evaluated in exact rationals. Three
+    contacts are never force closure (FINDINGS 9); four can be.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> three = [(0, (2.5, 0)), (2, (0.9, 2.25)), (1, (3.848780487804878, 2.689024390243903))]
+    >>> ft.protocols.force_closure(T, three)
+    False
+    >>> ft.protocols.force_closure(T, [(0, (2.0, 0)), (0, (3.0, 0))] + three[1:])
+    True
+    """
+    P = as_polygon(P)
+    ws = _wrenches(P, contacts)
+    if len(ws) < 4 or not _full_rank(ws):
+        return False
+    for u, v in itertools.combinations(ws, 2):
+        c = _cross3(u, v)
+        if all(x == 0 for x in c):
+            continue
+        signs = {(_dot3(c, w) > 0) - (_dot3(c, w) < 0) for w in ws}
+        if not (1 in signs and -1 in signs):
+            return False
+    return True
+
+
+def equilibrium_grasp(
+    P: Polygon | ArrayLike, contacts: Sequence[tuple[int, ArrayLike]], tol: float = 0.0
+) -> bool:
+    """The paper's "force closure" of three fingers, correctly named (SPEC 3): the three
+    normal lines are concurrent and the inward normals positively span the plane.
+
+    Exact (rational arithmetic on the input floats) with the default ``tol = 0``; contacts
+    that were rounded to floats (a computed foot) are concurrent only up to rounding: pass
+    ``tol`` to accept normal lines that pass within ``tol * diameter`` of a common point
+    (measured as the distance from the third line to the meeting point of the first two).
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> ft.protocols.equilibrium_grasp(T, [(0, (2.5, 0)), (2, (0.9, 2.25)), (1, (4, 2.5))])
+    False
+    >>> R = ft.Polygon([[0, 0], [4, 0], [0, 4]])
+    >>> ft.protocols.equilibrium_grasp(R, [(0, (1, 0)), (1, (2, 2)), (2, (0, 1))])
+    True
+    """
+    P = as_polygon(P)
+    if len(contacts) != 3:
+        raise InvalidInputError(f"an equilibrium grasp has three contacts, got {len(contacts)}")
+    ws = _wrenches(P, contacts)
+    n = [(w[0], w[1]) for w in ws]
+
+    def det2(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction]) -> Fraction:
+        return a[0] * b[1] - a[1] * b[0]
+
+    s = [det2(n[0], n[1]), det2(n[1], n[2]), det2(n[2], n[0])]
+    if not (all(x > 0 for x in s) or all(x < 0 for x in s)):
+        return False
+    # concurrency of the three normal lines: the 3x3 determinant of (n, x × n) vanishes
+    a, b, c = ws
+    if _dot3(a, _cross3(b, c)) == 0:
+        return True
+    if tol <= 0:
+        return False
+    # distance of the third normal line from the meeting point of the first two
+    f = [tuple(float(x) for x in w) for w in ws]
+    den = f[0][0] * f[1][1] - f[0][1] * f[1][0]
+    if den == 0:
+        return False
+    # lines: det(x, n) = tau  <=>  n_y x - n_x y = tau
+    gx = (f[0][2] * (-f[1][0]) - f[1][2] * (-f[0][0])) / (f[0][1] * (-f[1][0]) - f[1][1] * (-f[0][0]))
+    gy = (f[0][1] * f[1][2] - f[1][1] * f[0][2]) / (f[0][1] * (-f[1][0]) - f[1][1] * (-f[0][0]))
+    nx, ny, tau = f[2]
+    dist = abs(ny * gx - nx * gy - tau) / math.hypot(nx, ny)
+    return dist <= tol * P.diameter
+
+
+# ------------------------------------------------------------------------------------------
+# Algorithm 3.1
+# ------------------------------------------------------------------------------------------
+def _clip(poly: list[tuple[Fraction, Fraction]], a: Fraction, b: Fraction, c: Fraction) -> list[tuple[Fraction, Fraction]]:
+    """Clips a convex polygon (exact) by the closed half-plane ``a x + b y + c >= 0``."""
+    out: list[tuple[Fraction, Fraction]] = []
+    m = len(poly)
+    for idx in range(m):
+        p, q = poly[idx], poly[(idx + 1) % m]
+        fp = a * p[0] + b * p[1] + c
+        fq = a * q[0] + b * q[1] + c
+        if fp >= 0:
+            out.append(p)
+        if (fp > 0 and fq < 0) or (fp < 0 and fq > 0):
+            t = fp / (fp - fq)
+            out.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+    dedup: list[tuple[Fraction, Fraction]] = []
+    for p in out:
+        if not dedup or dedup[-1] != p:
+            dedup.append(p)
+    if len(dedup) > 1 and dedup[0] == dedup[-1]:
+        dedup.pop()
+    return dedup
+
+
+def _exact_region(P: Polygon, edges: Sequence[int]) -> list[tuple[Fraction, Fraction]]:
+    poly = [(Fraction(float(x)), Fraction(float(y))) for x, y in P.vertices]
+    for e in edges:
+        a, b = P.edge(int(e))
+        ax, ay = Fraction(float(a[0])), Fraction(float(a[1]))
+        dx, dy = Fraction(float(b[0])) - ax, Fraction(float(b[1])) - ay
+        L2 = dx * dx + dy * dy
+        # 0 <= (x - a).d <= |d|^2
+        poly = _clip(poly, dx, dy, -(ax * dx + ay * dy))
+        if not poly:
+            return []
+        poly = _clip(poly, -dx, -dy, ax * dx + ay * dy + L2)
+        if not poly:
+            return []
+    return poly
+
+
+def shadow_region(P: Polygon | ArrayLike, edges: Sequence[int]) -> NDArray[np.float64] | None:
+    """The common part of the shadows of ``edges`` on a convex polygon (SPEC 4:
+    ``shadow(e) = {x in P : 0 <= (x - v_e).t_e <= |e|}``), as the vertices of a convex
+    polygon (possibly degenerate: a segment or a point), or None when they share no point.
+    Computed exactly (rational clipping); the vertices are returned rounded to float.
+
+    Raises
+    ------
+    NotConvexError
+        For a non-convex polygon.
+    """
+    P = as_polygon(P)
+    if not P.is_convex:
+        raise NotConvexError("shadow_region needs a convex polygon")
+    region = _exact_region(P, edges)
+    if not region:
+        return None
+    return np.array([[float(x), float(y)] for x, y in region])
+
+
+def _positively_span3(P: Polygon, i: int, j: int, k: int) -> bool:
+    def d(e: int) -> tuple[Fraction, Fraction]:
+        a, b = P.edge(e)
+        return Fraction(float(b[0])) - Fraction(float(a[0])), Fraction(float(b[1])) - Fraction(float(a[1]))
+
+    di, dj, dk = d(i), d(j), d(k)
+
+    def det2(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction]) -> Fraction:
+        return a[0] * b[1] - a[1] * b[0]
+
+    s = [det2(di, dj), det2(dj, dk), det2(dk, di)]
+    return all(x > 0 for x in s) or all(x < 0 for x in s)
+
+
+def equilibrium_triples(P: Polygon | ArrayLike) -> list[tuple[int, int, int]]:
+    """Algorithm 3.1's set ``V`` (SPEC 7, erratum 13): the triples ``i < j < k`` of edges
+    whose inward normals positively span R^2 and whose three shadows share a point (an
+    equilibrium grasp of three frictionless fingers exists on them). Exact; convex polygons;
+    O(n^4) (a planning tool for small parts).
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> ft.protocols.equilibrium_triples(ft.Polygon([[0, 0], [6, 0], [2, 5]]))
+    [(0, 1, 2)]
+    """
+    P = as_polygon(P)
+    if not P.is_convex:
+        raise NotConvexError("equilibrium_triples needs a convex polygon")
+    out = []
+    for i, j, k in itertools.combinations(range(P.n), 3):
+        if _positively_span3(P, i, j, k) and _exact_region(P, (i, j, k)):
+            out.append((i, j, k))
+    return out
+
+
+def transition_graph(P: Polygon | ArrayLike, V: Sequence[tuple[int, int, int]] | None = None) -> Any:
+    """Algorithm 3.1's transition graph ``S`` as a ``networkx.Graph``: a node per triple of
+    ``V``, an edge between two triples that share two edges and whose four shadows share a
+    point (a grip centre there lets a fourth finger take over on the new edge while the
+    shared two stay fixed: Nguyen-style independent contact regions), and a self-loop at
+    every node (the paper's "edge from each vertex to itself": Lemma 2.11's cycles). Edge
+    attributes: ``kept`` (the two shared edges), ``handoff`` (a common point, float).
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> sq = ft.Polygon([[0, 0], [4, 0], [5, 3], [1, 4], [-1, 2]])
+    >>> S = ft.protocols.transition_graph(sq)
+    >>> all(S.has_edge(v, v) for v in S.nodes)
+    True
+    """
+    import networkx as nx
+
+    P = as_polygon(P)
+    triples = list(equilibrium_triples(P) if V is None else V)
+    S = nx.Graph()
+    for v in triples:
+        region = _exact_region(P, v)
+        S.add_node(tuple(v), region=np.array([[float(x), float(y)] for x, y in region]))
+        S.add_edge(tuple(v), tuple(v), kept=tuple(v), handoff=None)
+    for u, w in itertools.combinations(triples, 2):
+        shared = sorted(set(u) & set(w))
+        if len(shared) != 2:
+            continue
+        union = sorted(set(u) | set(w))
+        region = _exact_region(P, union)
+        if region:
+            h = np.mean([[float(x), float(y)] for x, y in region], axis=0)
+            S.add_edge(tuple(u), tuple(w), kept=tuple(shared), handoff=h)
+    return S
+
+
+def polygon_rotation(
+    P: Polygon | ArrayLike,
+    target: float,
+    *,
+    triple: tuple[int, int, int] | None = None,
+    on_edge_tol: float = 1e-12,
+) -> Plan:
+    """Algorithm 3.1 with Theorem 3.1's construction: a plan turning a convex polygon by the
+    signed angle ``target``.
+
+    The plan repeats Lemma 2.11's exact 3-cycle on one equilibrium triple of ``V`` (the
+    self-loops of ``S``): the grip centre starts at the centroid of the triple's common shadow
+    region and returns there after every cycle, so the fingers' contacts on the part repeat.
+    ``N = ceil(|target| / r)`` cycles are used, where ``r`` is the largest net rotation per
+    cycle found for that triple (the first step's rotation halved from 0.9 times its
+    one-step limit until the cycle is valid), and the first step's rotation is then adjusted
+    so that the N cycles turn by exactly ``target``.
+
+    "Optimal" here means: the fewest tracking steps among such plans, i.e. the triple of V
+    with the largest ``r`` (or the given ``triple``); no regrasp is needed. It is not a claim
+    about all finger tracking plans.
+    """
+    P = as_polygon(P)
+    target = float(target)
+    if not math.isfinite(target):
+        raise InvalidInputError(f"target must be finite, got {target}")
+    V = [triple] if triple is not None else equilibrium_triples(P)
+    if not V:
+        raise InvalidGripError("the polygon has no equilibrium triple of edges")
+    sign = 1.0 if target >= 0 else -1.0
+    best: tuple[float, Plan] | None = None
+    for v in V:
+        try:
+            plan = exact_cycle(P, edges=v, on_edge_tol=on_edge_tol)
+        except InvalidGripError:
+            continue
+        r = plan.info["net_rotation_per_cycle"]
+        if r > 0 and (best is None or r > best[0]):
+            best = (r, plan)
+    if best is None:
+        raise InvalidGripError("no equilibrium triple admits an exact cycle")
+    r, plan = best
+    info = dict(plan.info)
+    if target == 0:
+        return Plan("polygon_rotation", P, (), 3, None, {**info, "target": 0.0, "cycles": 0})
+    N = max(1, math.ceil(abs(target) / r - 1e-12))
+    want = abs(target) / N
+    edges = info["edges"]
+    T = info["triangle"]
+    g0 = info["g0"]
+    alpha_hi = info["alpha"]
+    # net(alpha) grows with alpha on (0, alpha_hi]: bisection for net = want
+    lo, hi = 0.0, alpha_hi
+
+    def net(a: float) -> float:
+        angs = _cycle_angles(T, g0, a)
+        return -math.inf if angs is None else float(sum(angs))
+
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if net(mid) < want:
+            lo = mid
+        else:
+            hi = mid
+    alpha = 0.5 * (lo + hi)
+    if sign < 0:
+        # the mirror: turn clockwise by running the cycle backwards is not Lemma 2.11's
+        # order; use negative alpha (net rotation is odd in alpha to first order)
+        lo, hi = -alpha_hi, 0.0
+        for _ in range(100):
+            mid = 0.5 * (lo + hi)
+            if net(mid) > -want:
+                hi = mid
+            else:
+                lo = mid
+        alpha = 0.5 * (lo + hi)
+    final = exact_cycle(P, g0=g0, alpha=alpha, edges=edges, cycles=N, on_edge_tol=on_edge_tol)
+    info = dict(final.info)
+    info.update({"target": target, "cycles": N, "V": V, "steps": 3 * N})
+    return Plan("polygon_rotation", P, final.steps, 3, None, info)
