@@ -29,6 +29,7 @@ from fingertrack.errors import (
     NotConvexError,
 )
 from fingertrack.geometry import Polygon, arc_over_long_edge, pizza_slice, random_convex_polygon
+from fingertrack.grip import Grip
 
 try:
     __version__: str = _version("fingertrack")
@@ -37,6 +38,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "FingertrackError",
+    "Grip",
     "InternalError",
     "InvalidGripError",
     "InvalidInputError",
