@@ -1,1 +1,0 @@
-//! Pairing graphs (SPEC 5).

@@ -1,0 +1,271 @@
+//! Fast certified filters in front of the exact pairing predicates.
+//!
+//! The exact tests of [`crate::predicates`] and [`crate::wedge`] evaluate every sign in
+//! interval arithmetic first (about 70 ns for a dot-product sign, 200 ns for a strict-pair
+//! test), which is too slow for the 10^6-edge pairing graphs of SPEC 12. The functions here
+//! return exactly the same answers, faster:
+//! - [`dot_sign`] and [`cross_sign`] use the static error bound of Shewchuk's `orient2d`
+//!   stage A (the same two products of differences): the f64 value's sign is certified when
+//!   `|value| > (3 + 16 eps) eps (|p1| + |p2|)`, `eps = 2^-53` (Shewchuk, "Adaptive precision
+//!   floating-point arithmetic and fast robust geometric predicates", 1997, section 4.3);
+//!   products of magnitude below `2^-900` skip the filter (underflow is outside that bound).
+//!   Otherwise they call [`crate::predicates::dot_sign`] / [`crate::predicates::cross_sign`].
+//! - [`Ef`] is f64 with a running error bound (Wilkinson's running error analysis): each
+//!   operation adds its own rounding error `u |result|` (`u = 2^-53`), products also the
+//!   propagated errors and the underflow allowance `2^-1074`; the final bound is inflated by
+//!   `1 + 2^-40` for the rounding of the bound itself. A sign is certified when the value
+//!   exceeds the bound, and never otherwise.
+//! - [`strict_pairable`] and [`literal_pairable`] follow [`crate::wedge::strict_pairable`] and
+//!   [`crate::wedge::literal_pairable`] step by step with these filters, and call the exact
+//!   function of `wedge` whenever a filter cannot decide a step.
+//!
+//! Orientation tests go straight to [`crate::predicates::orient`] (Shewchuk's adaptive
+//! `orient2d`, already fast).
+
+use crate::geometry::Point;
+use crate::polygon::Polygon;
+use crate::predicates::orient;
+
+/// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
+const ERRBOUND_2X2: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+/// Below this sum of product magnitudes the static bound is not trusted (underflow).
+const MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
+
+/// The unit roundoff `u = 2^-53`.
+const U: f64 = f64::EPSILON / 2.0;
+/// The absolute error allowance of an underflowing product (smallest subnormal, 2^-1074).
+const ETA: f64 = f64::from_bits(1);
+/// Inflation of a final running error bound for the rounding of the bound itself.
+const BOUND_INFLATION: f64 = 1.0 + f64::from_bits((1023 - 40) << 52); // 1 + 2^-40
+
+/// Exact sign of `(b - a) · (d - c)`, equal to [`crate::predicates::dot_sign`].
+#[inline]
+pub(crate) fn dot_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
+    let p1 = (b.x - a.x) * (d.x - c.x);
+    let p2 = (b.y - a.y) * (d.y - c.y);
+    let s = p1 + p2;
+    let mag = p1.abs() + p2.abs();
+    if mag >= MIN_MAGNITUDE && mag.is_finite() {
+        let bound = ERRBOUND_2X2 * mag;
+        if s > bound {
+            return 1;
+        }
+        if -s > bound {
+            return -1;
+        }
+    }
+    crate::predicates::dot_sign(a, b, c, d)
+}
+
+/// Exact sign of `det(b - a, d - c)`, equal to [`crate::predicates::cross_sign`].
+#[inline]
+pub(crate) fn cross_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
+    let p1 = (b.x - a.x) * (d.y - c.y);
+    let p2 = (b.y - a.y) * (d.x - c.x);
+    let s = p1 - p2;
+    let mag = p1.abs() + p2.abs();
+    if mag >= MIN_MAGNITUDE && mag.is_finite() {
+        let bound = ERRBOUND_2X2 * mag;
+        if s > bound {
+            return 1;
+        }
+        if -s > bound {
+            return -1;
+        }
+    }
+    crate::predicates::cross_sign(a, b, c, d)
+}
+
+/// An f64 value `v` with a certified bound `e` on its distance from the exact value of the
+/// expression it was computed from (running error analysis).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ef {
+    v: f64,
+    e: f64,
+}
+
+impl Ef {
+    /// The exact difference `a - b` of two floats, rounded, with its error bound.
+    #[inline]
+    pub(crate) fn diff(a: f64, b: f64) -> Ef {
+        let v = a - b;
+        Ef { v, e: U * v.abs() }
+    }
+
+    /// The certified sign, or None when the bound does not exclude zero (or overflowed).
+    #[inline]
+    pub(crate) fn sign(self) -> Option<i8> {
+        let bound = self.e * BOUND_INFLATION;
+        if !(self.v.is_finite() && bound.is_finite()) {
+            return None;
+        }
+        if self.v > bound {
+            Some(1)
+        } else if -self.v > bound {
+            Some(-1)
+        } else {
+            None
+        }
+    }
+}
+
+impl std::ops::Add for Ef {
+    type Output = Ef;
+    #[inline]
+    fn add(self, o: Ef) -> Ef {
+        let v = self.v + o.v;
+        Ef {
+            v,
+            e: self.e + o.e + U * v.abs(),
+        }
+    }
+}
+
+impl std::ops::Sub for Ef {
+    type Output = Ef;
+    #[inline]
+    fn sub(self, o: Ef) -> Ef {
+        let v = self.v - o.v;
+        Ef {
+            v,
+            e: self.e + o.e + U * v.abs(),
+        }
+    }
+}
+
+impl std::ops::Mul for Ef {
+    type Output = Ef;
+    #[inline]
+    fn mul(self, o: Ef) -> Ef {
+        let v = self.v * o.v;
+        Ef {
+            v,
+            e: self.v.abs() * o.e + o.v.abs() * self.e + self.e * o.e + U * v.abs() + ETA,
+        }
+    }
+}
+
+/// Sign of `F^2 dot^2 - A^2 |d_x|^2 |d_y|^2` for edge `x = (x0, x1)` against edge
+/// `y = (y0, y1)`, where `A`, `F` are `det(y0 - near, d_y)` and `det(y0 - far, d_y)` (the apex
+/// distances of the near and far end of `e_x` times `|D| / |d_x|`, `D = det(d_x, d_y)`) and
+/// `dot = d_x · d_y`: the sign of `b_x cos(theta) - a_x` (the squared same-ray condition of
+/// the strict rule, divided by the positive `|d_x|^2` of `wedge`'s degree-10 form). None when
+/// the filter cannot decide.
+#[inline]
+fn same_ray_sign(near: &Point, far: &Point, y0: &Point, y1: &Point) -> Option<i8> {
+    let dxx = Ef::diff(far.x, near.x);
+    let dxy = Ef::diff(far.y, near.y);
+    let dyx = Ef::diff(y1.x, y0.x);
+    let dyy = Ef::diff(y1.y, y0.y);
+    let det_to = |p: &Point| Ef::diff(y0.x, p.x) * dyy - Ef::diff(y0.y, p.y) * dyx;
+    let a = det_to(near);
+    let f = det_to(far);
+    // |d_x| is the same whichever way the edge is traversed; dot changes sign, dot^2 not
+    let dot = dxx * dyx + dxy * dyy;
+    let lx = dxx * dxx + dxy * dxy;
+    let ly = dyx * dyx + dyy * dyy;
+    (f * f * (dot * dot) - a * a * (lx * ly)).sign()
+}
+
+/// The strict rule of SPEC 5, equal to [`crate::wedge::strict_pairable`] (the same steps,
+/// each through a filter; the exact function decides whenever a filter cannot).
+#[inline]
+pub(crate) fn strict_pairable(p: &Polygon, i: usize, j: usize) -> bool {
+    if i == j {
+        return false;
+    }
+    let (a, b) = p.edge(i);
+    let (c, d) = p.edge(j);
+    // theta < pi/2 first: it rejects most pairs of a fine polygon at once
+    if dot_sign(a, b, c, d) >= 0 {
+        return false;
+    }
+    let det = cross_sign(a, b, c, d);
+    if det == 0 {
+        return false;
+    }
+    let on_rays = orient(c, d, a) >= 0
+        && orient(c, d, b) >= 0
+        && orient(a, b, c) >= 0
+        && orient(a, b, d) >= 0;
+    if !on_rays {
+        return false;
+    }
+    // rays u_i = -sign(det) t_i, u_j = sign(det) t_j; near end first along the ray
+    let (ni, fi) = if det < 0 { (a, b) } else { (b, a) };
+    let (nj, fj) = if det > 0 { (c, d) } else { (d, c) };
+    let (si, sj) = (-det, det);
+    // far end of e_y projects on u_x at or beyond the near end of e_x
+    if si * dot_sign(a, b, ni, fj) < 0 || sj * dot_sign(c, d, nj, fi) < 0 {
+        return false;
+    }
+    match (same_ray_sign(ni, fi, c, d), same_ray_sign(nj, fj, a, b)) {
+        (Some(x), Some(y)) => x >= 0 && y >= 0,
+        (Some(x), None) if x < 0 => false,
+        (None, Some(y)) if y < 0 => false,
+        _ => crate::wedge::strict_pairable(p, i, j),
+    }
+}
+
+/// Does the projection of segment `c d` on the line of `a b` meet the closed segment `a b`?
+#[inline]
+fn projection_meets(a: &Point, b: &Point, c: &Point, d: &Point) -> bool {
+    let reaches_start = dot_sign(a, b, a, c) >= 0 || dot_sign(a, b, a, d) >= 0;
+    reaches_start && (dot_sign(a, b, b, c) <= 0 || dot_sign(a, b, b, d) <= 0)
+}
+
+/// Def 3.3 by projection, equal to [`crate::wedge::literal_pairable`].
+#[inline]
+pub(crate) fn literal_pairable(p: &Polygon, i: usize, j: usize) -> bool {
+    if i == j {
+        return false;
+    }
+    let (a, b) = p.edge(i);
+    let (c, d) = p.edge(j);
+    if cross_sign(a, b, c, d) == 0 && dot_sign(a, b, c, d) >= 0 {
+        return false;
+    }
+    projection_meets(a, b, c, d) && projection_meets(c, d, a, b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+
+    fn pt(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    #[test]
+    fn filtered_signs_equal_exact_signs() {
+        let mut r = SplitMix64::new(11);
+        // small integers (many exact ties), decimals, huge and tiny magnitudes
+        let scales = [1.0, 0.1, 1e-300, 1e300, 1e-160, 3.0e15];
+        for k in 0..40_000 {
+            let s = scales[k % scales.len()];
+            let mut c = || (r.below(9) as f64 - 4.0) * s + if k % 3 == 0 { 0.1 * s } else { 0.0 };
+            let (a, b, e, f) = (pt(c(), c()), pt(c(), c()), pt(c(), c()), pt(c(), c()));
+            assert_eq!(
+                dot_sign(&a, &b, &e, &f),
+                crate::predicates::dot_sign(&a, &b, &e, &f)
+            );
+            assert_eq!(
+                cross_sign(&a, &b, &e, &f),
+                crate::predicates::cross_sign(&a, &b, &e, &f)
+            );
+        }
+    }
+
+    #[test]
+    fn running_error_bound_is_certified() {
+        // (0.1 * 3 - 0.3) is 5.55e-17 in binary: the filter must not call it zero or negative
+        let x = Ef::diff(0.1, 0.0) * Ef::diff(3.0, 0.0) - Ef::diff(0.3, 0.0);
+        assert!(x.sign() != Some(-1));
+        // (1e200 - 0)^2 overflows: undecided, not a wrong sign
+        let y = Ef::diff(1e200, 0.0) * Ef::diff(1e200, 0.0);
+        assert_eq!(y.sign(), None);
+        let z = Ef::diff(2.0, 0.5) * Ef::diff(3.0, 1.0) - Ef::diff(1.0, 0.0);
+        assert_eq!(z.sign(), Some(1));
+    }
+}
