@@ -17,7 +17,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
-from fingertrack import errors
+from fingertrack import errors, protocols
 from fingertrack._fingertrack import __version__ as _core_version
 from fingertrack.errors import (
     FingertrackError,
@@ -30,6 +30,7 @@ from fingertrack.errors import (
 )
 from fingertrack.geometry import Polygon, arc_over_long_edge, pizza_slice, random_convex_polygon
 from fingertrack.grip import Grip
+from fingertrack.replay import Trajectory, replay
 
 try:
     __version__: str = _version("fingertrack")
@@ -46,9 +47,12 @@ __all__ = [
     "InvalidPolygonError",
     "NotConvexError",
     "Polygon",
+    "Trajectory",
     "__version__",
     "arc_over_long_edge",
     "errors",
     "pizza_slice",
+    "protocols",
     "random_convex_polygon",
+    "replay",
 ]
