@@ -1,1 +1,0 @@
-//! Step graph, robust cycles and the verdict (SPEC 6).

@@ -1,0 +1,399 @@
+//! Cycle quantities as exact radical linear forms (internal).
+//!
+//! Every length a robust cycle compares is `q sqrt(|d_e|^2)` for one edge `e` with `q`
+//! rational in the input coordinates. A [`Prim`] names one such quantity by its recipe; a
+//! [`Form`] is an integer combination of prims. Its sign is decided by the interval filter
+//! (each prim's f64 enclosure) and, only when that cannot decide, exactly: every prim's
+//! rational coefficient is computed in [`Rational`] from the same generic formula and the sum
+//! goes to [`RadicalSum`].
+//!
+//! Notation (SPEC 5): `d_e = v_{e+1} - v_e`, `D_e = |d_e|^2`; the apex of a non-parallel pair
+//! is `V = v_x + lambda(x, y) d_x`; the ray of edge `x` in the pair `{x, y}` is
+//! `u = sigma(x; y) t_x` with `sigma(x; y) = -sign det(d_x, d_y)`. Positions along line `x`
+//! are measured from `v_x` along `t_x`: `Pos(x, y) = lambda(x, y) sqrt(D_x)` is the apex,
+//! `Len(x) = sqrt(D_x)` is `v_{x+1}`.
+
+use crate::numeric::radical::{Field, RadicalSum};
+use crate::numeric::{Interval, Rational, Scalar};
+use crate::polygon::Polygon;
+use crate::predicates::{cross_sign, dot_sign, orient};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+
+/// One radical quantity `coefficient * sqrt(D_radicand)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) enum Prim {
+    /// `sqrt(D_e)`: the position of `v_{e+1}` along line `e`.
+    Len(u32),
+    /// `lambda(e, o) sqrt(D_e)`: the position of the apex of `{e, o}` along line `e`.
+    Pos(u32, u32),
+    /// `a_x / cos theta_xy` (the near end of `e_x`, `a_x > 0`): radicand `D_y`.
+    LowCos(u32, u32),
+    /// Tracker bound of the step on node `(i, j)` with the tracker on `e_k`: the apex distance
+    /// at which the foot of `V + rho w` on line `k` has parameter `b` (0 or 1), for the
+    /// direction `w` = `u_i` (0), `u_j` (1), `+t_k` (2), `-t_k` (3).
+    Track {
+        i: u32,
+        j: u32,
+        k: u32,
+        w: u8,
+        b: u8,
+    },
+}
+
+impl Prim {
+    /// The edge whose squared length is the radicand.
+    pub(crate) fn radicand(&self) -> u32 {
+        match *self {
+            Prim::Len(e) | Prim::Pos(e, _) => e,
+            Prim::LowCos(_, y) => y,
+            Prim::Track { i, j, k, w, .. } => match w {
+                0 => i,
+                1 => j,
+                _ => k,
+            },
+        }
+    }
+}
+
+#[inline]
+fn vtx<T: Field>(p: &Polygon, e: usize) -> (T, T) {
+    let v = p.vertex(e);
+    (T::from_f64(v.x), T::from_f64(v.y))
+}
+
+#[inline]
+fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
+    let (a, b) = p.edge(e);
+    (
+        T::from_f64(b.x) - T::from_f64(a.x),
+        T::from_f64(b.y) - T::from_f64(a.y),
+    )
+}
+
+#[inline]
+fn dot<T: Field>(a: &(T, T), b: &(T, T)) -> T {
+    a.0.clone() * b.0.clone() + a.1.clone() * b.1.clone()
+}
+
+#[inline]
+fn det<T: Field>(a: &(T, T), b: &(T, T)) -> T {
+    a.0.clone() * b.1.clone() - a.1.clone() * b.0.clone()
+}
+
+/// `D_e = |d_e|^2`.
+#[inline]
+pub(crate) fn sq_len<T: Field>(p: &Polygon, e: usize) -> T {
+    let d = dvec::<T>(p, e);
+    dot(&d, &d)
+}
+
+/// `lambda(e, o)`: the apex of `{e, o}` is `v_e + lambda d_e`.
+pub(crate) fn lambda<T: Field>(p: &Polygon, e: usize, o: usize) -> T {
+    let ve = vtx::<T>(p, e);
+    let vo = vtx::<T>(p, o);
+    let de = dvec::<T>(p, e);
+    let d_o = dvec::<T>(p, o);
+    let w = (vo.0 - ve.0, vo.1 - ve.1);
+    det(&w, &d_o).div(det(&de, &d_o))
+}
+
+/// `tau = s_k(V_ij)`: the parameter on edge `k` of the foot of the apex of `{i, j}`.
+pub(crate) fn tau<T: Field>(p: &Polygon, i: usize, j: usize, k: usize) -> T {
+    let l = lambda::<T>(p, i, j);
+    let vi = vtx::<T>(p, i);
+    let di = dvec::<T>(p, i);
+    let vk = vtx::<T>(p, k);
+    let dk = dvec::<T>(p, k);
+    let w = (vi.0 + l.clone() * di.0 - vk.0, vi.1 + l * di.1 - vk.1);
+    dot(&w, &dk).div(dot(&dk, &dk))
+}
+
+/// Exact `sign det(d_a, d_b)`.
+#[inline]
+pub(crate) fn det_sign(p: &Polygon, a: usize, b: usize) -> i8 {
+    let (a0, a1) = p.edge(a);
+    let (b0, b1) = p.edge(b);
+    cross_sign(a0, a1, b0, b1)
+}
+
+/// Exact `sign (d_a . d_b)`.
+#[inline]
+pub(crate) fn dot_sgn(p: &Polygon, a: usize, b: usize) -> i8 {
+    let (a0, a1) = p.edge(a);
+    let (b0, b1) = p.edge(b);
+    dot_sign(a0, a1, b0, b1)
+}
+
+/// `sigma(x; y) = -sign det(d_x, d_y)`: the ray of `e_x` in the wedge of `{x, y}` is
+/// `sigma t_x`.
+#[inline]
+pub(crate) fn ray_sigma(p: &Polygon, x: usize, y: usize) -> i8 {
+    -det_sign(p, x, y)
+}
+
+/// Does an endpoint of `e_x` lie on line `y` (exactly)? For an edge on its closed ray this
+/// means `a_x = 0` (the apex is its near end).
+pub(crate) fn touches_line(p: &Polygon, x: usize, y: usize) -> bool {
+    let (y0, y1) = p.edge(y);
+    let (x0, x1) = p.edge(x);
+    orient(y0, y1, x0) == 0 || orient(y0, y1, x1) == 0
+}
+
+/// The rational coefficient of a prim, from the same formula in any field.
+pub(crate) fn coeff<T: Field>(p: &Polygon, prim: Prim) -> T {
+    match prim {
+        Prim::Len(_) => T::from_i64(1),
+        Prim::Pos(e, o) => lambda::<T>(p, e as usize, o as usize),
+        Prim::LowCos(x, y) => {
+            let (x, y) = (x as usize, y as usize);
+            let l = lambda::<T>(p, x, y);
+            // a_x / sqrt(D_x) = sigma (s_near - lambda): s_near = 0 for sigma = +1, 1 for -1
+            let near = if ray_sigma(p, x, y) > 0 {
+                -l
+            } else {
+                l - T::from_i64(1)
+            };
+            let dx = dvec::<T>(p, x);
+            let dy = dvec::<T>(p, y);
+            near * dot(&dx, &dx) * T::from_i64(-1).div(dot(&dx, &dy))
+        }
+        Prim::Track { i, j, k, w, b } => {
+            let (i, j, k) = (i as usize, j as usize, k as usize);
+            let bt = T::from_i64(i64::from(b)) - tau::<T>(p, i, j, k);
+            match w {
+                0 | 1 => {
+                    let (x, y) = if w == 0 { (i, j) } else { (j, i) };
+                    let dx = dvec::<T>(p, x);
+                    let dk = dvec::<T>(p, k);
+                    let mu = dot(&dx, &dk) * T::from_i64(i64::from(ray_sigma(p, x, y)));
+                    bt * dot(&dk, &dk).div(mu)
+                }
+                2 => bt,
+                _ => -bt,
+            }
+        }
+    }
+}
+
+/// A certified enclosure of a prim's value.
+#[inline]
+pub(crate) fn prim_iv(p: &Polygon, prim: Prim) -> Interval {
+    let c = coeff::<Interval>(p, prim);
+    match prim {
+        Prim::Len(e) => sq_len::<Interval>(p, e as usize).sqrt(),
+        _ => c * sq_len::<Interval>(p, prim.radicand() as usize).sqrt(),
+    }
+}
+
+/// An integer combination of prims (terms with equal prims merged).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Form {
+    /// `(prim, multiplier, enclosure of the prim)`.
+    pub(crate) terms: Vec<(Prim, i64, Interval)>,
+}
+
+impl Form {
+    pub(crate) fn zero() -> Self {
+        Form { terms: Vec::new() }
+    }
+
+    pub(crate) fn prim(p: &Polygon, prim: Prim, mult: i64) -> Self {
+        let mut f = Form::zero();
+        f.add_prim(prim, mult, prim_iv(p, prim));
+        f
+    }
+
+    pub(crate) fn add_prim(&mut self, prim: Prim, mult: i64, iv: Interval) {
+        if mult == 0 {
+            return;
+        }
+        if let Some(pos) = self.terms.iter().position(|t| t.0 == prim) {
+            self.terms[pos].1 += mult;
+            if self.terms[pos].1 == 0 {
+                self.terms.swap_remove(pos);
+            }
+        } else {
+            self.terms.push((prim, mult, iv));
+        }
+    }
+
+    /// `self += mult * other`.
+    pub(crate) fn add_form(&mut self, other: &Form, mult: i64) {
+        for &(prim, m, iv) in &other.terms {
+            self.add_prim(prim, m * mult, iv);
+        }
+    }
+
+    /// `a * self + b * other`.
+    pub(crate) fn combine(&self, a: i64, other: &Form, b: i64) -> Form {
+        let mut f = Form::zero();
+        f.add_form(self, a);
+        f.add_form(other, b);
+        f
+    }
+
+    pub(crate) fn scaled(&self, k: i64) -> Form {
+        let mut f = Form::zero();
+        f.add_form(self, k);
+        f
+    }
+
+    pub(crate) fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// Certified enclosure of the value.
+    pub(crate) fn iv(&self) -> Interval {
+        let mut acc = Interval::point(0.0);
+        for &(_, m, iv) in &self.terms {
+            acc = acc + Interval::point(m as f64) * iv;
+        }
+        acc
+    }
+}
+
+/// Cost counters of the exact path.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct ExactStats {
+    /// Signs the filter could not decide (sent to the exact path).
+    pub(crate) fallbacks: u64,
+    /// Work spent by the exact path (word products).
+    pub(crate) work: u64,
+    /// Exact signs abandoned because the work budget was exceeded.
+    pub(crate) undecided: u64,
+}
+
+/// Polygon plus caches and counters for exact decisions.
+pub(crate) struct Ctx<'a> {
+    pub(crate) p: &'a Polygon,
+    /// Work budget of one exact sign.
+    pub(crate) exact_budget: u64,
+    stats: Cell<ExactStats>,
+    coeffs: RefCell<HashMap<Prim, Rational>>,
+    radicands: RefCell<HashMap<u32, Rational>>,
+}
+
+impl<'a> Ctx<'a> {
+    pub(crate) fn new(p: &'a Polygon, exact_budget: u64) -> Self {
+        Ctx {
+            p,
+            exact_budget,
+            stats: Cell::new(ExactStats::default()),
+            coeffs: RefCell::new(HashMap::new()),
+            radicands: RefCell::new(HashMap::new()),
+        }
+    }
+
+    pub(crate) fn stats(&self) -> ExactStats {
+        self.stats.get()
+    }
+
+    pub(crate) fn form(&self, prim: Prim, mult: i64) -> Form {
+        Form::prim(self.p, prim, mult)
+    }
+
+    fn exact_coeff(&self, prim: Prim) -> Rational {
+        if let Some(c) = self.coeffs.borrow().get(&prim) {
+            return c.clone();
+        }
+        let c = coeff::<Rational>(self.p, prim);
+        self.coeffs.borrow_mut().insert(prim, c.clone());
+        c
+    }
+
+    fn exact_radicand(&self, e: u32) -> Rational {
+        if let Some(r) = self.radicands.borrow().get(&e) {
+            return r.clone();
+        }
+        let r = sq_len::<Rational>(self.p, e as usize);
+        self.radicands.borrow_mut().insert(e, r.clone());
+        r
+    }
+
+    /// The exact value of a form as a radical sum.
+    pub(crate) fn radical_sum(&self, f: &Form) -> RadicalSum {
+        let mut s = RadicalSum::new();
+        for &(prim, m, _) in &f.terms {
+            let q = self.exact_coeff(prim) * Rational::from_i64(m);
+            // radicands are squared lengths: never negative
+            let _ = s.push(q, self.exact_radicand(prim.radicand()));
+        }
+        s
+    }
+
+    /// The sign of a form: filter, then exact. `None` when the exact work budget ran out.
+    pub(crate) fn sign(&self, f: &Form) -> Option<i8> {
+        if f.is_empty() {
+            return Some(0);
+        }
+        if let Some(s) = f.iv().sign() {
+            return Some(s);
+        }
+        self.exact_form_sign(f)
+    }
+
+    /// The sign of `a - b`.
+    pub(crate) fn cmp(&self, a: &Form, b: &Form) -> Option<i8> {
+        if let Some(s) = (a.iv() - b.iv()).sign() {
+            return Some(s);
+        }
+        self.sign(&a.combine(1, b, -1))
+    }
+
+    fn exact_form_sign(&self, f: &Form) -> Option<i8> {
+        let s = self.radical_sum(f);
+        let out = s.sign_with_budget(self.exact_budget);
+        let mut st = self.stats.get();
+        if out.exact_path {
+            st.fallbacks += 1;
+            st.work = st.work.saturating_add(out.work);
+        }
+        if out.sign.is_none() {
+            st.undecided += 1;
+        }
+        self.stats.set(st);
+        out.sign
+    }
+
+    /// Exact sign of a rational quantity given by a generic formula (filter first).
+    pub(crate) fn rational_sign(&self, iv: Interval, exact: impl FnOnce() -> Rational) -> i8 {
+        if let Some(s) = iv.sign() {
+            return s;
+        }
+        let mut st = self.stats.get();
+        st.fallbacks += 1;
+        self.stats.set(st);
+        crate::numeric::rational_sign(&exact())
+    }
+
+    /// A precise f64 value of a form (exact coefficients, square roots to 160 bits), for
+    /// metric outputs where the f64 enclosure is wide (far apexes).
+    pub(crate) fn value(&self, f: &Form) -> f64 {
+        let iv = f.iv();
+        let w = iv.hi - iv.lo;
+        if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-14 * iv.mid().abs().max(1e-300) {
+            return iv.mid();
+        }
+        precise_value(&self.radical_sum(f))
+    }
+}
+
+/// `sum q sqrt(r)` to about 160 bits (absolute error below `2^-160 sum |q| / den`).
+pub(crate) fn precise_value(s: &RadicalSum) -> f64 {
+    use num_bigint::BigInt;
+    use num_traits::{ToPrimitive, Zero};
+    const BITS: usize = 160;
+    let mut acc = Rational::zero();
+    for (q, r) in s.terms() {
+        if q.is_zero() || r.is_zero() {
+            continue;
+        }
+        // sqrt(n/d) = sqrt(n d) / d, sqrt(x) ~ isqrt(x 4^B) / 2^B
+        let nd: BigInt = r.numer() * r.denom();
+        let root = (nd << (2 * BITS)).sqrt();
+        let den = r.denom() << BITS;
+        acc += q * Rational::new(root, den);
+    }
+    acc.to_f64().unwrap_or(f64::NAN)
+}

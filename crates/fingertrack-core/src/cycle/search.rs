@@ -1,0 +1,922 @@
+//! Search for robust cycles and the proofs that there are none (SPEC 6).
+//!
+//! Pipeline:
+//! 1. strict pairs; none: no step at all;
+//! 2. the step graph (exact compatibility);
+//! 3. Tarjan's strongly connected components: an endless run eventually stays inside one
+//!    cyclic component, using its internal arcs only; no cyclic component: no cycle;
+//! 4. the greatest fixed point of the feasibility map on (node, apex distance) states,
+//!    `Z_v <- hull( union over arcs v->w of S_arc ∩ Z_v ∩ f_arc^{-1}(Z_w) )`, computed with
+//!    outward-rounded f64 interval ends: every `Z_v` is at all times a certified
+//!    over-approximation of the set of states from which an endless run starts, so an empty
+//!    result is a proof, and the surviving states bound the search;
+//! 5. a depth-first search over closed walks of the surviving graph, propagating the
+//!    feasible start set `J` exactly (radical forms) and pruning when it is empty, when the
+//!    states leave the fixed point, or when the step angles cannot add up to `pi` (every
+//!    closed walk turns by at least `pi` per lap); convex polygons skip closing at lengths
+//!    4 and 5 (impossible for them).
+
+use super::certificate::RobustCycle;
+use super::quantity::Ctx;
+use super::step_graph::Bound;
+use super::step_graph::{
+    build_graph, shift_form, shift_iv, step_set, step_set_enc, strict_pairs_of, Graph, StepSet,
+};
+use super::walk::{check, insert, Adv, Closure, Found, WalkState};
+use crate::error::{Error, Result};
+use crate::numeric::Interval;
+use crate::polygon::Polygon;
+use std::collections::HashMap;
+
+/// Default bound on the search's expansions (arcs followed by the depth-first search) when
+/// no budget is given.
+pub const DEFAULT_SEARCH_BUDGET: u64 = 2_000_000;
+
+/// Relative safety margin of the angle pruning: a closed walk turns by at least `pi` per
+/// lap, and walks whose f64 angle sum cannot reach `pi (1 - ANGLE_PRUNE_MARGIN)` are not
+/// followed. The margin is far above the rounding error of the f64 angles, so no feasible
+/// walk is lost; were it ever too small the only effect would be a missed cycle (a
+/// `Unknown` verdict), never a wrong claim.
+pub const ANGLE_PRUNE_MARGIN: f64 = 1e-9;
+
+/// Bound on the fixed-point updates: `FIXED_POINT_UPDATES_PER_NODE` per node of the cyclic
+/// components (plus 1000). Beyond it the fixed point is not proven empty, but the current
+/// sets are still valid over-approximations for the search.
+pub const FIXED_POINT_UPDATES_PER_NODE: u64 = 64;
+
+/// Options of [`search_cycles`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    /// Longest closed walk searched (SPEC default 9).
+    pub max_length: usize,
+    /// Bound on the expansions of the depth-first search (`None`: [`DEFAULT_SEARCH_BUDGET`]).
+    pub budget: Option<u64>,
+    /// Skip closing walks of length 4 and 5 on convex polygons (they cannot be feasible).
+    /// Turned off only to test that claim.
+    pub prune_convex_lengths: bool,
+    /// Work budget of each exact sign ([`crate::numeric::radical::DEFAULT_WORK_BUDGET`]).
+    pub exact_budget: u64,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        SearchOptions {
+            max_length: 9,
+            budget: None,
+            prune_convex_lengths: true,
+            exact_budget: crate::numeric::radical::DEFAULT_WORK_BUDGET,
+        }
+    }
+}
+
+/// What a search established besides the cycles it found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Proof {
+    /// Nothing proven (the search decides, within its bounds).
+    None,
+    /// The polygon has no strict pairs: not a single robust step exists.
+    NoStrictPairs,
+    /// The same-sense step graph (after compatibility pruning) has no closed walk.
+    AcyclicStepGraph,
+    /// The greatest fixed point of the feasibility map is empty: no endless run exists.
+    EmptyFixedPoint,
+}
+
+/// Counters of a search: sizes and real cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SearchStats {
+    /// Strict pairs (unordered).
+    pub n_pairs: usize,
+    /// Step graph nodes (ordered strict pairs).
+    pub n_nodes: usize,
+    /// Step graph arcs (compatible same-sense continuations).
+    pub n_arcs: usize,
+    /// Nodes in cyclic strongly connected components.
+    pub n_cyclic_nodes: usize,
+    /// Nodes whose fixed-point set is not empty (the searched part).
+    pub n_residual_nodes: usize,
+    /// Arcs followed by the depth-first search.
+    pub expansions: u64,
+    /// Signs the interval filter could not decide (exact path taken).
+    pub exact_fallbacks: u64,
+    /// Work of the exact path (word products).
+    pub exact_work: u64,
+    /// Exact signs abandoned (work budget exceeded).
+    pub exact_undecided: u64,
+    /// Updates of the fixed-point iteration.
+    pub fixed_point_updates: u64,
+    /// Did the fixed-point iteration converge within its bound?
+    pub fixed_point_converged: bool,
+    /// Closed walks whose lap condition was evaluated.
+    pub walks_closed: u64,
+}
+
+/// The result of [`search_cycles`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleSearch {
+    /// Every feasible closed walk found (SPEC 6 order: length, decreasing slack, ccw before
+    /// cw, edges), each once, powers of shorter walks skipped.
+    pub cycles: Vec<RobustCycle>,
+    /// A proof of non-rotatability, if one was found (then `cycles` is empty).
+    pub proof: Proof,
+    /// Did the search stop at its expansion budget?
+    pub budget_exhausted: bool,
+    /// The expansion budget used.
+    pub budget: u64,
+    /// Was a walk left undecided because an exact sign ran out of work budget?
+    pub exact_incomplete: bool,
+    /// Sizes and cost.
+    pub stats: SearchStats,
+}
+
+impl CycleSearch {
+    /// Is `cycles` the complete list of feasible closed walks up to the length bound?
+    pub fn complete(&self) -> bool {
+        !self.budget_exhausted && !self.exact_incomplete
+    }
+}
+
+/// Tarjan's strongly connected components (iterative). Returns the component id of every
+/// node and, per component, its size.
+fn tarjan(n: usize, out: &[u32], to: &dyn Fn(usize) -> usize) -> (Vec<u32>, Vec<u32>) {
+    const UNSEEN: u32 = u32::MAX;
+    let mut index = vec![UNSEEN; n];
+    let mut low = vec![0u32; n];
+    let mut on_stack = vec![false; n];
+    let mut comp = vec![UNSEEN; n];
+    let mut sizes: Vec<u32> = Vec::new();
+    let mut stack: Vec<u32> = Vec::new();
+    let mut call: Vec<(u32, u32)> = Vec::new(); // (node, next arc position)
+    let mut counter = 0u32;
+    for root in 0..n {
+        if index[root] != UNSEEN {
+            continue;
+        }
+        call.push((root as u32, out[root]));
+        index[root] = counter;
+        low[root] = counter;
+        counter += 1;
+        stack.push(root as u32);
+        on_stack[root] = true;
+        while let Some(&mut (v, ref mut pos)) = call.last_mut() {
+            let v = v as usize;
+            if *pos < out[v + 1] {
+                let w = to(*pos as usize);
+                *pos += 1;
+                if index[w] == UNSEEN {
+                    index[w] = counter;
+                    low[w] = counter;
+                    counter += 1;
+                    stack.push(w as u32);
+                    on_stack[w] = true;
+                    call.push((w as u32, out[w]));
+                } else if on_stack[w] {
+                    low[v] = low[v].min(index[w]);
+                }
+            } else {
+                call.pop();
+                if let Some(&(u, _)) = call.last() {
+                    let u = u as usize;
+                    low[u] = low[u].min(low[v]);
+                }
+                if low[v] == index[v] {
+                    let id = sizes.len() as u32;
+                    let mut size = 0;
+                    while let Some(w) = stack.pop() {
+                        on_stack[w as usize] = false;
+                        comp[w as usize] = id;
+                        size += 1;
+                        if w as usize == v {
+                            break;
+                        }
+                    }
+                    sizes.push(size);
+                }
+            }
+        }
+    }
+    (comp, sizes)
+}
+
+/// f64 outer interval `[lo, hi]`; empty when `lo > hi` or NaN-free check fails.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Z {
+    lo: f64,
+    hi: f64,
+}
+
+impl Z {
+    const EMPTY: Z = Z {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+    fn is_empty(&self) -> bool {
+        self.lo > self.hi
+    }
+    fn meet(&self, o: &Z) -> Z {
+        Z {
+            lo: self.lo.max(o.lo),
+            hi: self.hi.min(o.hi),
+        }
+    }
+    fn hull(&self, o: &Z) -> Z {
+        if self.is_empty() {
+            return *o;
+        }
+        if o.is_empty() {
+            return *self;
+        }
+        Z {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
+    }
+}
+
+/// Outer preimage `{rho : sigma rho + c in z}`.
+fn preimage(z: &Z, sigma: i8, c: Interval) -> Z {
+    if z.is_empty() {
+        return Z::EMPTY;
+    }
+    let r = if sigma > 0 {
+        Z {
+            lo: (Interval::point(z.lo) - c).lo,
+            hi: (Interval::point(z.hi) - c).hi,
+        }
+    } else {
+        Z {
+            lo: (c - Interval::point(z.hi)).lo,
+            hi: (c - Interval::point(z.lo)).hi,
+        }
+    };
+    Z {
+        lo: if r.lo.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            r.lo
+        },
+        hi: if r.hi.is_nan() { f64::INFINITY } else { r.hi },
+    }
+}
+
+/// The surviving part of the graph after the fixed point.
+struct Residual {
+    /// Per arc: is it alive (within a cyclic component, its step set not empty, and its
+    /// states inside the fixed point)?
+    alive: Vec<bool>,
+    /// Per node: the fixed-point set.
+    z: Vec<Z>,
+    /// Per arc: its step set enclosure.
+    theta_max: f64,
+    n_cyclic: usize,
+    n_residual: usize,
+    updates: u64,
+    converged: bool,
+}
+
+fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
+    let nn = g.nodes.len();
+    let (comp, sizes) = tarjan(nn, &g.out, &|a| g.arcs[a].to as usize);
+    let cyclic = |v: usize| sizes[comp[v] as usize] > 1;
+    let n_cyclic = (0..nn).filter(|&v| cyclic(v)).count();
+    let na = g.arcs.len();
+    let mut sa: Vec<Option<Z>> = vec![None; na];
+    let mut alive = vec![false; na];
+    for v in 0..nn {
+        if !cyclic(v) {
+            continue;
+        }
+        for (a, arc) in g.out_arcs(v) {
+            let w = arc.to as usize;
+            if comp[w] != comp[v] {
+                continue;
+            }
+            let nd = &g.nodes[v];
+            if let Some((lo, hi)) = step_set_enc(ctx, nd, g.nodes[w].j as usize) {
+                let z = Z {
+                    lo: if lo.is_nan() { 0.0 } else { lo },
+                    hi: if hi.is_nan() { f64::INFINITY } else { hi },
+                };
+                if !z.is_empty() {
+                    sa[a] = Some(z);
+                    alive[a] = true;
+                }
+            }
+        }
+    }
+    // predecessors of alive arcs
+    let mut pred_start = vec![0u32; nn + 1];
+    for (a, arc) in g.arcs.iter().enumerate() {
+        if alive[a] {
+            pred_start[arc.to as usize + 1] += 1;
+        }
+    }
+    for v in 0..nn {
+        pred_start[v + 1] += pred_start[v];
+    }
+    let mut fill = pred_start.clone();
+    let mut preds = vec![0u32; pred_start[nn] as usize];
+    for v in 0..nn {
+        for (a, arc) in g.out_arcs(v) {
+            if alive[a] {
+                let w = arc.to as usize;
+                preds[fill[w] as usize] = v as u32;
+                fill[w] += 1;
+            }
+        }
+    }
+    let mut z = vec![Z::EMPTY; nn];
+    for v in 0..nn {
+        for (a, _) in g.out_arcs(v) {
+            if let Some(s) = sa[a] {
+                z[v] = z[v].hull(&s);
+            }
+        }
+    }
+    let mut queue: std::collections::VecDeque<u32> = (0..nn as u32)
+        .filter(|&v| !z[v as usize].is_empty())
+        .collect();
+    let mut queued = vec![false; nn];
+    for &v in &queue {
+        queued[v as usize] = true;
+    }
+    let bound = FIXED_POINT_UPDATES_PER_NODE * n_cyclic as u64 + 1000;
+    let mut updates = 0u64;
+    let mut converged = true;
+    while let Some(v) = queue.pop_front() {
+        let v = v as usize;
+        queued[v] = false;
+        let old = z[v];
+        if old.is_empty() {
+            continue;
+        }
+        let mut new = Z::EMPTY;
+        for (a, arc) in g.out_arcs(v) {
+            let Some(s) = sa[a] else { continue };
+            let w = arc.to as usize;
+            if z[w].is_empty() {
+                continue;
+            }
+            let c = shift_iv(&g.nodes[v], &g.nodes[w]);
+            let cand = s.meet(&old).meet(&preimage(&z[w], arc.sigma, c));
+            if !cand.is_empty() {
+                new = new.hull(&cand);
+            }
+        }
+        let new = new.meet(&old);
+        if new != old && (new.is_empty() || new.lo > old.lo || new.hi < old.hi) {
+            z[v] = if new.is_empty() { Z::EMPTY } else { new };
+            updates += 1;
+            if updates > bound {
+                converged = false;
+                break;
+            }
+            for &u in &preds[pred_start[v] as usize..pred_start[v + 1] as usize] {
+                if !queued[u as usize] && !z[u as usize].is_empty() {
+                    queued[u as usize] = true;
+                    queue.push_back(u);
+                }
+            }
+        }
+    }
+    // surviving arcs
+    let mut theta_max = 0.0f64;
+    let mut n_residual = 0;
+    for v in 0..nn {
+        if z[v].is_empty() {
+            for (a, _) in g.out_arcs(v) {
+                alive[a] = false;
+            }
+            continue;
+        }
+        n_residual += 1;
+        theta_max = theta_max.max(g.nodes[v].theta);
+        for (a, arc) in g.out_arcs(v) {
+            if !alive[a] {
+                continue;
+            }
+            let w = arc.to as usize;
+            let keep = match sa[a] {
+                Some(s) if !z[w].is_empty() => {
+                    let c = shift_iv(&g.nodes[v], &g.nodes[w]);
+                    !s.meet(&z[v])
+                        .meet(&preimage(&z[w], arc.sigma, c))
+                        .is_empty()
+                }
+                _ => false,
+            };
+            alive[a] = keep;
+        }
+    }
+    Residual {
+        alive,
+        z,
+        theta_max,
+        n_cyclic,
+        n_residual,
+        updates,
+        converged,
+    }
+}
+
+/// Largest residual (nodes) on which the exact fixed point is attempted.
+const EXACT_FIXED_POINT_MAX_NODES: usize = 4096;
+/// Largest number of terms of an interval end in the exact fixed point.
+const EXACT_FIXED_POINT_MAX_TERMS: usize = 48;
+
+type ExactZ = Option<(Bound, Bound)>;
+
+/// The exact greatest fixed point on the residual of the f64 one (ends are radical forms,
+/// every comparison exact). `Some(true)`: proven empty; `Some(false)`: converged and not
+/// empty; `None`: abandoned (too large, an undecided sign, or the iteration bound).
+fn exact_fixed_point(ctx: &Ctx, g: &Graph, fp: &Residual) -> Option<bool> {
+    if fp.n_residual > EXACT_FIXED_POINT_MAX_NODES {
+        return None;
+    }
+    let nn = g.nodes.len();
+    let live: Vec<usize> = (0..nn).filter(|&v| !fp.z[v].is_empty()).collect();
+    // exact step sets of the alive arcs, resolved to one interval each
+    let mut sa: HashMap<usize, (Bound, Bound)> = HashMap::new();
+    for &v in &live {
+        for (a, arc) in g.out_arcs(v) {
+            if !fp.alive[a] {
+                continue;
+            }
+            let set = step_set(ctx, &g.nodes[v], g.nodes[arc.to as usize].j as usize);
+            if set.empty {
+                continue;
+            }
+            let (mut lo, mut hi) = (None, None);
+            for (b, _) in set.lows {
+                if !insert(ctx, &mut lo, b, true) {
+                    return None;
+                }
+            }
+            for (b, _) in set.ups {
+                if !insert(ctx, &mut hi, b, false) {
+                    return None;
+                }
+            }
+            if let (Some(l), Some(h)) = (lo, hi) {
+                if nonempty_exact(ctx, &l, &h)? {
+                    sa.insert(a, (l, h));
+                }
+            }
+        }
+    }
+    let mut z: Vec<ExactZ> = vec![None; nn];
+    for &v in &live {
+        let mut cur: ExactZ = None;
+        for (a, _) in g.out_arcs(v) {
+            if let Some(s) = sa.get(&a) {
+                cur = hull_exact(ctx, cur, s.clone())?;
+            }
+        }
+        z[v] = cur;
+    }
+    let mut pred: HashMap<usize, Vec<usize>> = HashMap::new();
+    for &v in &live {
+        for (a, arc) in g.out_arcs(v) {
+            if sa.contains_key(&a) {
+                pred.entry(arc.to as usize).or_default().push(v);
+            }
+        }
+    }
+    let mut queue: std::collections::VecDeque<usize> = live.iter().copied().collect();
+    let mut queued = vec![false; nn];
+    for &v in &live {
+        queued[v] = true;
+    }
+    let bound = 16 * live.len() + 100;
+    let mut updates = 0usize;
+    while let Some(v) = queue.pop_front() {
+        queued[v] = false;
+        let Some(old) = z[v].clone() else { continue };
+        let mut new: ExactZ = None;
+        for (a, arc) in g.out_arcs(v) {
+            let Some(s) = sa.get(&a) else { continue };
+            let w = arc.to as usize;
+            let Some(zw) = z[w].clone() else { continue };
+            let c = shift_form(ctx, &g.nodes[v], &g.nodes[w]);
+            let sig = i64::from(arc.sigma);
+            // preimage of z_w under rho' = sigma rho + c: rho = sigma (rho' - c)
+            let pa = Bound {
+                form: zw.0.form.combine(sig, &c, -sig),
+                open: zw.0.open,
+            };
+            let pb = Bound {
+                form: zw.1.form.combine(sig, &c, -sig),
+                open: zw.1.open,
+            };
+            let (plo, phi) = if sig > 0 { (pa, pb) } else { (pb, pa) };
+            let (mut lo, mut hi) = (Some(s.0.clone()), Some(s.1.clone()));
+            for (b, lower) in [
+                (old.0.clone(), true),
+                (plo, true),
+                (old.1.clone(), false),
+                (phi, false),
+            ] {
+                let slot = if lower { &mut lo } else { &mut hi };
+                if !insert(ctx, slot, b, lower) {
+                    return None;
+                }
+            }
+            let (Some(l), Some(h)) = (lo, hi) else {
+                continue;
+            };
+            if l.form.terms.len() > EXACT_FIXED_POINT_MAX_TERMS
+                || h.form.terms.len() > EXACT_FIXED_POINT_MAX_TERMS
+            {
+                return None;
+            }
+            if nonempty_exact(ctx, &l, &h)? {
+                new = hull_exact(ctx, new, (l, h))?;
+            }
+        }
+        let changed = match &new {
+            None => true,
+            Some((l, h)) => {
+                let a = ctx.cmp(&l.form, &old.0.form)?;
+                let b = ctx.cmp(&h.form, &old.1.form)?;
+                a > 0
+                    || b < 0
+                    || (a == 0 && l.open && !old.0.open)
+                    || (b == 0 && h.open && !old.1.open)
+            }
+        };
+        if changed {
+            updates += 1;
+            if updates > bound {
+                return None;
+            }
+            z[v] = new;
+            if let Some(ps) = pred.get(&v) {
+                for &u in ps {
+                    if !queued[u] && z[u].is_some() {
+                        queued[u] = true;
+                        queue.push_back(u);
+                    }
+                }
+            }
+        }
+    }
+    Some(live.iter().all(|&v| z[v].is_none()))
+}
+
+fn nonempty_exact(ctx: &Ctx, lo: &Bound, hi: &Bound) -> Option<bool> {
+    let s = ctx.cmp(&hi.form, &lo.form)?;
+    Some(s > 0 || (s == 0 && !lo.open && !hi.open))
+}
+
+/// The hull (smallest interval containing both), exactly; on equal ends the closed one wins.
+fn hull_exact(ctx: &Ctx, cur: ExactZ, add: (Bound, Bound)) -> Option<ExactZ> {
+    let Some((mut l, mut h)) = cur else {
+        return Some(Some(add));
+    };
+    let (al, ah) = add;
+    match ctx.cmp(&al.form, &l.form)? {
+        s if s < 0 => l = al,
+        0 => l.open &= al.open,
+        _ => {}
+    }
+    match ctx.cmp(&ah.form, &h.form)? {
+        s if s > 0 => h = ah,
+        0 => h.open &= ah.open,
+        _ => {}
+    }
+    Some(Some((l, h)))
+}
+
+/// Canonical rotation check: is `edges` its own lexicographically smallest rotation, and not
+/// a power of a shorter walk?
+fn canonical_and_primitive(edges: &[usize]) -> bool {
+    let m = edges.len();
+    for r in 1..m {
+        let rotated = edges[r..].iter().chain(edges[..r].iter());
+        match rotated.cmp(edges.iter()) {
+            std::cmp::Ordering::Less => return false,
+            std::cmp::Ordering::Equal => return false, // periodic: a power
+            std::cmp::Ordering::Greater => {}
+        }
+    }
+    true
+}
+
+struct Frame {
+    v: usize,
+    pos: usize,
+    end: usize,
+    state: WalkState,
+    theta_sum: f64,
+}
+
+/// Searches for robust cycles of length at most `opts.max_length` (SPEC 6), with proofs of
+/// non-existence where available.
+///
+/// # Errors
+/// [`Error::InvalidInput`] when `max_length > 64`.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, cycle::{search_cycles, SearchOptions, Proof}};
+/// let t = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+/// let s = search_cycles(&t, &SearchOptions::default()).unwrap();
+/// assert_eq!(s.cycles.len(), 2); // [0, 2, 1] ccw and [0, 1, 2] cw
+/// assert!(s.complete());
+/// let obtuse = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [-1.0, 1.0]]).unwrap();
+/// assert_eq!(search_cycles(&obtuse, &SearchOptions::default()).unwrap().proof, Proof::AcyclicStepGraph);
+/// ```
+pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
+    if opts.max_length > 64 {
+        return Err(Error::InvalidInput(format!(
+            "max_length must be at most 64, got {}",
+            opts.max_length
+        )));
+    }
+    let ctx = Ctx::new(p, opts.exact_budget);
+    let budget = opts.budget.unwrap_or(DEFAULT_SEARCH_BUDGET);
+    let pairs = strict_pairs_of(p)?;
+    let mut res = CycleSearch {
+        cycles: Vec::new(),
+        proof: Proof::None,
+        budget_exhausted: false,
+        budget,
+        exact_incomplete: false,
+        stats: SearchStats {
+            n_pairs: pairs.len(),
+            ..SearchStats::default()
+        },
+    };
+    if pairs.is_empty() {
+        res.proof = Proof::NoStrictPairs;
+        res.stats.fixed_point_converged = true;
+        return Ok(res);
+    }
+    let g = build_graph(&ctx, &pairs);
+    res.stats.n_nodes = g.nodes.len();
+    res.stats.n_arcs = g.arcs.len();
+    let fp = fixed_point(&ctx, &g);
+    res.stats.n_cyclic_nodes = fp.n_cyclic;
+    res.stats.n_residual_nodes = fp.n_residual;
+    res.stats.fixed_point_updates = fp.updates;
+    res.stats.fixed_point_converged = fp.converged;
+    if fp.n_cyclic == 0 {
+        res.proof = Proof::AcyclicStepGraph;
+    } else if fp.n_residual == 0 || exact_fixed_point(&ctx, &g, &fp) == Some(true) {
+        res.proof = Proof::EmptyFixedPoint;
+    } else {
+        let mut found = dfs(&ctx, &g, &fp, opts, budget, &mut res);
+        sort_found(&ctx, &mut found);
+        res.cycles = found.into_iter().map(|f| f.cycle).collect();
+    }
+    let st = ctx.stats();
+    res.stats.exact_fallbacks = st.fallbacks;
+    res.stats.exact_work = st.work;
+    res.stats.exact_undecided = st.undecided;
+    Ok(res)
+}
+
+fn sort_found(ctx: &Ctx, found: &mut [Found]) {
+    use std::cmp::Ordering;
+    found.sort_by(|a, b| {
+        let (ca, cb) = (&a.cycle, &b.cycle);
+        ca.len()
+            .cmp(&cb.len())
+            .then_with(|| {
+                // decreasing slack: compare margin_b against margin_a (same diameter)
+                match ctx.cmp(&b.margin2, &a.margin2) {
+                    Some(s) if s > 0 => Ordering::Greater,
+                    Some(s) if s < 0 => Ordering::Less,
+                    Some(_) => Ordering::Equal,
+                    None => cb
+                        .slack
+                        .min_margin
+                        .partial_cmp(&ca.slack.min_margin)
+                        .unwrap_or(Ordering::Equal),
+                }
+            })
+            .then_with(|| {
+                let d = |c: &RobustCycle| u8::from(c.direction != crate::grip::Direction::Ccw);
+                d(ca).cmp(&d(cb))
+            })
+            .then_with(|| ca.edges.cmp(&cb.edges))
+    });
+}
+
+fn dfs(
+    ctx: &Ctx,
+    g: &Graph,
+    fp: &Residual,
+    opts: &SearchOptions,
+    budget: u64,
+    res: &mut CycleSearch,
+) -> Vec<Found> {
+    let p = ctx.p;
+    let max_len = opts.max_length;
+    let mut found: Vec<Found> = Vec::new();
+    if max_len < 3 {
+        return found;
+    }
+    let pi_lo = std::f64::consts::PI * (1.0 - ANGLE_PRUNE_MARGIN);
+    let theta_max = fp.theta_max;
+    if theta_max * max_len as f64 * (1.0 + ANGLE_PRUNE_MARGIN) < pi_lo {
+        return found; // no closed walk of this length can turn by pi
+    }
+    let convex_skip = opts.prune_convex_lengths && p.is_convex();
+    let mut sets: HashMap<usize, StepSet> = HashMap::new();
+    let mut path: Vec<usize> = Vec::with_capacity(max_len);
+    let mut expansions = 0u64;
+    'starts: for v0 in 0..g.nodes.len() {
+        if fp.z[v0].is_empty() {
+            continue;
+        }
+        let e0 = g.nodes[v0].i;
+        let (a0, a1) = (g.out[v0] as usize, g.out[v0 + 1] as usize);
+        let mut stack = vec![Frame {
+            v: v0,
+            pos: a0,
+            end: a1,
+            state: WalkState::start(),
+            theta_sum: 0.0,
+        }];
+        path.clear();
+        path.push(e0 as usize);
+        loop {
+            let depth = stack.len(); // steps after taking the next arc
+            let Some(top) = stack.last_mut() else { break };
+            if top.pos >= top.end {
+                stack.pop();
+                path.pop();
+                continue;
+            }
+            let a = top.pos;
+            top.pos += 1;
+            if !fp.alive[a] {
+                continue;
+            }
+            let v = top.v;
+            let w = g.arcs[a].to as usize;
+            let nw = &g.nodes[w];
+            if nw.i < e0 || fp.z[w].is_empty() {
+                continue;
+            }
+            let theta_after = top.theta_sum + g.nodes[v].theta;
+            let closing = w == v0 && depth >= 3;
+            let can_continue = depth < max_len
+                && theta_after + (max_len - depth) as f64 * theta_max * (1.0 + ANGLE_PRUNE_MARGIN)
+                    >= pi_lo;
+            let close_ok = closing
+                && theta_after * (1.0 + ANGLE_PRUNE_MARGIN) >= pi_lo
+                && !(convex_skip && (depth == 4 || depth == 5));
+            if !can_continue && !close_ok {
+                continue;
+            }
+            expansions += 1;
+            if expansions > budget {
+                res.budget_exhausted = true;
+                break 'starts;
+            }
+            let nv = &g.nodes[v];
+            let set = sets
+                .entry(a)
+                .or_insert_with(|| step_set(ctx, nv, nw.j as usize));
+            let st = match top.state.constrain(ctx, set, true) {
+                Adv::Ok(s) => s,
+                Adv::Empty => continue,
+                Adv::Unknown => {
+                    res.exact_incomplete = true;
+                    continue;
+                }
+            };
+            // the states must stay inside the fixed point: rho_v = s rho_0 + c
+            if !in_fixed_point(&st, &fp.z[v]) {
+                continue;
+            }
+            let moved = st.moved(g.arcs[a].sigma, &shift_form(ctx, nv, nw));
+            if !in_fixed_point(&moved, &fp.z[w]) {
+                continue;
+            }
+            let theta_sum = theta_after;
+            if close_ok {
+                res.stats.walks_closed += 1;
+                match moved.close(ctx) {
+                    Closure::Feasible { .. } => {
+                        if canonical_and_primitive(&path) {
+                            match check(ctx, &path) {
+                                Ok(f) => found.push(f),
+                                Err(super::walk::WalkFailure::Unknown) => {
+                                    res.exact_incomplete = true
+                                }
+                                Err(_) => {}
+                            }
+                        }
+                    }
+                    Closure::Unknown => res.exact_incomplete = true,
+                    _ => {}
+                }
+            }
+            if can_continue {
+                let (b0, b1) = (g.out[w] as usize, g.out[w + 1] as usize);
+                path.push(nw.i as usize);
+                stack.push(Frame {
+                    v: w,
+                    pos: b0,
+                    end: b1,
+                    state: moved,
+                    theta_sum,
+                });
+            }
+        }
+    }
+    res.stats.expansions = expansions;
+    found
+}
+
+/// Does the range of `rho_t = s rho_0 + c` over the current `J` meet `z` (f64, outer)?
+fn in_fixed_point(st: &WalkState, z: &Z) -> bool {
+    let c = st.c.iv();
+    let lo = st.lo.as_ref().map(|b| b.form.iv());
+    let hi = st.hi.as_ref().map(|b| b.form.iv());
+    let (rlo, rhi) = if st.s > 0 {
+        (
+            lo.map_or(f64::NEG_INFINITY, |l| (l + c).lo),
+            hi.map_or(f64::INFINITY, |h| (h + c).hi),
+        )
+    } else {
+        (
+            hi.map_or(f64::NEG_INFINITY, |h| (c - h).lo),
+            lo.map_or(f64::INFINITY, |l| (c - l).hi),
+        )
+    };
+    let rlo = if rlo.is_nan() { f64::NEG_INFINITY } else { rlo };
+    let rhi = if rhi.is_nan() { f64::INFINITY } else { rhi };
+    !(rhi < z.lo || rlo > z.hi)
+}
+
+/// Every feasible closed walk of length at most `max_length` (SPEC 6), each once per edge
+/// sequence up to rotation (rotated so that its smallest edge comes first), powers of
+/// shorter walks skipped, sorted by length, decreasing slack, ccw before cw, then edges.
+///
+/// Uses [`DEFAULT_SEARCH_BUDGET`]; [`search_cycles`] reports whether the list is complete.
+///
+/// # Errors
+/// [`Error::InvalidInput`] when `max_length > 64`.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, cycle::find_robust_cycles, grip::Direction};
+/// let h = Polygon::new(&[[12.0, 0.0], [102.0, 0.0], [108.0, 15.0], [48.0, 90.0], [36.0, 90.0], [4.0, 10.0]]).unwrap();
+/// let c = find_robust_cycles(&h, 9).unwrap();
+/// assert_eq!((c[0].edges.clone(), c[0].direction), (vec![0, 4, 2], Direction::Ccw));
+/// assert!((c[0].landing_distances[0] - 70.17959430298345).abs() < 1e-9);
+/// ```
+pub fn find_robust_cycles(p: &Polygon, max_length: usize) -> Result<Vec<RobustCycle>> {
+    let opts = SearchOptions {
+        max_length,
+        ..SearchOptions::default()
+    };
+    Ok(search_cycles(p, &opts)?.cycles)
+}
+
+/// The first of [`find_robust_cycles`] (shortest, then most slack, ccw first), or `None`
+/// (always `None` for obtuse and right triangles).
+///
+/// # Errors
+/// As [`find_robust_cycles`].
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, cycle::find_robust_cycle};
+/// let right = Polygon::new(&[[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]]).unwrap();
+/// assert!(find_robust_cycle(&right, 9).unwrap().is_none());
+/// ```
+pub fn find_robust_cycle(p: &Polygon, max_length: usize) -> Result<Option<RobustCycle>> {
+    Ok(find_robust_cycles(p, max_length)?.into_iter().next())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn canonical_rotation_and_powers() {
+        assert!(canonical_and_primitive(&[0, 4, 2]));
+        assert!(!canonical_and_primitive(&[4, 2, 0]));
+        assert!(!canonical_and_primitive(&[0, 2, 1, 0, 2, 1]));
+        assert!(canonical_and_primitive(&[0, 2, 0, 3]));
+        assert!(!canonical_and_primitive(&[0, 3, 0, 2]));
+    }
+
+    #[test]
+    fn tarjan_finds_cycles() {
+        // 0 -> 1 -> 2 -> 0, 2 -> 3
+        let out = [0u32, 1, 2, 4, 4];
+        let to = [1usize, 2, 0, 3];
+        let (comp, sizes) = tarjan(4, &out, &|a| to[a]);
+        assert_eq!(comp[0], comp[1]);
+        assert_eq!(comp[1], comp[2]);
+        assert_ne!(comp[2], comp[3]);
+        assert_eq!(sizes[comp[0] as usize], 3);
+        assert_eq!(sizes[comp[3] as usize], 1);
+    }
+}

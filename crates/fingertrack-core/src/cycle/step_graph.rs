@@ -1,0 +1,838 @@
+//! The step graph (SPEC 6, Defs 3.5, 3.6): a node per ordered strict pair, an arc per
+//! compatible same-sense continuation.
+//!
+//! Internally every node keeps certified f64 enclosures of its interval ends and apex
+//! positions; every decision (sense, compatibility) is exact: interval filter first, then the
+//! radical forms of [`super::quantity`].
+
+use super::quantity::{
+    det_sign, dot_sgn, lambda, prim_iv, ray_sigma, tau, touches_line, Ctx, Form, Prim,
+};
+use crate::error::Result;
+use crate::geometry::Point;
+use crate::grip::Direction;
+use crate::numeric::{Interval, Rational, Scalar};
+use crate::polygon::Polygon;
+
+/// A node of the step graph: the robust step that turns the grip centre about the apex
+/// `V_ij` from edge `e_i` to edge `e_j` (fixed fingers on both).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepNode {
+    /// `(i, j)`: the grip centre starts on `e_i` and lands on `e_j`.
+    pub edges: (usize, usize),
+    /// Sense of the object's rotation, `sign det(u_i, u_j)` (`Ccw`: +1).
+    pub direction: Direction,
+    /// Apex `V_ij = line_i ∩ line_j`.
+    pub apex: Point,
+    /// Wedge angle `theta_ij` (the rotation of one step), in `(0, pi/2)`.
+    pub theta: f64,
+    /// `I_ij = [max(a)/cos theta, min(b)]`: apex distances of the grip centre (Prop 3.2).
+    pub rho_interval: (f64, f64),
+    /// Is the lower end excluded (it is 0: a step needs `rho > 0`)?
+    pub rho_lower_open: bool,
+}
+
+/// An arc `(i, j) -> (j, k)` of the step graph: step `(i, j)` with the tracker on `e_k`,
+/// followed by step `(j, k)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepArc {
+    /// Index of the node `(i, j)` in [`StepGraph::nodes`].
+    pub from: usize,
+    /// Index of the node `(j, k)`.
+    pub to: usize,
+    /// The tracker's edge `k` during step `(i, j)`.
+    pub tracker: usize,
+    /// The compatible landing range (Def 3.5): the apex distances from `V_ij` of the points
+    /// of `e_j` whose distance from `V_ij` lies in `I_ij` and from `V_jk` in `I_jk`.
+    pub landing_range: (f64, f64),
+}
+
+/// The step graph of a polygon (SPEC 6), in f64 for output. Nodes are sorted by `edges`,
+/// arcs by `(from, to)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepGraph {
+    /// One node per ordered strict pair.
+    pub nodes: Vec<StepNode>,
+    /// One arc per compatible same-sense continuation `(i, j) -> (j, k)`, `k != i`.
+    pub arcs: Vec<StepArc>,
+}
+
+/// Internal node: exact signs and certified enclosures.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NodeData {
+    pub(crate) i: u32,
+    pub(crate) j: u32,
+    /// `+1`: the object turns counter-clockwise.
+    pub(crate) sense: i8,
+    /// `sigma(i; j)`: the ray of `e_i` is `sig_i t_i`.
+    pub(crate) sig_i: i8,
+    /// `sigma(j; i)`.
+    pub(crate) sig_j: i8,
+    /// Enclosures of `a_i / cos` (radicand `D_j`) and `a_j / cos`; `None` where `a = 0`.
+    pub(crate) lo: [Option<Interval>; 2],
+    /// Enclosures of `b_i`, `b_j`.
+    pub(crate) hi: [Interval; 2],
+    /// Enclosure of `Pos(i, j)` (the apex along line `i`).
+    pub(crate) pos_i: Interval,
+    /// Enclosure of `Pos(j, i)`.
+    pub(crate) pos_j: Interval,
+    /// `theta_ij` (f64).
+    pub(crate) theta: f64,
+}
+
+impl NodeData {
+    pub(crate) fn new(p: &Polygon, i: usize, j: usize) -> Self {
+        let sgn = det_sign(p, i, j);
+        let (sig_i, sig_j) = (-sgn, sgn);
+        let lo_i = (!touches_line(p, i, j)).then(|| prim_iv(p, Prim::LowCos(i as u32, j as u32)));
+        let lo_j = (!touches_line(p, j, i)).then(|| prim_iv(p, Prim::LowCos(j as u32, i as u32)));
+        let pos_i = prim_iv(p, Prim::Pos(i as u32, j as u32));
+        let pos_j = prim_iv(p, Prim::Pos(j as u32, i as u32));
+        let b = |x: usize, sig: i8, pos: Interval| {
+            if sig > 0 {
+                prim_iv(p, Prim::Len(x as u32)) - pos
+            } else {
+                pos
+            }
+        };
+        let di = p.edge_vector(i);
+        let dj = p.edge_vector(j);
+        let ui = di.normalize() * f64::from(sig_i);
+        let uj = dj.normalize() * f64::from(sig_j);
+        let theta = crate::geometry::det(&ui, &uj).abs().atan2(ui.dot(&uj));
+        NodeData {
+            i: i as u32,
+            j: j as u32,
+            sense: -sgn,
+            sig_i,
+            sig_j,
+            lo: [lo_i, lo_j],
+            hi: [b(i, sig_i, pos_i), b(j, sig_j, pos_j)],
+            pos_i,
+            pos_j,
+            theta,
+        }
+    }
+
+    /// A lower bound (f64) of the lower end of `I_ij` (0 when it is the open 0).
+    pub(crate) fn lo_enc(&self) -> f64 {
+        let mut l = 0.0f64;
+        for c in self.lo.iter().flatten() {
+            l = l.max(c.lo);
+        }
+        l
+    }
+
+    /// An upper bound (f64) of the upper end of `I_ij`.
+    pub(crate) fn hi_enc(&self) -> f64 {
+        self.hi[0].hi.min(self.hi[1].hi)
+    }
+
+    /// Is the lower end the open 0 (both edges touch the apex)?
+    pub(crate) fn lo_open(&self) -> bool {
+        self.lo[0].is_none() && self.lo[1].is_none()
+    }
+
+    /// The candidate lower ends as forms (empty: the open 0).
+    pub(crate) fn lo_forms(&self, ctx: &Ctx) -> Vec<Form> {
+        let mut v = Vec::with_capacity(2);
+        if self.lo[0].is_some() {
+            v.push(ctx.form(Prim::LowCos(self.i, self.j), 1));
+        }
+        if self.lo[1].is_some() {
+            v.push(ctx.form(Prim::LowCos(self.j, self.i), 1));
+        }
+        v
+    }
+
+    /// The candidate upper ends `b_i`, `b_j` as forms.
+    pub(crate) fn hi_forms(&self, ctx: &Ctx) -> [Form; 2] {
+        let b = |x: u32, y: u32, sig: i8| {
+            if sig > 0 {
+                ctx.form(Prim::Len(x), 1)
+                    .combine(1, &ctx.form(Prim::Pos(x, y), 1), -1)
+            } else {
+                ctx.form(Prim::Pos(x, y), 1)
+            }
+        };
+        [b(self.i, self.j, self.sig_i), b(self.j, self.i, self.sig_j)]
+    }
+
+    /// f64 value of the interval (for output): `(lo, hi)` mids of the exact max / min.
+    pub(crate) fn rho_interval(&self, ctx: &Ctx) -> (f64, f64) {
+        let lo = self
+            .lo_forms(ctx)
+            .iter()
+            .map(|f| ctx.value(f))
+            .fold(0.0f64, f64::max);
+        let [h0, h1] = self.hi_forms(ctx);
+        (lo, ctx.value(&h0).min(ctx.value(&h1)))
+    }
+}
+
+/// Internal arc: `to` is the node `(j, k)`; `sigma` the slope of the transfer
+/// `rho' = sigma rho + c` along line `j`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArcData {
+    pub(crate) to: u32,
+    pub(crate) sigma: i8,
+}
+
+/// Internal step graph (CSR).
+pub(crate) struct Graph {
+    pub(crate) nodes: Vec<NodeData>,
+    /// Nodes with first edge `e` are `first[e]..first[e+1]`.
+    pub(crate) first: Vec<u32>,
+    /// Out-arcs of node `v` are `arcs[out[v]..out[v+1]]`.
+    pub(crate) out: Vec<u32>,
+    pub(crate) arcs: Vec<ArcData>,
+    /// Candidate arcs whose compatibility needed the exact path.
+    pub(crate) exact_compat: u64,
+}
+
+impl Graph {
+    /// The index of node `(i, j)`.
+    pub(crate) fn node_index(&self, i: usize, j: usize) -> Option<usize> {
+        let (a, b) = (self.first[i] as usize, self.first[i + 1] as usize);
+        self.nodes[a..b]
+            .binary_search_by_key(&(j as u32), |nd| nd.j)
+            .ok()
+            .map(|k| a + k)
+    }
+
+    /// Out-arcs of `v` as `(arc index, arc)`.
+    pub(crate) fn out_arcs(&self, v: usize) -> impl Iterator<Item = (usize, &ArcData)> {
+        let (a, b) = (self.out[v] as usize, self.out[v + 1] as usize);
+        (a..b).map(move |k| (k, &self.arcs[k]))
+    }
+
+    /// The source node of arc `a` (binary search in the CSR offsets).
+    pub(crate) fn arc_from(&self, a: usize) -> usize {
+        self.out.partition_point(|&o| o as usize <= a) - 1
+    }
+}
+
+/// Transfer constant `c = sigma(j;k) (Pos(j,i) - Pos(j,k))` of the arc `(i,j) -> (j,k)`.
+pub(crate) fn shift_iv(a: &NodeData, b: &NodeData) -> Interval {
+    Interval::point(f64::from(b.sig_i)) * (a.pos_j - b.pos_i)
+}
+
+/// The transfer constant as a form.
+pub(crate) fn shift_form(ctx: &Ctx, a: &NodeData, b: &NodeData) -> Form {
+    let (i, j, k) = (a.i, a.j, b.j);
+    let m = i64::from(b.sig_i);
+    ctx.form(Prim::Pos(j, i), m)
+        .combine(1, &ctx.form(Prim::Pos(j, k), 1), -m)
+}
+
+/// A bound with an open flag (`form` is exact; `None` in a list means "no bound").
+#[derive(Debug, Clone)]
+pub(crate) struct Bound {
+    pub(crate) form: Form,
+    pub(crate) open: bool,
+}
+
+/// All lower and upper bounds, in the apex distance `rho` of node `a`, of the compatible
+/// landing set of the arc `a -> b` (exact forms).
+pub(crate) fn compat_bounds(ctx: &Ctx, a: &NodeData, b: &NodeData) -> (Vec<Bound>, Vec<Bound>) {
+    let mut lows: Vec<Bound> = Vec::new();
+    let mut ups: Vec<Bound> = Vec::new();
+    let la = a.lo_forms(ctx);
+    if la.is_empty() {
+        lows.push(Bound {
+            form: Form::zero(),
+            open: true,
+        });
+    }
+    for f in la {
+        lows.push(Bound {
+            form: f,
+            open: false,
+        });
+    }
+    for f in a.hi_forms(ctx) {
+        ups.push(Bound {
+            form: f,
+            open: false,
+        });
+    }
+    let sigma = i64::from(a.sig_j * b.sig_i);
+    let c = shift_form(ctx, a, b);
+    // rho' = sigma rho + c  =>  rho = sigma (rho' - c)
+    let mut lb = b.lo_forms(ctx);
+    let lb_open = lb.is_empty();
+    if lb_open {
+        lb.push(Form::zero());
+    }
+    for f in lb {
+        let t = f.combine(sigma, &c, -sigma);
+        let bd = Bound {
+            form: t,
+            open: lb_open,
+        };
+        if sigma > 0 {
+            lows.push(bd);
+        } else {
+            ups.push(bd);
+        }
+    }
+    for f in b.hi_forms(ctx) {
+        let t = f.combine(sigma, &c, -sigma);
+        let bd = Bound {
+            form: t,
+            open: false,
+        };
+        if sigma > 0 {
+            ups.push(bd);
+        } else {
+            lows.push(bd);
+        }
+    }
+    (lows, ups)
+}
+
+/// Is the set `{rho : rho >= every lower, rho <= every upper}` non-empty? Exact;
+/// `None` when an exact sign ran out of budget.
+pub(crate) fn nonempty(ctx: &Ctx, lows: &[Bound], ups: &[Bound]) -> Option<bool> {
+    let mut unknown = false;
+    for l in lows {
+        for u in ups {
+            match ctx.cmp(&u.form, &l.form) {
+                Some(1) => {}
+                Some(0) if !(l.open || u.open) => {}
+                Some(_) => return Some(false),
+                None => unknown = true,
+            }
+        }
+    }
+    if unknown {
+        None
+    } else {
+        Some(true)
+    }
+}
+
+/// Compatibility of `a -> b` through the interval filter only: `Some(answer)` when every
+/// pair of bounds is decided, `None` otherwise.
+fn compat_fast(a: &NodeData, b: &NodeData) -> Option<bool> {
+    let mut lows: [(Interval, bool); 4] = [(Interval::point(0.0), false); 4];
+    let mut ups: [(Interval, bool); 4] = [(Interval::point(0.0), false); 4];
+    let (mut nl, mut nu) = (0usize, 0usize);
+    let push = |arr: &mut [(Interval, bool); 4], n: &mut usize, v: Interval, open: bool| {
+        arr[*n] = (v, open);
+        *n += 1;
+    };
+    if a.lo_open() {
+        push(&mut lows, &mut nl, Interval::point(0.0), true);
+    }
+    for c in a.lo.iter().flatten() {
+        push(&mut lows, &mut nl, *c, false);
+    }
+    for c in a.hi {
+        push(&mut ups, &mut nu, c, false);
+    }
+    let sigma = a.sig_j * b.sig_i;
+    let c = shift_iv(a, b);
+    let tr = |v: Interval| {
+        if sigma > 0 {
+            v - c
+        } else {
+            c - v
+        }
+    };
+    let b_open = b.lo_open();
+    let lb: [Option<Interval>; 2] = if b_open {
+        [Some(Interval::point(0.0)), None]
+    } else {
+        b.lo
+    };
+    for v in lb.iter().flatten() {
+        if sigma > 0 {
+            push(&mut lows, &mut nl, tr(*v), b_open);
+        } else {
+            push(&mut ups, &mut nu, tr(*v), b_open);
+        }
+    }
+    for v in b.hi {
+        if sigma > 0 {
+            push(&mut ups, &mut nu, tr(v), false);
+        } else {
+            push(&mut lows, &mut nl, tr(v), false);
+        }
+    }
+    let mut undecided = false;
+    for &(l, lo_open) in &lows[..nl] {
+        for &(u, up_open) in &ups[..nu] {
+            match (u - l).sign() {
+                Some(1) => {}
+                Some(0) if !(lo_open || up_open) => {}
+                Some(_) => return Some(false),
+                None => undecided = true,
+            }
+        }
+    }
+    if undecided {
+        None
+    } else {
+        Some(true)
+    }
+}
+
+/// Is the arc `a -> b` compatible (Def 3.5)? Exact; an undecided exact sign keeps the arc
+/// (an over-approximation, sound for every later proof).
+pub(crate) fn compatible(ctx: &Ctx, a: &NodeData, b: &NodeData, exact_count: &mut u64) -> bool {
+    if let Some(ans) = compat_fast(a, b) {
+        return ans;
+    }
+    *exact_count += 1;
+    let (lows, ups) = compat_bounds(ctx, a, b);
+    nonempty(ctx, &lows, &ups).unwrap_or(true)
+}
+
+/// The strict pairs `(i, j)`, `i < j`, of the polygon (exact).
+pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
+    let n = p.n();
+    let mut v = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            if crate::wedge::strict_pairable(p, i, j) {
+                v.push((i, j));
+            }
+        }
+    }
+    Ok(v)
+}
+
+/// Builds the internal step graph from the strict pairs.
+pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
+    let p = ctx.p;
+    let n = p.n();
+    let mut ordered: Vec<(u32, u32)> = Vec::with_capacity(2 * pairs.len());
+    for &(i, j) in pairs {
+        ordered.push((i as u32, j as u32));
+        ordered.push((j as u32, i as u32));
+    }
+    ordered.sort_unstable();
+    ordered.dedup();
+    let nodes: Vec<NodeData> = ordered
+        .iter()
+        .map(|&(i, j)| NodeData::new(p, i as usize, j as usize))
+        .collect();
+    let mut first = vec![0u32; n + 1];
+    for nd in &nodes {
+        first[nd.i as usize + 1] += 1;
+    }
+    for e in 0..n {
+        first[e + 1] += first[e];
+    }
+    // arcs: per middle edge j, sweep the landing intervals (in-nodes (i, j)) against the
+    // start intervals (out-nodes (j, k)) along line j, per sense; exact check of candidates
+    let mut arc_lists: Vec<Vec<ArcData>> = vec![Vec::new(); nodes.len()];
+    let mut exact_compat = 0u64;
+    let mut events: Vec<(f64, u8, u32)> = Vec::new();
+    for j in 0..n {
+        let (o0, o1) = (first[j] as usize, first[j + 1] as usize);
+        if o0 == o1 {
+            continue;
+        }
+        for sense in [-1i8, 1] {
+            events.clear();
+            for (b, nb) in nodes.iter().enumerate().take(o1).skip(o0) {
+                if nb.sense == sense {
+                    // out-node (j, k): coordinate Pos(j,k) + sig_i rho'
+                    let (lo, hi) = coord_range(nb.pos_i, nb.sig_i, nb.lo_enc(), nb.hi_enc());
+                    events.push((lo, 0, b as u32 * 2 + 1));
+                    events.push((hi, 1, b as u32 * 2 + 1));
+                }
+                // in-node (k, j): its landing on line j is Pos(j,k) + sig_j rho
+                let k = nb.j as usize;
+                let Some(a) = node_index_in(&nodes, &first, k, j) else {
+                    continue;
+                };
+                let na = &nodes[a];
+                if na.sense == sense {
+                    let (lo, hi) = coord_range(na.pos_j, na.sig_j, na.lo_enc(), na.hi_enc());
+                    events.push((lo, 0, a as u32 * 2));
+                    events.push((hi, 1, a as u32 * 2));
+                }
+            }
+            // starts before ends at equal coordinates (closed intervals); NaN sorts last
+            events.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            let mut act_in: Vec<u32> = Vec::new();
+            let mut act_out: Vec<u32> = Vec::new();
+            for &(_, kind, tag) in &events {
+                let id = tag / 2;
+                let is_out = tag % 2 == 1;
+                if kind == 0 {
+                    if is_out {
+                        for &a in &act_in {
+                            try_arc(ctx, &nodes, a, id, &mut arc_lists, &mut exact_compat);
+                        }
+                        act_out.push(id);
+                    } else {
+                        for &b in &act_out {
+                            try_arc(ctx, &nodes, id, b, &mut arc_lists, &mut exact_compat);
+                        }
+                        act_in.push(id);
+                    }
+                } else {
+                    let list = if is_out { &mut act_out } else { &mut act_in };
+                    if let Some(pos) = list.iter().position(|&x| x == id) {
+                        list.swap_remove(pos);
+                    }
+                }
+            }
+        }
+    }
+    let mut out = vec![0u32; nodes.len() + 1];
+    let mut arcs = Vec::new();
+    for (v, mut list) in arc_lists.into_iter().enumerate() {
+        list.sort_unstable_by_key(|a| a.to);
+        arcs.extend(list);
+        out[v + 1] = arcs.len() as u32;
+    }
+    Graph {
+        nodes,
+        first,
+        out,
+        arcs,
+        exact_compat,
+    }
+}
+
+fn node_index_in(nodes: &[NodeData], first: &[u32], i: usize, j: usize) -> Option<usize> {
+    let (a, b) = (first[i] as usize, first[i + 1] as usize);
+    nodes[a..b]
+        .binary_search_by_key(&(j as u32), |nd| nd.j)
+        .ok()
+        .map(|k| a + k)
+}
+
+/// Outer f64 range of the coordinates `pos + sig rho`, `rho in [lo, hi]`.
+fn coord_range(pos: Interval, sig: i8, lo: f64, hi: f64) -> (f64, f64) {
+    let (a, b) = if sig > 0 {
+        (
+            (pos + Interval::point(lo)).lo,
+            (pos + Interval::point(hi)).hi,
+        )
+    } else {
+        (
+            (pos - Interval::point(hi)).lo,
+            (pos - Interval::point(lo)).hi,
+        )
+    };
+    // an undecided (NaN) end covers everything: never lose a candidate
+    (
+        if a.is_nan() { f64::NEG_INFINITY } else { a },
+        if b.is_nan() { f64::INFINITY } else { b },
+    )
+}
+
+fn try_arc(
+    ctx: &Ctx,
+    nodes: &[NodeData],
+    a: u32,
+    b: u32,
+    lists: &mut [Vec<ArcData>],
+    exact: &mut u64,
+) {
+    let (na, nb) = (&nodes[a as usize], &nodes[b as usize]);
+    if nb.j == na.i || nb.sense != na.sense {
+        return;
+    }
+    if compatible(ctx, na, nb, exact) {
+        lists[a as usize].push(ArcData {
+            to: b,
+            sigma: na.sig_j * nb.sig_i,
+        });
+    }
+}
+
+/// The step graph of `p` (SPEC 6): nodes `(i, j)` for each ordered strict pair, arcs
+/// `(i, j) -> (j, k)` for `k != i`, the same sense and compatible intervals (Def 3.5).
+/// Every decision is exact; the numbers are f64.
+///
+/// # Errors
+/// None for a valid polygon (the `Result` is kept for the pairing stage).
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, cycle::step_graph, grip::Direction};
+/// // an acute triangle: 6 nodes (3 pairs, 2 orders), each continued by one arc
+/// let t = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+/// let g = step_graph(&t).unwrap();
+/// assert_eq!((g.nodes.len(), g.arcs.len()), (6, 6));
+/// let n02 = g.nodes.iter().find(|n| n.edges == (0, 2)).unwrap();
+/// assert_eq!(n02.direction, Direction::Ccw);
+/// assert!(n02.rho_lower_open && (n02.rho_interval.1 - 5.385164807134504).abs() < 1e-12);
+/// ```
+pub fn step_graph(p: &Polygon) -> Result<StepGraph> {
+    let ctx = Ctx::new(p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+    let pairs = strict_pairs_of(p)?;
+    let g = build_graph(&ctx, &pairs);
+    Ok(public_graph(&ctx, &g))
+}
+
+/// Converts the internal graph to the f64 output.
+pub(crate) fn public_graph(ctx: &Ctx, g: &Graph) -> StepGraph {
+    let p = ctx.p;
+    let nodes: Vec<StepNode> = g
+        .nodes
+        .iter()
+        .map(|nd| {
+            let (i, j) = (nd.i as usize, nd.j as usize);
+            let apex = crate::wedge::wedge_geometry(p, i, j)
+                .map(|w| w.apex)
+                .unwrap_or_else(|| Point::new(f64::NAN, f64::NAN));
+            StepNode {
+                edges: (i, j),
+                direction: if nd.sense > 0 {
+                    Direction::Ccw
+                } else {
+                    Direction::Cw
+                },
+                apex,
+                theta: nd.theta,
+                rho_interval: nd.rho_interval(ctx),
+                rho_lower_open: nd.lo_open(),
+            }
+        })
+        .collect();
+    let mut arcs = Vec::with_capacity(g.arcs.len());
+    for v in 0..g.nodes.len() {
+        for (_, arc) in g.out_arcs(v) {
+            let (a, b) = (&g.nodes[v], &g.nodes[arc.to as usize]);
+            let (lows, ups) = compat_bounds(ctx, a, b);
+            let lo = lows
+                .iter()
+                .map(|l| ctx.value(&l.form))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let hi = ups
+                .iter()
+                .map(|u| ctx.value(&u.form))
+                .fold(f64::INFINITY, f64::min);
+            arcs.push(StepArc {
+                from: v,
+                to: arc.to as usize,
+                tracker: b.j as usize,
+                landing_range: (lo, hi),
+            });
+        }
+    }
+    StepGraph { nodes, arcs }
+}
+
+/// The exact step conditions of step `(i, j)` with the tracker on `e_k`, in `rho`.
+#[derive(Debug, Clone)]
+pub(crate) struct StepSet {
+    /// Lower bounds: `(bound, is_tracker)`; the open 0 appears as an open zero form.
+    pub(crate) lows: Vec<(Bound, bool)>,
+    /// Upper bounds: `(bound, is_tracker)`.
+    pub(crate) ups: Vec<(Bound, bool)>,
+    /// Proven empty by a sign condition (normals, an edge-parallel direction off the edge).
+    pub(crate) empty: bool,
+    /// The reason when `empty`.
+    pub(crate) empty_reason: Option<StepFailure>,
+}
+
+/// Why a step's condition set is empty independently of `rho`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StepFailure {
+    /// The inward normals of the three edges do not positively span the plane.
+    Normals,
+    /// The tracker edge is perpendicular to a ray and the apex's foot is off it.
+    TrackerPerpendicular,
+}
+
+/// Which directions of the arc of `w` from `u_i` to `u_j` must be checked for the tracker
+/// on `e_k`, with the sign of `w . d_k` for each (`w` codes of [`Prim::Track`]).
+fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> ([(u8, i8); 4], usize) {
+    let (i, j) = (nd.i as usize, nd.j as usize);
+    let s = nd.sense;
+    let mut v = [(0u8, 0i8); 4];
+    let mut n = 0;
+    v[n] = (0, nd.sig_i * dot_sgn(p, i, k));
+    n += 1;
+    v[n] = (1, nd.sig_j * dot_sgn(p, j, k));
+    n += 1;
+    let a = nd.sig_i * det_sign(p, i, k);
+    let b = nd.sig_j * det_sign(p, k, j);
+    if a == s && b == s {
+        v[n] = (2, 1);
+        n += 1;
+    }
+    if a == -s && b == -s {
+        v[n] = (3, -1);
+        n += 1;
+    }
+    (v, n)
+}
+
+/// Do the inward normals of `e_i, e_j, e_k` positively span the plane? Exact.
+pub(crate) fn normals_span(p: &Polygon, i: usize, j: usize, k: usize) -> bool {
+    let a = det_sign(p, i, j);
+    let b = det_sign(p, j, k);
+    let c = det_sign(p, k, i);
+    a != 0 && a == b && b == c
+}
+
+/// `0 <= tau <= 1` exactly (the foot of the apex on the tracker's line is on the edge).
+fn tau_on_edge(ctx: &Ctx, i: usize, j: usize, k: usize) -> bool {
+    let p = ctx.p;
+    let t = tau::<Interval>(p, i, j, k);
+    let s0 = ctx.rational_sign(t, || tau::<Rational>(p, i, j, k));
+    let s1 = ctx.rational_sign(Interval::point(1.0) - t, || {
+        Rational::from_i64(1) - tau::<Rational>(p, i, j, k)
+    });
+    s0 >= 0 && s1 >= 0
+}
+
+/// The exact condition set of step `nd` with the tracker on `e_k` (SPEC 6 feasibility:
+/// the interval `I_ij` with `rho > 0`, the tracker's foot on its closed edge for every
+/// direction of the step, the normals' positive span).
+pub(crate) fn step_set(ctx: &Ctx, nd: &NodeData, k: usize) -> StepSet {
+    let p = ctx.p;
+    let (i, j) = (nd.i as usize, nd.j as usize);
+    let mut set = StepSet {
+        lows: Vec::new(),
+        ups: Vec::new(),
+        empty: false,
+        empty_reason: None,
+    };
+    if !normals_span(p, i, j, k) {
+        set.empty = true;
+        set.empty_reason = Some(StepFailure::Normals);
+        return set;
+    }
+    let lf = nd.lo_forms(ctx);
+    if lf.is_empty() {
+        set.lows.push((
+            Bound {
+                form: Form::zero(),
+                open: true,
+            },
+            false,
+        ));
+    }
+    for f in lf {
+        set.lows.push((
+            Bound {
+                form: f,
+                open: false,
+            },
+            false,
+        ));
+    }
+    for f in nd.hi_forms(ctx) {
+        set.ups.push((
+            Bound {
+                form: f,
+                open: false,
+            },
+            false,
+        ));
+    }
+    let (dirs, nd_count) = tracker_dirs(p, nd, k);
+    for &(w, m) in &dirs[..nd_count] {
+        if m == 0 {
+            if !tau_on_edge(ctx, i, j, k) {
+                set.empty = true;
+                set.empty_reason = Some(StepFailure::TrackerPerpendicular);
+                return set;
+            }
+            continue;
+        }
+        for b in [0u8, 1] {
+            let prim = Prim::Track {
+                i: nd.i,
+                j: nd.j,
+                k: k as u32,
+                w,
+                b,
+            };
+            let f = ctx.form(prim, 1);
+            let lower = (m > 0) == (b == 0);
+            if lower {
+                if f.iv().hi <= 0.0 {
+                    continue; // vacuous: rho > 0 anyway
+                }
+                set.lows.push((
+                    Bound {
+                        form: f,
+                        open: false,
+                    },
+                    true,
+                ));
+            } else {
+                set.ups.push((
+                    Bound {
+                        form: f,
+                        open: false,
+                    },
+                    true,
+                ));
+            }
+        }
+    }
+    set
+}
+
+/// Outer f64 enclosure `(lo, hi)` of a step's condition set (`None`: empty by a sign
+/// condition). Cheap: no exact comparisons of lengths.
+pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f64)> {
+    let p = ctx.p;
+    let (i, j) = (nd.i as usize, nd.j as usize);
+    if !normals_span(p, i, j, k) {
+        return None;
+    }
+    let mut lo = nd.lo_enc();
+    let mut hi = nd.hi_enc();
+    let (dirs, count) = tracker_dirs(p, nd, k);
+    for &(w, m) in &dirs[..count] {
+        if m == 0 {
+            if !tau_on_edge(ctx, i, j, k) {
+                return None;
+            }
+            continue;
+        }
+        for b in [0u8, 1] {
+            let prim = Prim::Track {
+                i: nd.i,
+                j: nd.j,
+                k: k as u32,
+                w,
+                b,
+            };
+            let v = prim_iv(p, prim);
+            if (m > 0) == (b == 0) {
+                if v.lo.is_finite() || v.lo == f64::INFINITY {
+                    lo = lo.max(v.lo);
+                }
+            } else if !v.hi.is_nan() {
+                hi = hi.min(v.hi);
+            }
+        }
+    }
+    Some((lo, hi))
+}
+
+/// `lambda` in f64 (apex output helpers).
+#[allow(dead_code)]
+pub(crate) fn apex_f64(p: &Polygon, i: usize, j: usize) -> Point {
+    let l = lambda::<Interval>(p, i, j).mid();
+    let v = p.vertex(i);
+    let d = p.edge_vector(i);
+    Point::new(v.x + l * d.x, v.y + l * d.y)
+}
+
+/// The sense of the ordered pair `(i, j)` (exact; 0 for parallel edges).
+#[allow(dead_code)]
+pub(crate) fn pair_sense(p: &Polygon, i: usize, j: usize) -> i8 {
+    -det_sign(p, i, j)
+}
+
+/// `sigma(x; y)` re-exported for the walk code.
+#[allow(dead_code)]
+pub(crate) fn sigma(p: &Polygon, x: usize, y: usize) -> i8 {
+    ray_sigma(p, x, y)
+}

@@ -1,0 +1,568 @@
+//! Feasibility of a closed walk (SPEC 6 "Feasibility", the exact form of Theorem 3.7) and
+//! its certificate.
+//!
+//! Along the walk the apex distance of step `k` is an affine isometry of the first one,
+//! `rho_k = s_k rho_0 + C_k` (`s_k = +-1`, `C_k` a radical form): the transfer along line
+//! `E_{k+1}` is `rho' = sigma rho + c` with `sigma = -1` when the two apexes lie on opposite
+//! sides of the landing point's ray (always for convex polygons: `x_k + x_{k+1} = l_k`) and
+//! `+1` when on the same side. Every step's conditions are bounds on `rho_k`, hence on
+//! `rho_0`: their intersection `J` is an interval with radical ends. One lap maps
+//! `rho_0 -> s_m rho_0 + C_m`: a reflection about `x* = C_m / 2` (then an endless run exists
+//! iff `x*` lies in `J`) or a translation by `C_m` (then it exists iff `C_m = 0` exactly and
+//! `J` is not empty, a one-parameter family).
+
+use super::certificate::{Contact, LapMap, RobustCycle, ScheduleStep, Slack, StepSlack};
+use super::quantity::{lambda, Ctx, Form, Prim};
+use super::step_graph::{step_set, Bound, NodeData, StepFailure, StepSet};
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::grip::Direction;
+use crate::numeric::{Interval, Rational};
+use crate::polygon::Polygon;
+use num_traits::ToPrimitive;
+
+/// The running state of a walk prefix: `rho_t = s rho_0 + c`, and the set `J` of `rho_0`
+/// satisfying every step so far (`None` ends are unbounded).
+#[derive(Debug, Clone)]
+pub(crate) struct WalkState {
+    pub(crate) s: i8,
+    pub(crate) c: Form,
+    pub(crate) lo: Option<Bound>,
+    pub(crate) hi: Option<Bound>,
+}
+
+/// Result of constraining a walk state.
+pub(crate) enum Adv {
+    Ok(WalkState),
+    Empty,
+    Unknown,
+}
+
+/// Result of closing a walk.
+pub(crate) enum Closure {
+    /// Feasible; `rho0x2` is twice the certified start `rho_0`.
+    Feasible { lap: LapMap, rho0x2: Form },
+    /// Translation lap with `C_m != 0`: every lap drifts.
+    Drift,
+    /// Reflection lap whose fixed point is outside `J`.
+    NoFixedPoint,
+    /// An exact sign ran out of budget.
+    Unknown,
+}
+
+/// `cur <- max(cur, cand)` (`lower`) or `min` (upper), exactly; equal ends merge their open
+/// flags (an intersection). False when an exact sign was undecided.
+pub(crate) fn insert(ctx: &Ctx, cur: &mut Option<Bound>, cand: Bound, lower: bool) -> bool {
+    match cur {
+        None => {
+            *cur = Some(cand);
+            true
+        }
+        Some(b) => match ctx.cmp(&cand.form, &b.form) {
+            Some(0) => {
+                b.open |= cand.open;
+                true
+            }
+            Some(s) => {
+                if (s > 0) == lower {
+                    *cur = Some(cand);
+                }
+                true
+            }
+            None => false,
+        },
+    }
+}
+
+impl WalkState {
+    pub(crate) fn start() -> Self {
+        WalkState {
+            s: 1,
+            c: Form::zero(),
+            lo: None,
+            hi: None,
+        }
+    }
+
+    /// Intersects `J` with the conditions `set` of the current step (bounds on `rho_t`).
+    pub(crate) fn constrain(&self, ctx: &Ctx, set: &StepSet, with_tracker: bool) -> Adv {
+        if set.empty {
+            return Adv::Empty;
+        }
+        let mut st = self.clone();
+        let s = i64::from(self.s);
+        for (bounds, is_lower) in [(&set.lows, true), (&set.ups, false)] {
+            for (b, tracker) in bounds {
+                if *tracker && !with_tracker {
+                    continue;
+                }
+                // rho_0 = s (rho_t - C)
+                let form = b.form.combine(s, &self.c, -s);
+                let lower = is_lower == (self.s > 0);
+                let cand = Bound { form, open: b.open };
+                let slot = if lower { &mut st.lo } else { &mut st.hi };
+                if !insert(ctx, slot, cand, lower) {
+                    return Adv::Unknown;
+                }
+            }
+        }
+        if let (Some(lo), Some(hi)) = (&st.lo, &st.hi) {
+            match ctx.cmp(&hi.form, &lo.form) {
+                Some(1) => {}
+                Some(0) if !(lo.open || hi.open) => {}
+                Some(_) => return Adv::Empty,
+                None => return Adv::Unknown,
+            }
+        }
+        Adv::Ok(st)
+    }
+
+    /// Moves to the next step through the transfer `rho' = sigma rho + shift`.
+    pub(crate) fn moved(&self, sigma: i8, shift: &Form) -> WalkState {
+        let mut c = self.c.scaled(i64::from(sigma));
+        c.add_form(shift, 1);
+        WalkState {
+            s: self.s * sigma,
+            c,
+            lo: self.lo.clone(),
+            hi: self.hi.clone(),
+        }
+    }
+
+    /// The lap condition once the walk is back at its first node (`self` is the state of
+    /// the next lap's step 0).
+    pub(crate) fn close(&self, ctx: &Ctx) -> Closure {
+        let (Some(lo), Some(hi)) = (&self.lo, &self.hi) else {
+            return Closure::NoFixedPoint;
+        };
+        if self.s < 0 {
+            // x* = C / 2 must lie in J: 2 lo <= C <= 2 hi
+            let a = ctx.cmp(&self.c, &lo.form.scaled(2));
+            let b = ctx.cmp(&hi.form.scaled(2), &self.c);
+            match (a, b) {
+                (Some(x), Some(y)) => {
+                    let ok_lo = x > 0 || (x == 0 && !lo.open);
+                    let ok_hi = y > 0 || (y == 0 && !hi.open);
+                    if ok_lo && ok_hi {
+                        Closure::Feasible {
+                            lap: LapMap::Reflection,
+                            rho0x2: self.c.clone(),
+                        }
+                    } else {
+                        Closure::NoFixedPoint
+                    }
+                }
+                _ => Closure::Unknown,
+            }
+        } else {
+            match ctx.sign(&self.c) {
+                Some(0) => Closure::Feasible {
+                    lap: LapMap::Identity,
+                    rho0x2: lo.form.combine(1, &hi.form, 1),
+                },
+                Some(_) => Closure::Drift,
+                None => Closure::Unknown,
+            }
+        }
+    }
+}
+
+/// Why a closed walk is not a robust cycle (SPEC 6 feasibility, checked in this order).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WalkFailure {
+    /// Fewer than 3 edges.
+    TooShort,
+    /// An edge index is out of range.
+    BadEdge {
+        /// Position in the walk.
+        step: usize,
+    },
+    /// `(E_k, E_{k+1})` is not a strict pair.
+    NotStrictPair {
+        /// The step `k`.
+        step: usize,
+    },
+    /// `E_{k+2} = E_k`: the tracker would sit on a fixed finger's edge (no arc `k != i`).
+    Backtrack {
+        /// The step `k`.
+        step: usize,
+    },
+    /// Step `k` turns the other way than step 0.
+    MixedSense {
+        /// The step `k`.
+        step: usize,
+    },
+    /// The inward normals of `E_k, E_{k+1}, E_{k+2}` do not positively span the plane.
+    NormalsNotSpanning {
+        /// The step `k`.
+        step: usize,
+    },
+    /// The tracker edge is perpendicular to a ray of step `k` and the apex's foot on its
+    /// line is off the edge.
+    TrackerPerpendicular {
+        /// The step `k`.
+        step: usize,
+    },
+    /// Even type (translation lap) with a nonzero alternating sum: every lap drifts by it.
+    Drift {
+        /// The drift per lap of `rho_0` (f64; Theorem 3.7's `-sum (-1)^i l_i` for convex
+        /// polygons).
+        per_lap: f64,
+    },
+    /// The fixed fingers' interval conditions (`x_{k+1} in I_k`, `rho > 0`) admit no
+    /// periodic landing (for odd type: `x*` outside the feasible set).
+    Intervals,
+    /// The interval conditions hold, but the tracker's foot leaves its edge during some step
+    /// (the regular pentagon's star cycle).
+    Tracker,
+    /// An exact sign ran out of its work budget: nothing is claimed.
+    Unknown,
+}
+
+/// One evaluated step of a walk.
+pub(crate) struct StepEval {
+    pub(crate) nd: NodeData,
+    pub(crate) set: StepSet,
+    /// `rho_k = s rho_0 + c`.
+    pub(crate) s: i8,
+    pub(crate) c: Form,
+}
+
+/// A feasible walk and its certificate data.
+pub(crate) struct Found {
+    pub(crate) cycle: RobustCycle,
+    /// Twice the smallest margin (exact form) for the exact slack order.
+    pub(crate) margin2: Form,
+}
+
+fn structural(p: &Polygon, edges: &[usize]) -> std::result::Result<Vec<NodeData>, WalkFailure> {
+    let m = edges.len();
+    if m < 3 {
+        return Err(WalkFailure::TooShort);
+    }
+    if let Some(step) = edges.iter().position(|&e| e >= p.n()) {
+        return Err(WalkFailure::BadEdge { step });
+    }
+    let mut nodes = Vec::with_capacity(m);
+    for k in 0..m {
+        let (a, b) = (edges[k], edges[(k + 1) % m]);
+        if a == b || !crate::wedge::strict_pairable(p, a, b) {
+            return Err(WalkFailure::NotStrictPair { step: k });
+        }
+        nodes.push(NodeData::new(p, a, b));
+    }
+    for k in 0..m {
+        if edges[(k + 2) % m] == edges[k] {
+            return Err(WalkFailure::Backtrack { step: k });
+        }
+        if nodes[k].sense != nodes[0].sense {
+            return Err(WalkFailure::MixedSense { step: k });
+        }
+    }
+    Ok(nodes)
+}
+
+/// Evaluates the closed walk `edges` (exact). `Ok(steps, closure)` or the failure.
+pub(crate) fn evaluate(
+    ctx: &Ctx,
+    edges: &[usize],
+    with_tracker: bool,
+) -> std::result::Result<(Vec<StepEval>, WalkState, Closure), WalkFailure> {
+    let p = ctx.p;
+    let nodes = structural(p, edges)?;
+    let m = edges.len();
+    let mut steps = Vec::with_capacity(m);
+    let mut st = WalkState::start();
+    for k in 0..m {
+        let nd = nodes[k];
+        let next = nodes[(k + 1) % m];
+        let set = step_set(ctx, &nd, next.j as usize);
+        if set.empty {
+            return Err(match set.empty_reason {
+                Some(StepFailure::TrackerPerpendicular) => {
+                    WalkFailure::TrackerPerpendicular { step: k }
+                }
+                _ => WalkFailure::NormalsNotSpanning { step: k },
+            });
+        }
+        let (s, c) = (st.s, st.c.clone());
+        st = match st.constrain(ctx, &set, with_tracker) {
+            Adv::Ok(x) => x,
+            Adv::Empty => {
+                return Err(if with_tracker {
+                    WalkFailure::Tracker
+                } else {
+                    WalkFailure::Intervals
+                })
+            }
+            Adv::Unknown => return Err(WalkFailure::Unknown),
+        };
+        let sigma = nd.sig_j * next.sig_i;
+        let shift = super::step_graph::shift_form(ctx, &nd, &next);
+        steps.push(StepEval { nd, set, s, c });
+        st = st.moved(sigma, &shift);
+    }
+    let closure = st.close(ctx);
+    Ok((steps, st, closure))
+}
+
+/// Full check of a closed walk with the failure classified (intervals first, then the
+/// tracker), or the certificate.
+pub(crate) fn check(ctx: &Ctx, edges: &[usize]) -> std::result::Result<Found, WalkFailure> {
+    // the fixed fingers' conditions alone
+    let (_, st, closure) = evaluate(ctx, edges, false)?;
+    match closure {
+        Closure::Feasible { .. } => {}
+        Closure::Drift => {
+            return Err(WalkFailure::Drift {
+                per_lap: ctx.value(&st.c),
+            })
+        }
+        Closure::NoFixedPoint => return Err(WalkFailure::Intervals),
+        Closure::Unknown => return Err(WalkFailure::Unknown),
+    }
+    let (steps, st, closure) = evaluate(ctx, edges, true)?;
+    match closure {
+        Closure::Feasible { lap, rho0x2 } => certify(ctx, edges, &steps, &st, lap, &rho0x2),
+        Closure::Drift => Err(WalkFailure::Drift {
+            per_lap: ctx.value(&st.c),
+        }),
+        Closure::NoFixedPoint => Err(WalkFailure::Tracker),
+        Closure::Unknown => Err(WalkFailure::Unknown),
+    }
+}
+
+fn lambda_f64(p: &Polygon, i: usize, j: usize) -> f64 {
+    let iv = lambda::<Interval>(p, i, j);
+    if iv.lo.is_finite() && iv.hi - iv.lo <= 1e-15 * iv.mid().abs().max(1e-300) {
+        iv.mid()
+    } else {
+        lambda::<Rational>(p, i, j).to_f64().unwrap_or(f64::NAN)
+    }
+}
+
+fn foot(p: &Polygon, g: &Point, e: usize) -> Point {
+    let v = p.vertex(e);
+    let d = p.edge_vector(e);
+    let t = (g - v).dot(&d) / d.norm_squared();
+    v + d * t
+}
+
+/// Builds the certificate of a feasible walk (`rho0x2` = twice the start `rho_0`).
+pub(crate) fn certify(
+    ctx: &Ctx,
+    edges: &[usize],
+    steps: &[StepEval],
+    last: &WalkState,
+    lap: LapMap,
+    rho0x2: &Form,
+) -> std::result::Result<Found, WalkFailure> {
+    let p = ctx.p;
+    let m = edges.len();
+    // 2 rho_k as forms
+    let rho2: Vec<Form> = steps
+        .iter()
+        .map(|st| rho0x2.combine(i64::from(st.s), &st.c, 2))
+        .collect();
+    let rho: Vec<f64> = rho2.iter().map(|f| 0.5 * ctx.value(f)).collect();
+    let mut apexes = Vec::with_capacity(m);
+    let mut grip = Vec::with_capacity(m);
+    let mut angles = Vec::with_capacity(m);
+    for (k, st) in steps.iter().enumerate() {
+        let (i, j) = (st.nd.i as usize, st.nd.j as usize);
+        let l = lambda_f64(p, i, j);
+        let v = p.vertex(i);
+        let d = p.edge_vector(i);
+        apexes.push(Point::new(v.x + l * d.x, v.y + l * d.y));
+        // F_k on line E_k at coordinate Pos(i,j) + sig_i rho_k
+        let mut coord2 = ctx.form(Prim::Pos(i as u32, j as u32), 2);
+        coord2.add_form(&rho2[k], i64::from(st.nd.sig_i));
+        let coord = 0.5 * ctx.value(&coord2);
+        let t = d / d.norm();
+        grip.push(v + t * coord);
+        angles.push(st.nd.theta);
+    }
+    // margins (doubled forms)
+    let mut min_form: Option<Form> = None;
+    let mut slack_steps = Vec::with_capacity(m);
+    for (k, st) in steps.iter().enumerate() {
+        let mut ss = StepSlack {
+            fixed_lower: f64::INFINITY,
+            fixed_upper: f64::INFINITY,
+            tracker_lower: f64::INFINITY,
+            tracker_upper: f64::INFINITY,
+        };
+        for (bounds, lower) in [(&st.set.lows, true), (&st.set.ups, false)] {
+            for (b, tracker) in bounds {
+                let margin2 = if lower {
+                    rho2[k].combine(1, &b.form, -2)
+                } else {
+                    b.form.combine(2, &rho2[k], -1)
+                };
+                let mut v = 0.5 * ctx.value(&margin2);
+                if margin2.iv().sign().is_none() && ctx.sign(&margin2) == Some(0) {
+                    v = 0.0;
+                }
+                let slot = match (lower, *tracker) {
+                    (true, false) => &mut ss.fixed_lower,
+                    (false, false) => &mut ss.fixed_upper,
+                    (true, true) => &mut ss.tracker_lower,
+                    (false, true) => &mut ss.tracker_upper,
+                };
+                *slot = slot.min(v);
+                min_form = Some(match min_form {
+                    None => margin2,
+                    Some(cur) => match ctx.cmp(&margin2, &cur) {
+                        Some(s) if s < 0 => margin2,
+                        Some(_) => cur,
+                        None => {
+                            if margin2.iv().mid() < cur.iv().mid() {
+                                margin2
+                            } else {
+                                cur
+                            }
+                        }
+                    },
+                });
+            }
+        }
+        slack_steps.push(ss);
+    }
+    let margin2 = min_form.unwrap_or_default();
+    let mut min_margin = 0.5 * ctx.value(&margin2);
+    if ctx.sign(&margin2) == Some(0) {
+        min_margin = 0.0;
+    }
+    if min_margin < 0.0 {
+        // a certified walk has no negative margin; a tiny negative is f64 noise of a zero
+        min_margin = 0.0;
+    }
+    let diameter = p.diameter();
+    let fingers = if m == 3 { 3 } else { 4 };
+    let mut schedule = Vec::with_capacity(m);
+    for k in 0..m {
+        let e = |r: usize| edges[(k + r) % m];
+        let g = grip[k];
+        let g_next = grip[(k + 1) % m];
+        let f = |r: usize| (k + r) % fingers;
+        schedule.push(ScheduleStep {
+            step: k,
+            fixed: [
+                Contact {
+                    finger: f(0),
+                    edge: e(0),
+                    point: g,
+                },
+                Contact {
+                    finger: f(1),
+                    edge: e(1),
+                    point: foot(p, &g, e(1)),
+                },
+            ],
+            tracker: Contact {
+                finger: f(2),
+                edge: e(2),
+                point: foot(p, &g, e(2)),
+            },
+            place: Contact {
+                finger: f(3),
+                edge: e(3),
+                point: foot(p, &g_next, e(3)),
+            },
+            release: f(0),
+        });
+    }
+    let free_range = match lap {
+        LapMap::Reflection => None,
+        LapMap::Identity => {
+            // x_0 = rho_{m-1} = s rho_0 + C over rho_0 in J
+            let st = &steps[m - 1];
+            match (&last.lo, &last.hi) {
+                (Some(lo), Some(hi)) => {
+                    let s = i64::from(st.s);
+                    let a = 0.5 * ctx.value(&lo.form.combine(2 * s, &st.c, 2));
+                    let b = 0.5 * ctx.value(&hi.form.combine(2 * s, &st.c, 2));
+                    Some((a.min(b), a.max(b)))
+                }
+                _ => None,
+            }
+        }
+    };
+    let direction = if steps[0].nd.sense > 0 {
+        Direction::Ccw
+    } else {
+        Direction::Cw
+    };
+    let landing: Vec<f64> = (0..m).map(|k| rho[(k + m - 1) % m]).collect();
+    let cycle = RobustCycle {
+        edges: edges.to_vec(),
+        direction,
+        apexes,
+        rotation_per_lap: angles.iter().sum(),
+        step_angles: angles,
+        apex_distances: rho,
+        landing_distances: landing,
+        grip_centres: grip,
+        slack: Slack {
+            value: if diameter > 0.0 {
+                min_margin / diameter
+            } else {
+                0.0
+            },
+            min_margin,
+            steps: slack_steps,
+        },
+        schedule,
+        fingers,
+        lap,
+        free_range,
+    };
+    Ok(Found { cycle, margin2 })
+}
+
+/// The outcome of [`check_walk`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum WalkCheck {
+    /// Feasible: the certificate (edges as given, not rotated).
+    Feasible(Box<RobustCycle>),
+    /// Not a robust cycle, and why.
+    Infeasible(WalkFailure),
+}
+
+impl WalkCheck {
+    /// Is the walk a robust cycle?
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, WalkCheck::Feasible(_))
+    }
+}
+
+/// Decides whether the closed walk `E_0 .. E_{m-1}` (`edges`) is a robust cycle (SPEC 6),
+/// exactly, and classifies the failure: structure (strict pairs, one sense, no
+/// backtracking), the normals' positive span, the lap condition (drift for a translation
+/// lap), the fixed fingers' interval conditions, then the tracker condition.
+///
+/// # Errors
+/// None for a valid polygon; failures of the walk are in [`WalkCheck::Infeasible`].
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, cycle::{check_walk, WalkCheck, WalkFailure}};
+/// let t = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+/// let WalkCheck::Feasible(c) = check_walk(&t, &[0, 2, 1]).unwrap() else { panic!() };
+/// assert!((c.rotation_per_lap - std::f64::consts::PI).abs() < 1e-12);
+/// assert!((c.landing_distances[1] - 2.491020284850828).abs() < 1e-12);
+/// assert_eq!(check_walk(&t, &[0, 1]).unwrap(), WalkCheck::Infeasible(WalkFailure::TooShort));
+/// ```
+pub fn check_walk(p: &Polygon, edges: &[usize]) -> Result<WalkCheck> {
+    if edges.len() > 4096 {
+        return Err(Error::InvalidInput(format!(
+            "a walk of {} edges is too long to check (at most 4096)",
+            edges.len()
+        )));
+    }
+    let ctx = Ctx::new(p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+    Ok(match check(&ctx, edges) {
+        Ok(found) => WalkCheck::Feasible(Box::new(found.cycle)),
+        Err(f) => WalkCheck::Infeasible(f),
+    })
+}
