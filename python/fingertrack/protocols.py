@@ -116,7 +116,8 @@ class Step:
     start_pose, end_pose : (phi, t)
         World pose of the object at the start and at the end of the step.
     start_contacts, end_contacts : (3, 2) arrays
-        Object-frame contacts (rows fixed, fixed, tracker).
+        Object-frame contacts (rows fixed, fixed, tracker); the fixed rows of
+        ``start_contacts`` are the points the step's grip is built from.
     grip_centre_start, grip_centre_end : (2,) arrays
         Object-frame grip centre.
     blocked_by : str or None
@@ -385,6 +386,10 @@ class _Runner:
             )
         psi = sign * mag
         start = grip.contacts(0.0, frame="object")
+        # the fixed rows are the very points the grip was built from, so that a replay
+        # rebuilds the identical grip (projection onto an edge is not idempotent in floats)
+        start[0] = _foot(self.P, fixed[0][1], self.g)
+        start[1] = _foot(self.P, fixed[1][1], self.g)
         end = grip.contacts(psi, frame="object")
         g_end = grip.grip_centre_object(psi)
         gphi, gt = grip.pose(psi)
