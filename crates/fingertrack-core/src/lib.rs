@@ -11,7 +11,8 @@
 //! | edge shadows, extended shadow polygon | Defs 3.1, 3.2 | [`shadow`] |
 //! | wedge of a pair: apex, rays, exact pairing predicates | Defs 3.3, Prop 3.2 | [`wedge`] |
 //! | pairing graph (literal, strict), weights | Defs 3.3, 3.4, 3.6, Prop 3.2 | [`pairing`] |
-//! | step graph, robust cycles, certificates, verdict | Defs 3.5, 3.6, Thm 3.7 | [`cycle`] |
+//! | step graph, robust cycles, certificates | Defs 3.5, 3.6, Thm 3.7 | [`cycle`] |
+//! | verdict (rotatable / not rotatable / unknown) with certificate or proof | Thm 3.7 | [`analysis`] |
 //! | seeded test polygons: random convex (Valtr), arc over a long edge, pizza slice | SPEC 4, 5, 9 | [`random`] |
 //! | grips: centre, apex, circle, pose, icr, pusher, sense, one-step limits, blocking | Props 2.1-2.8, 2.12, Cor 2.13 | [`grip`] |
 //!
@@ -19,6 +20,7 @@
 //! with inward normal `perp(t_i)`.
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod cycle;
 pub mod error;
 pub mod geometry;

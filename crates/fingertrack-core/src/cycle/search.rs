@@ -109,6 +109,8 @@ pub struct SearchStats {
     pub fixed_point_converged: bool,
     /// Closed walks whose lap condition was evaluated.
     pub walks_closed: u64,
+    /// Candidate arcs whose compatibility needed the exact path.
+    pub compat_exact: u64,
 }
 
 /// The result of [`search_cycles`].
@@ -655,6 +657,7 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     let g = build_graph(&ctx, &pairs);
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();
+    res.stats.compat_exact = g.exact_compat;
     let fp = fixed_point(&ctx, &g);
     res.stats.n_cyclic_nodes = fp.n_cyclic;
     res.stats.n_residual_nodes = fp.n_residual;

@@ -5,9 +5,7 @@
 //! positions; every decision (sense, compatibility) is exact: interval filter first, then the
 //! radical forms of [`super::quantity`].
 
-use super::quantity::{
-    det_sign, dot_sgn, lambda, prim_iv, ray_sigma, tau, touches_line, Ctx, Form, Prim,
-};
+use super::quantity::{det_sign, dot_sgn, prim_iv, tau, touches_line, Ctx, Form, Prim};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::grip::Direction;
@@ -181,8 +179,6 @@ pub(crate) struct ArcData {
 /// Internal step graph (CSR).
 pub(crate) struct Graph {
     pub(crate) nodes: Vec<NodeData>,
-    /// Nodes with first edge `e` are `first[e]..first[e+1]`.
-    pub(crate) first: Vec<u32>,
     /// Out-arcs of node `v` are `arcs[out[v]..out[v+1]]`.
     pub(crate) out: Vec<u32>,
     pub(crate) arcs: Vec<ArcData>,
@@ -191,24 +187,10 @@ pub(crate) struct Graph {
 }
 
 impl Graph {
-    /// The index of node `(i, j)`.
-    pub(crate) fn node_index(&self, i: usize, j: usize) -> Option<usize> {
-        let (a, b) = (self.first[i] as usize, self.first[i + 1] as usize);
-        self.nodes[a..b]
-            .binary_search_by_key(&(j as u32), |nd| nd.j)
-            .ok()
-            .map(|k| a + k)
-    }
-
     /// Out-arcs of `v` as `(arc index, arc)`.
     pub(crate) fn out_arcs(&self, v: usize) -> impl Iterator<Item = (usize, &ArcData)> {
         let (a, b) = (self.out[v] as usize, self.out[v + 1] as usize);
         (a..b).map(move |k| (k, &self.arcs[k]))
-    }
-
-    /// The source node of arc `a` (binary search in the CSR offsets).
-    pub(crate) fn arc_from(&self, a: usize) -> usize {
-        self.out.partition_point(|&o| o as usize <= a) - 1
     }
 }
 
@@ -389,18 +371,9 @@ pub(crate) fn compatible(ctx: &Ctx, a: &NodeData, b: &NodeData, exact_count: &mu
     nonempty(ctx, &lows, &ups).unwrap_or(true)
 }
 
-/// The strict pairs `(i, j)`, `i < j`, of the polygon (exact).
+/// The strict pairs `(i, j)`, `i < j`, of the polygon (exact; [`crate::pairing::strict_pairs`]).
 pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
-    let n = p.n();
-    let mut v = Vec::new();
-    for i in 0..n {
-        for j in i + 1..n {
-            if crate::wedge::strict_pairable(p, i, j) {
-                v.push((i, j));
-            }
-        }
-    }
-    Ok(v)
+    crate::pairing::strict_pairs(p)
 }
 
 /// Builds the internal step graph from the strict pairs.
@@ -493,7 +466,6 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
     }
     Graph {
         nodes,
-        first,
         out,
         arcs,
         exact_compat,
@@ -814,25 +786,4 @@ pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f
         }
     }
     Some((lo, hi))
-}
-
-/// `lambda` in f64 (apex output helpers).
-#[allow(dead_code)]
-pub(crate) fn apex_f64(p: &Polygon, i: usize, j: usize) -> Point {
-    let l = lambda::<Interval>(p, i, j).mid();
-    let v = p.vertex(i);
-    let d = p.edge_vector(i);
-    Point::new(v.x + l * d.x, v.y + l * d.y)
-}
-
-/// The sense of the ordered pair `(i, j)` (exact; 0 for parallel edges).
-#[allow(dead_code)]
-pub(crate) fn pair_sense(p: &Polygon, i: usize, j: usize) -> i8 {
-    -det_sign(p, i, j)
-}
-
-/// `sigma(x; y)` re-exported for the walk code.
-#[allow(dead_code)]
-pub(crate) fn sigma(p: &Polygon, x: usize, y: usize) -> i8 {
-    ray_sigma(p, x, y)
 }
