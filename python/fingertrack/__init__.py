@@ -29,6 +29,7 @@ from fingertrack.errors import (
     NotConvexError,
 )
 from fingertrack.geometry import Polygon, arc_over_long_edge, pizza_slice, random_convex_polygon
+from fingertrack.graph import PairTable, pairing_graph, pairing_table
 from fingertrack.grip import Grip
 from fingertrack.replay import Trajectory, replay
 
@@ -46,11 +47,14 @@ __all__ = [
     "InvalidInputTypeError",
     "InvalidPolygonError",
     "NotConvexError",
+    "PairTable",
     "Polygon",
     "Trajectory",
     "__version__",
     "arc_over_long_edge",
     "errors",
+    "pairing_graph",
+    "pairing_table",
     "pizza_slice",
     "protocols",
     "random_convex_polygon",

@@ -1,6 +1,8 @@
 # Hand-written stubs of the Rust extension fingertrack._fingertrack (crates/fingertrack-py).
 # Only the modules of the fingertrack package import it; users see fingertrack.*.
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -58,4 +60,11 @@ class Grip:
 def random_convex_polygon(n: int, seed: int) -> NDArray[np.float64]: ...
 def arc_over_long_edge(n: int) -> NDArray[np.float64]: ...
 def pizza_slice(n: int) -> NDArray[np.float64]: ...
+def pairing_columns(
+    polygon: Polygon,
+    rule: str = "strict",
+    method: str = "auto",
+    restricted: bool = False,
+    min_theta: float = 0.0,
+) -> dict[str, Any]: ...
 def _debug_panic(message: str) -> None: ...

@@ -8,6 +8,7 @@
 mod convert;
 mod errors;
 mod grip;
+mod pairing;
 mod polygon;
 mod random;
 
@@ -26,6 +27,7 @@ fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<polygon::PyPolygon>()?;
     random::register(m)?;
+    pairing::register(m)?;
     grip::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())
