@@ -188,7 +188,9 @@ def test_tv1_prop24_correct_and_printed_wrong(tv1: Any) -> None:
     np.testing.assert_allclose(g.prop24_translation(phi), v["prop24_t_world"], atol=TOL)
     # S = T^-1 has blocks R = rot(-phi), u = -R t
     R = np.array(v["prop24_S_rotation_block"]).reshape(2, 2)
-    np.testing.assert_allclose(R, [[math.cos(phi), math.sin(phi)], [-math.sin(phi), math.cos(phi)]], atol=TOL)
+    np.testing.assert_allclose(
+        R, [[math.cos(phi), math.sin(phi)], [-math.sin(phi), math.cos(phi)]], atol=TOL
+    )
     u_true = -R @ t
     np.testing.assert_allclose(u_true, v["prop24_u_S"], atol=TOL)
     np.testing.assert_allclose(g.prop24_u(phi), v["prop24_u_corrected"], atol=TOL)
@@ -267,9 +269,9 @@ def test_validation_messages() -> None:
     with pytest.raises(InvalidGripError, match="positively span"):
         ft.Grip(R, fixed=[(0, (1, 0)), (1, (2, 0.5))], tracker=2)
     # an obtuse apex: the tracker's foot falls off the short edge
-    O = ft.Polygon([[0, 0], [10, 0], [9, 1]])
+    obt = ft.Polygon([[0, 0], [10, 0], [9, 1]])
     with pytest.raises(InvalidGripError, match="foot"):
-        ft.Grip(O, fixed=[(0, (1, 0)), (2, (0.9, 0.1))], tracker=1)
+        ft.Grip(obt, fixed=[(0, (1, 0)), (2, (0.9, 0.1))], tracker=1)
     with pytest.raises(InvalidInputError, match="exactly two"):
         ft.Grip(T, fixed=[(0, P)], tracker=1)
     with pytest.raises(InvalidInputError, match="direction"):

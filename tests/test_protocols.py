@@ -53,7 +53,9 @@ def test_tv2_exact_cycle(vectors: dict[str, Any]) -> None:
         np.testing.assert_allclose(end[e], start[e], atol=1e-9)
     # the two fixed fingers of each step stay put in the world
     for s in plan.steps:
-        np.testing.assert_allclose(s.start_contacts_world()[:2], s.end_contacts_world()[:2], atol=1e-9)
+        np.testing.assert_allclose(
+            s.start_contacts_world()[:2], s.end_contacts_world()[:2], atol=1e-9
+        )
 
 
 @given(st.one_of(acute_triangles(500), obtuse_triangles(500)), st.floats(0.05, 0.95))
@@ -123,7 +125,9 @@ def test_robust_start_interval_is_sharp(vectors: dict[str, Any]) -> None:
         plan = pr.robust_triangle(T, x0=float(x0), laps=4)
         assert plan.ok, plan.failure
         # 6-periodic: x -> 2x* - x every lap
-        np.testing.assert_allclose(plan.steps[5].grip_centre_end, plan.steps[0].grip_centre_start, atol=1e-9)
+        np.testing.assert_allclose(
+            plan.steps[5].grip_centre_end, plan.steps[0].grip_centre_start, atol=1e-9
+        )
     # just outside the upper end the run fails within two laps
     bad = pr.robust_triangle(T, x0=iv.hi + 0.05, laps=2)
     assert not bad.ok
@@ -177,11 +181,15 @@ def test_algorithm_21_tracks_with_every_finger_in_turn() -> None:
     # per lap, each step by its apex angle (v1, v2, v0)
     assert {f: e for s in plan.steps for f, e in [*s.fixed, s.tracker]} == {0: 2, 1: 0, 2: 1}
     ang = pr._angles_of(T)
-    assert [s.rotation for s in plan.steps[:3]] == pytest.approx([-ang[1], -ang[2], -ang[0]], abs=1e-9)
+    assert [s.rotation for s in plan.steps[:3]] == pytest.approx(
+        [-ang[1], -ang[2], -ang[0]], abs=1e-9
+    )
     assert plan.total_rotation == pytest.approx(-3 * math.pi, abs=1e-9)
     # fixed fingers never move in the world during a step; the trackers take over in place
     for s in plan.steps:
-        np.testing.assert_allclose(s.start_contacts_world()[:2], s.end_contacts_world()[:2], atol=1e-9)
+        np.testing.assert_allclose(
+            s.start_contacts_world()[:2], s.end_contacts_world()[:2], atol=1e-9
+        )
     w = world_contacts_by_finger(plan)
     for a, s in zip(w[1:], plan.steps[:-1], strict=True):
         end = s.end_contacts_world()
@@ -235,17 +243,17 @@ def test_algorithm_22_roles_rotate_through_four_fingers() -> None:
 
 
 def test_paper_release_index_mod_3_never_frees_f3_again() -> None:
-    t, l = 0, 3
+    free = 3
     freed = []
     for _ in range(12):
-        t, l = l, (l + 1) % 3  # the printed Algorithm 2.2
-        freed.append(l)
+        free = (free + 1) % 3  # the printed Algorithm 2.2: t = l; l = (l + 1) mod 3
+        freed.append(free)
     assert 3 not in freed
-    t, l = 0, 3
+    free = 3
     freed = []
     for _ in range(12):
-        t, l = l, (l + 3) % 4  # the fix
-        freed.append(l)
+        free = (free + 3) % 4  # the fix
+        freed.append(free)
     assert set(freed) == {0, 1, 2, 3}
 
 

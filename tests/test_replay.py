@@ -48,26 +48,28 @@ def stand_in(P: ft.Polygon, edges: list[int], direction: str = "ccw") -> StandIn
     l_k = |V_{k-1} V_k|, x_j = 1/2 sum (-1)^i l_{j+i}, F_k at distance x_k from V_{k-1} on E_k."""
     m = len(edges)
     V = np.array([_meet(P, edges[k], edges[(k + 1) % m]) for k in range(m)])
-    l = np.array([np.linalg.norm(V[k] - V[k - 1]) for k in range(m)])
-    x = np.array([0.5 * sum((-1) ** i * l[(j + i) % m] for i in range(m)) for j in range(m)])
-    F = np.array([V[k - 1] + x[k] * (V[k] - V[k - 1]) / l[k] for k in range(m)])
+    lens = np.array([np.linalg.norm(V[k] - V[k - 1]) for k in range(m)])
+    x = np.array([0.5 * sum((-1) ** i * lens[(j + i) % m] for i in range(m)) for j in range(m)])
+    F = np.array([V[k - 1] + x[k] * (V[k] - V[k - 1]) / lens[k] for k in range(m)])
     theta = []
     for k in range(m):
         u = F[k] - V[k]
         w = F[(k + 1) % m] - V[k]
         theta.append(abs(math.atan2(u[0] * w[1] - u[1] * w[0], u @ w)))
-    return StandInCycle(
-        tuple(edges), direction, V, np.array(theta), x, F, float(sum(theta))
-    )
+    return StandInCycle(tuple(edges), direction, V, np.array(theta), x, F, float(sum(theta)))
 
 
-def on_edge_params(P: ft.Polygon, obj: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def on_edge_params(
+    P: ft.Polygon, obj: np.ndarray, edges: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     V = P.vertices
     a = V[edges]
     b = V[(edges + 1) % P.n]
     d = b - a
     s = np.einsum("...i,...i->...", obj - a, d) / np.einsum("...i,...i->...", d, d)
-    off = np.abs(d[..., 0] * (obj - a)[..., 1] - d[..., 1] * (obj - a)[..., 0]) / np.linalg.norm(d, axis=-1)
+    off = np.abs(d[..., 0] * (obj - a)[..., 1] - d[..., 1] * (obj - a)[..., 0]) / np.linalg.norm(
+        d, axis=-1
+    )
     return s, off
 
 
@@ -102,7 +104,9 @@ def check_cycle_replay(P: ft.Polygon, cyc: Any, laps: int = 2, k: int = 17) -> f
             sign * cyc.step_angles[kk], abs=1e-9
         )
         # each step ends with the grip centre on the leading fixed contact (E_{k+1})
-        np.testing.assert_allclose(tr.grip_centre[sl.stop - 1], tr.contacts[sl.stop - 1, 1], atol=tol)
+        np.testing.assert_allclose(
+            tr.grip_centre[sl.stop - 1], tr.contacts[sl.stop - 1, 1], atol=tol
+        )
         # normals concurrent (at the world grip centre) and positively spanning
         for q in range(sl.start, sl.stop, 4):
             G = tr.grip_centre[q]
@@ -112,8 +116,11 @@ def check_cycle_replay(P: ft.Polygon, cyc: Any, laps: int = 2, k: int = 17) -> f
                 c = tr.contacts[q, r]
                 assert abs(n[0] * (G - c)[1] - n[1] * (G - c)[0]) / np.linalg.norm(n) <= tol
         ds = [P.edge(int(e))[1] - P.edge(int(e))[0] for e in want]
-        dets = [ds[0][0] * ds[1][1] - ds[0][1] * ds[1][0], ds[1][0] * ds[2][1] - ds[1][1] * ds[2][0],
-                ds[2][0] * ds[0][1] - ds[2][1] * ds[0][0]]
+        dets = [
+            ds[0][0] * ds[1][1] - ds[0][1] * ds[1][0],
+            ds[1][0] * ds[2][1] - ds[1][1] * ds[2][0],
+            ds[2][0] * ds[0][1] - ds[2][1] * ds[0][0],
+        ]
         assert all(x > 0 for x in dets) or all(x < 0 for x in dets)
     # each lap returns the object-frame configuration and turns by rotation_per_lap
     sign = 1 if cyc.direction == "ccw" else -1
@@ -121,7 +128,10 @@ def check_cycle_replay(P: ft.Polygon, cyc: Any, laps: int = 2, k: int = 17) -> f
         first = lap * m * k
         last = (lap + 1) * m * k - 1
         assert tr.phi[last] - tr.phi[first] == pytest.approx(sign * cyc.rotation_per_lap, abs=1e-9)
-        a, b = by_edge(obj[last], tr.contact_edges[last]), by_edge(obj[first], tr.contact_edges[first])
+        a, b = (
+            by_edge(obj[last], tr.contact_edges[last]),
+            by_edge(obj[first], tr.contact_edges[first]),
+        )
         for e in set(a) & set(b):
             np.testing.assert_allclose(a[e], b[e], atol=1e-8 * scale)
         # and the next lap starts where this one started (object frame)
@@ -185,7 +195,11 @@ def test_real_certificates_replay() -> None:
         [[0, 0], [6, 0], [2, 5]],
     ]
     for _ in range(20):
-        shapes.append(ft.random_convex_polygon(int(rng.integers(3, 9)), seed=int(rng.integers(1 << 30))).vertices)
+        shapes.append(
+            ft.random_convex_polygon(
+                int(rng.integers(3, 9)), seed=int(rng.integers(1 << 30))
+            ).vertices
+        )
     replayed = 0
     for v in shapes:
         P = ft.Polygon(v)
@@ -210,7 +224,9 @@ def test_plan_replay_matches_the_plan(coords: Any) -> None:
         last = (b + 1) * 6 - 1
         assert tr.phi[last] == pytest.approx(s.end_pose[0], abs=1e-12)
         np.testing.assert_allclose(tr.t[last], s.end_pose[1], atol=1e-9 * P.diameter)
-        np.testing.assert_allclose(tr.contacts[b * 6], s.start_contacts_world(), atol=1e-9 * P.diameter)
+        np.testing.assert_allclose(
+            tr.contacts[b * 6], s.start_contacts_world(), atol=1e-9 * P.diameter
+        )
 
 
 def test_plan_laps_need_a_periodic_plan(vectors: dict[str, Any]) -> None:
@@ -234,9 +250,9 @@ def test_plan_laps_need_a_periodic_plan(vectors: dict[str, Any]) -> None:
 
 def test_a_certificate_that_does_not_replay_is_an_internal_error() -> None:
     # an obtuse triangle's "cycle" (no real certificate exists): replay refuses it loudly
-    O = ft.Polygon([[0, 0], [10, 0], [1, 1]])
+    obt = ft.Polygon([[0, 0], [10, 0], [1, 1]])
     with pytest.raises(InternalError, match="does not replay"):
-        ft.replay(O, stand_in(O, [0, 2, 1]))
+        ft.replay(obt, stand_in(obt, [0, 2, 1]))
 
 
 def test_trajectory_to_dict() -> None:

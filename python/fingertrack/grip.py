@@ -31,7 +31,7 @@ LimitReason(role='fixed0', edge=0, end='start', vertex=0)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal, overload
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -52,7 +52,6 @@ __all__ = [
 #: not exactly on its edge is projected onto it (SPEC 7).
 DEFAULT_ON_EDGE_TOL = 1e-12
 
-Direction = Literal["ccw", "cw"]
 _ROLES = ("fixed0", "fixed1", "tracker")
 
 
@@ -174,9 +173,7 @@ class Grip:
         try:
             pairs = list(fixed)
         except TypeError:
-            raise InvalidInputError(
-                "fixed must be a list of two (edge, point) pairs"
-            ) from None
+            raise InvalidInputError("fixed must be a list of two (edge, point) pairs") from None
         if len(pairs) != 2:
             raise InvalidInputError(
                 f"fixed must list exactly two (edge, point) contacts, got {len(pairs)}"
@@ -323,10 +320,14 @@ class Grip:
         e = None if edge is None else _edge_index(edge, self._polygon.n, "edge")
         return int(self._core.sense(_point(x, "x"), e))
 
-    def limit(self, direction: Direction) -> OneStepLimit:
+    def limit(self, direction: str) -> OneStepLimit:
         """The exact one-step limit in ``direction`` with its reason."""
         angle, reason = self._core.limit(_direction(direction))
-        r = None if reason is None else LimitReason(reason[0], int(reason[1]), reason[2], int(reason[3]))
+        r = (
+            None
+            if reason is None
+            else LimitReason(reason[0], int(reason[1]), reason[2], int(reason[3]))
+        )
         return OneStepLimit(float(angle), r)
 
     def limits(self) -> dict[str, float]:
@@ -334,12 +335,12 @@ class Grip:
         contacts on their closed edges (see :meth:`limit` for the reasons)."""
         return {d: self.limit(d).angle for d in ("ccw", "cw")}
 
-    def block_event(self, direction: Direction) -> BlockEvent | None:
+    def block_event(self, direction: str) -> BlockEvent | None:
         """The robust termination event in ``direction`` (see :meth:`block_angle`)."""
         ev = self._core.block_angle(_direction(direction))
         return None if ev is None else BlockEvent(float(ev[0]), ev[1], int(ev[2]))
 
-    def block_angle(self, direction: Direction) -> float | None:
+    def block_angle(self, direction: str) -> float | None:
         """The robust termination angle (SPEC 3 "blocking"): the first rotation magnitude
         in ``direction`` at which the grip centre reaches a fixed contact other than one it
         sits on at pose 0, or None if a contact leaves its edge first."""

@@ -289,7 +289,9 @@ def _signed_angle(u: NDArray[np.float64], v: NDArray[np.float64]) -> float:
 
 def _triangle(P: Polygon) -> Polygon:
     if P.n != 3:
-        raise InvalidInputError(f"this protocol needs a triangle, got a polygon with {P.n} vertices")
+        raise InvalidInputError(
+            f"this protocol needs a triangle, got a polygon with {P.n} vertices"
+        )
     return P
 
 
@@ -459,7 +461,9 @@ def _incircle(P: Polygon) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     return centre, s - side
 
 
-def _start_point(P: Polygon, start: ArrayLike | None, default: NDArray[np.float64]) -> NDArray[np.float64]:
+def _start_point(
+    P: Polygon, start: ArrayLike | None, default: NDArray[np.float64]
+) -> NDArray[np.float64]:
     if start is None:
         return default
     g0 = np.asarray(start, dtype=np.float64)
@@ -611,14 +615,14 @@ def four_finger(
     edge_of: dict[int, int | None] = {0: 2, 1: 0, 2: 1, 3: None}
     run = _Runner(P, g0, on_edge_tol)
     failure: Failure | None = None
-    t, l = 0, 3
+    t, fr = 0, 3
     total = 0.0
     for _ in range(n_steps):
         if remaining is not None and total >= remaining:
             break
-        holding = [f for f in range(4) if f not in (t, l)]
+        holding = [f for f in range(4) if f not in (t, fr)]
         # role order: the finger fixed longer first (the next to be released)
-        holding.sort(key=lambda f: (f - l) % 4, reverse=True)
+        holding.sort(key=lambda f: (f - fr) % 4, reverse=True)
         fixed = tuple((f, int(edge_of[f])) for f in holding)  # type: ignore[arg-type]
         tracker = (t, int(edge_of[t]))  # type: ignore[arg-type]
         failure = run.step(
@@ -627,13 +631,13 @@ def four_finger(
             direction,
             termination,
             value,
-            free=l,
+            free=fr,
             remaining=None if remaining is None else remaining - total,
         )
         if failure is not None:
             break
         total += abs(run.steps[-1].rotation)
-        new_t, new_l = l, (l + 3) % 4
+        new_t, new_l = fr, (fr + 3) % 4
         released_edge = edge_of[new_l]
         assert released_edge is not None
         place_point = _foot(P, released_edge, run.g)
@@ -645,7 +649,7 @@ def four_finger(
         )
         edge_of[new_t] = released_edge
         edge_of[new_l] = None
-        t, l = new_t, new_l
+        t, fr = new_t, new_l
     return Plan(
         "four_finger",
         P,
@@ -663,8 +667,9 @@ def _triple_triangle(
     P: Polygon, edges: Sequence[int]
 ) -> tuple[tuple[int, int, int], NDArray[np.float64]]:
     """Orders a triple of edges counter-clockwise by direction (as E0, E1, E2 of a triangle,
-    rotated so that the smallest index comes first) and returns it with the vertices A, B, C of the triangle their lines bound
-    (A = line(E2) ∩ line(E0), B = line(E0) ∩ line(E1), C = line(E1) ∩ line(E2))."""
+    rotated so that the smallest index comes first) and returns it with the vertices A, B, C
+    of the triangle their lines bound (A = line(E2) ∩ line(E0), B = line(E0) ∩ line(E1),
+    C = line(E1) ∩ line(E2))."""
     if len(edges) != 3 or len(set(edges)) != 3:
         raise InvalidInputError(f"edges must be three distinct edge indices, got {edges!r}")
     for e in edges:
@@ -812,7 +817,9 @@ def exact_cycle(
             )
         return plan
     first = Grip(
-        P, fixed=[(e0, _foot(P, e0, g0a)), (e2, _foot(P, e2, g0a))], tracker=e1,
+        P,
+        fixed=[(e0, _foot(P, e0, g0a)), (e2, _foot(P, e2, g0a))],
+        tracker=e1,
         on_edge_tol=on_edge_tol,
     )
     a = 0.9 * first.limit("ccw").angle
@@ -969,7 +976,10 @@ def robust_triangle(
     for _lap in range(int(laps)):
         for _apex, leave, land, trk in seq:
             failure = run.step(
-                ((finger[leave], leave), (finger[land], land)), (finger[trk], trk), direction, "block"
+                ((finger[leave], leave), (finger[land], land)),
+                (finger[trk], trk),
+                direction,
+                "block",
             )
             if failure is not None:
                 break
@@ -1043,13 +1053,16 @@ def robust(
 def _wrenches(P: Polygon, contacts: Sequence[tuple[int, ArrayLike]]) -> list[tuple[Fraction, ...]]:
     """Exact planar wrenches ``(n, det(x, n))`` of frictionless contacts, with the unnormalised
     inward normal ``perp(d)`` (a positive scale does not change positive spanning)."""
-    out = []
+    out: list[tuple[Fraction, ...]] = []
     for e, x in contacts:
         e = int(e)
         if not 0 <= e < P.n:
             raise InvalidInputError(f"edge {e} is out of range (the polygon has {P.n} edges)")
         a, b = P.edge(e)
-        dx, dy = Fraction(float(b[0])) - Fraction(float(a[0])), Fraction(float(b[1])) - Fraction(float(a[1]))
+        dx, dy = (
+            Fraction(float(b[0])) - Fraction(float(a[0])),
+            Fraction(float(b[1])) - Fraction(float(a[1])),
+        )
         nx, ny = -dy, dx
         px, py = (Fraction(float(c)) for c in np.asarray(x, dtype=np.float64))
         out.append((nx, ny, px * ny - py * nx))
@@ -1148,7 +1161,9 @@ def equilibrium_grasp(
     if den == 0:
         return False
     # lines: det(x, n) = tau  <=>  n_y x - n_x y = tau
-    gx = (f[0][2] * (-f[1][0]) - f[1][2] * (-f[0][0])) / (f[0][1] * (-f[1][0]) - f[1][1] * (-f[0][0]))
+    gx = (f[0][2] * (-f[1][0]) - f[1][2] * (-f[0][0])) / (
+        f[0][1] * (-f[1][0]) - f[1][1] * (-f[0][0])
+    )
     gy = (f[0][1] * f[1][2] - f[1][1] * f[0][2]) / (f[0][1] * (-f[1][0]) - f[1][1] * (-f[0][0]))
     nx, ny, tau = f[2]
     dist = abs(ny * gx - nx * gy - tau) / math.hypot(nx, ny)
@@ -1158,7 +1173,9 @@ def equilibrium_grasp(
 # ------------------------------------------------------------------------------------------
 # Algorithm 3.1
 # ------------------------------------------------------------------------------------------
-def _clip(poly: list[tuple[Fraction, Fraction]], a: Fraction, b: Fraction, c: Fraction) -> list[tuple[Fraction, Fraction]]:
+def _clip(
+    poly: list[tuple[Fraction, Fraction]], a: Fraction, b: Fraction, c: Fraction
+) -> list[tuple[Fraction, Fraction]]:
     """Clips a convex polygon (exact) by the closed half-plane ``a x + b y + c >= 0``."""
     out: list[tuple[Fraction, Fraction]] = []
     m = len(poly)
@@ -1220,7 +1237,9 @@ def shadow_region(P: Polygon | ArrayLike, edges: Sequence[int]) -> NDArray[np.fl
 def _positively_span3(P: Polygon, i: int, j: int, k: int) -> bool:
     def d(e: int) -> tuple[Fraction, Fraction]:
         a, b = P.edge(e)
-        return Fraction(float(b[0])) - Fraction(float(a[0])), Fraction(float(b[1])) - Fraction(float(a[1]))
+        return Fraction(float(b[0])) - Fraction(float(a[0])), Fraction(float(b[1])) - Fraction(
+            float(a[1])
+        )
 
     di, dj, dk = d(i), d(j), d(k)
 
@@ -1253,7 +1272,9 @@ def equilibrium_triples(P: Polygon | ArrayLike) -> list[tuple[int, int, int]]:
     return out
 
 
-def transition_graph(P: Polygon | ArrayLike, V: Sequence[tuple[int, int, int]] | None = None) -> Any:
+def transition_graph(
+    P: Polygon | ArrayLike, V: Sequence[tuple[int, int, int]] | None = None
+) -> Any:
     """Algorithm 3.1's transition graph ``S`` as a ``networkx.Graph``: a node per triple of
     ``V``, an edge between two triples that share two edges and whose four shadows share a
     point (a grip centre there lets a fourth finger take over on the new edge while the

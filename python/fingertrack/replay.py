@@ -134,7 +134,9 @@ def replay(
     if int(laps) != laps or laps < 0:
         raise InvalidInputError(f"laps must be a non-negative integer, got {laps!r}")
     if int(samples_per_step) != samples_per_step or samples_per_step < 2:
-        raise InvalidInputError(f"samples_per_step must be an integer >= 2, got {samples_per_step!r}")
+        raise InvalidInputError(
+            f"samples_per_step must be an integer >= 2, got {samples_per_step!r}"
+        )
     laps = int(laps)
     k = int(samples_per_step)
     if _is_cycle(plan_or_cycle):
