@@ -326,3 +326,111 @@ fn limits_and_blocks_agree_with_world_root_find() {
         }
     }
 }
+
+#[test]
+fn exact_sitting_start_with_zero_tolerance() {
+    // A(0,0), B(8,0), C(4,8) is acute; X0 = (5,0), its foot (1,2) on CA is exact in binary,
+    // so G = X0 exactly: the start of a robust step, decided with no tolerance at all
+    let tri = Polygon::new(&[[0.0, 0.0], [8.0, 0.0], [4.0, 8.0]]).unwrap();
+    let strict = GripOptions { on_edge_tol: 0.0 };
+    let g = Grip::with_options(
+        std::sync::Arc::new(tri.clone()),
+        [(0, Point::new(5.0, 0.0)), (2, Point::new(1.0, 2.0))],
+        1,
+        strict,
+    )
+    .unwrap();
+    assert_eq!(g.centre(), Point::new(5.0, 0.0));
+    assert!(g.sits_on(Role::Fixed0) && !g.sits_on(Role::Fixed1));
+    let b = g.block_angle(Direction::Ccw).unwrap();
+    let angle_a = (2.0f64).atan2(1.0);
+    assert!(close(b.angle, angle_a, 1e-12) && b.role == Role::Fixed1);
+    // G lands on CA at distance 5 from A
+    let gl = g.g_object(b.angle);
+    assert!(close(gl.coords.norm(), 5.0, 1e-12) && close(gl.y, 2.0 * gl.x, 1e-12));
+    // clockwise, G leaves AB inward and reaches no fixed contact before Q reaches A
+    assert!(g.block_angle(Direction::Cw).is_none());
+}
+
+#[test]
+fn contact_at_a_vertex_leaves_at_once_or_moves_inward() {
+    // fixed contact exactly at vertex A on AB, moving outward under ccw rotation
+    let tri = Polygon::new(&[[0.0, 0.0], [8.0, 0.0], [4.0, 8.0]]).unwrap();
+    let g = Grip::new(
+        &tri,
+        [(0, Point::new(0.0, 0.0)), (1, Point::new(6.0, 4.0))],
+        2,
+    )
+    .unwrap();
+    let ws = WorldSolver {
+        poly: &tri,
+        fixed: [(0, Point::new(0.0, 0.0)), (1, Point::new(6.0, 4.0))],
+        tracker: 2,
+    };
+    for dir in [Direction::Ccw, Direction::Cw] {
+        let lim = g.limit(dir);
+        let num = ws.limit(dir.sign(), 2.0 * PI);
+        assert!(
+            (lim.angle - num).abs() < 1e-6,
+            "{dir}: {} vs {num}",
+            lim.angle
+        );
+    }
+    let zero = [g.limit(Direction::Ccw), g.limit(Direction::Cw)]
+        .into_iter()
+        .filter(|l| l.angle == 0.0)
+        .collect::<Vec<_>>();
+    assert_eq!(
+        zero.len(),
+        1,
+        "exactly one direction leaves the vertex at once"
+    );
+    let r = zero[0].reason.unwrap();
+    assert_eq!(
+        (r.role, r.edge, r.end, r.vertex),
+        (Role::Fixed0, 0, EdgeEnd::Start, 0)
+    );
+}
+
+#[test]
+fn tracker_foot_exactly_at_a_vertex() {
+    // A(0,0), B(40,0), C(20,40); G = (30,-5) lies on the inward normal line of BC at B, so
+    // the tracker's foot is exactly B (the start of edge 1): valid (closed edge), and one
+    // direction of rotation moves it off at once
+    let tri = Polygon::new(&[[0.0, 0.0], [40.0, 0.0], [20.0, 40.0]]).unwrap();
+    let fixed = [(0, Point::new(30.0, 0.0)), (2, Point::new(4.0, 8.0))];
+    let strict = GripOptions { on_edge_tol: 0.0 };
+    let g = Grip::with_options(std::sync::Arc::new(tri.clone()), fixed, 1, strict).unwrap();
+    assert_eq!(g.centre(), Point::new(30.0, -5.0));
+    assert_eq!(g.side_at_zero(Role::Tracker, false), 0);
+    let ws = WorldSolver {
+        poly: &tri,
+        fixed,
+        tracker: 1,
+    };
+    let mut at_once = 0;
+    for dir in [Direction::Ccw, Direction::Cw] {
+        let lim = g.limit(dir);
+        let num = ws.limit(dir.sign(), 2.0 * PI);
+        assert!(
+            (lim.angle - num).abs() < 1e-6,
+            "{dir}: {} vs {num}",
+            lim.angle
+        );
+        if lim.angle == 0.0 {
+            at_once += 1;
+            let r = lim.reason.unwrap();
+            assert_eq!(
+                (r.role, r.edge, r.end, r.vertex),
+                (Role::Tracker, 1, EdgeEnd::Start, 1)
+            );
+        }
+    }
+    assert_eq!(at_once, 1);
+    // with the first contact moved by 0.5, the tracker's foot falls before B: an error
+    let off = [(0, Point::new(30.5, 0.0)), (2, Point::new(4.0, 8.0))];
+    match Grip::new(&tri, off, 1) {
+        Err(Error::InvalidGrip(m)) => assert!(m.contains("foot"), "{m}"),
+        other => panic!("expected the tracker's foot off its edge, got {other:?}"),
+    }
+}
