@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fingertrack as ft
@@ -64,57 +64,88 @@ class World:
         return {"t": t, "obj": [*obj, m], "g": g, "g_world": rot(phi, g) + t}
 
     def params(self, phi: float) -> list[float]:
-        st_ = self.solve(phi)
+        return self.params_many(np.array([phi]))[0].tolist()
+
+    def _batch(self, phis: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Vectorised solve: translations (N,2), object contacts (N,3,2), world G (N,2)."""
+        c, s = np.cos(phis), np.sin(phis)
+
+        def R(v: np.ndarray) -> np.ndarray:  # rot(phi) v for each phi
+            return np.stack([c * v[0] - s * v[1], s * v[0] + c * v[1]], axis=-1)
+
+        rows, rhs = [], []
+        for e, f in self.fixed:
+            nm = R(self.normal(e))
+            rows.append(nm)
+            rhs.append(np.einsum("ni,ni->n", nm, f - R(self.edge(e)[0])))
+        M = np.stack(rows, axis=1)  # (N, 2, 2)
+        t = np.linalg.solve(M, np.stack(rhs, axis=1)[..., None])[..., 0]
+        obj = []
+        for _, f in self.fixed:
+            d = f - t
+            obj.append(np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1))
+        (e0, _), (e1, _) = self.fixed
+        m0, m1 = self.normal(e0), self.normal(e1)
+        A = np.column_stack([m0, -m1])
+        sol = np.linalg.solve(A, (obj[1] - obj[0]).T).T
+        g = obj[0] + sol[:, :1] * m0
+        a, b = self.edge(self.k)
+        d = b - a
+        m = a + ((g - a) @ d / (d @ d))[:, None] * d
+        gw = np.stack([c * g[:, 0] - s * g[:, 1], s * g[:, 0] + c * g[:, 1]], axis=-1) + t
+        return t, np.stack([obj[0], obj[1], m], axis=1), gw
+
+    def params_many(self, phis: np.ndarray) -> np.ndarray:
+        _, obj, _ = self._batch(np.asarray(phis, dtype=float))
         out = []
-        for e, x in zip([self.fixed[0][0], self.fixed[1][0], self.k], st_["obj"], strict=True):
+        for r, e in enumerate([self.fixed[0][0], self.fixed[1][0], self.k]):
             a, b = self.edge(e)
             d = b - a
-            out.append(float((x - a) @ d / (d @ d)))
-        return out
+            out.append((obj[:, r] - a) @ d / (d @ d))
+        return np.stack(out, axis=1)
 
-    def limit(self, sign: float, cap: float = 2 * math.pi, steps: int = 4000) -> float:
-        def ok(u: float) -> bool:
-            return all(-1e-12 <= s <= 1 + 1e-12 for s in self.params(sign * u))
+    def limit(self, sign: float, cap: float = 2 * math.pi, steps: int = 20000) -> float:
+        def ok(u: np.ndarray) -> np.ndarray:
+            p = self.params_many(sign * u)
+            return ((p >= -1e-12) & (p <= 1 + 1e-12)).all(axis=1)
 
-        lo = 0.0
-        h = cap / steps
-        for i in range(1, steps + 1):
-            u = i * h
-            if not ok(u):
-                hi = u
-                for _ in range(60):
-                    mid = 0.5 * (lo + hi)
-                    lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-                return 0.5 * (lo + hi)
-            lo = u
-        return math.inf
+        us = np.linspace(0, cap, steps + 1)[1:]
+        bad = np.flatnonzero(~ok(us))
+        if len(bad) == 0:
+            return math.inf
+        hi = float(us[bad[0]])
+        lo = float(us[bad[0] - 1]) if bad[0] > 0 else 0.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if ok(np.array([mid]))[0] else (lo, mid)
+        return 0.5 * (lo + hi)
 
-    def reach(self, sign: float, r: int, cap: float = 2 * math.pi, steps: int = 4000) -> float:
+    def reach(self, sign: float, r: int, cap: float = 2 * math.pi, steps: int = 20000) -> float:
         """First rotation at which the world grip centre reaches fixed contact r."""
         e, f = self.fixed[r]
+        n0 = self.normal(e)
 
-        def val(u: float) -> float:
-            s = self.solve(sign * u)
-            return float((s["g_world"] - f) @ rot(sign * u, self.normal(e)))
+        def val(u: np.ndarray) -> np.ndarray:
+            phis = sign * u
+            _, _, gw = self._batch(phis)
+            c, s = np.cos(phis), np.sin(phis)
+            n = np.stack([c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]], axis=-1)
+            return np.einsum("ni,ni->n", gw - f, n)
 
-        h = cap / steps
-        lo, prev = h / 2, val(h / 2)
-        for i in range(1, steps + 1):
-            u = i * h
-            v = val(u)
-            if v == 0:
-                return u
-            if np.sign(v) != np.sign(prev):
-                hi = u
-                for _ in range(60):
-                    mid = 0.5 * (lo + hi)
-                    if np.sign(val(mid)) == np.sign(prev):
-                        lo = mid
-                    else:
-                        hi = mid
-                return 0.5 * (lo + hi)
-            lo, prev = u, v
-        return math.inf
+        us = np.linspace(0, cap, steps + 1)[1:]
+        v = val(us)
+        flips = np.flatnonzero(np.sign(v[1:]) != np.sign(v[:-1]))
+        if len(flips) == 0:
+            return math.inf
+        lo, hi = float(us[flips[0]]), float(us[flips[0] + 1])
+        s0 = np.sign(v[flips[0]])
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if np.sign(val(np.array([mid]))[0]) == s0:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)
 
 
 # --------------------------------------------------------------------------------------------
@@ -340,6 +371,7 @@ def grips(draw: st.DrawFn, polys: st.SearchStrategy[Any]) -> tuple[ft.Polygon, l
 any_polys = st.one_of(triangles(200), obtuse_triangles(200), convex_polygons(3, 7))
 
 
+@settings(max_examples=300)
 @given(grips(any_polys), st.lists(st.floats(-2.5, 2.5), min_size=1, max_size=6))
 def test_pose_agrees_with_world_solver(spec: Any, phis: list[float]) -> None:
     P, fixed, k = spec
@@ -363,6 +395,7 @@ def test_pose_agrees_with_world_solver(spec: Any, phis: list[float]) -> None:
         np.testing.assert_allclose(world[m, 2], rot(p, obj[m, 2]) + t[m], atol=1e-9 * scale)
 
 
+@settings(max_examples=150)
 @given(grips(st.one_of(triangles(100), obtuse_triangles(100), convex_polygons(3, 6))))
 def test_limits_and_blocks_agree_with_world_root_find(spec: Any) -> None:
     P, fixed, k = spec
