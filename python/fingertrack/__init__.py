@@ -19,6 +19,14 @@ from importlib.metadata import version as _version
 
 from fingertrack import errors, protocols
 from fingertrack._fingertrack import __version__ as _core_version
+from fingertrack.analysis import (
+    Analysis,
+    RobustCycle,
+    analyze,
+    find_robust_cycle,
+    find_robust_cycles,
+    step_graph,
+)
 from fingertrack.errors import (
     FingertrackError,
     InternalError,
@@ -39,6 +47,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = _core_version
 
 __all__ = [
+    "Analysis",
     "FingertrackError",
     "Grip",
     "InternalError",
@@ -49,14 +58,19 @@ __all__ = [
     "NotConvexError",
     "PairTable",
     "Polygon",
+    "RobustCycle",
     "Trajectory",
     "__version__",
+    "analyze",
     "arc_over_long_edge",
     "errors",
+    "find_robust_cycle",
+    "find_robust_cycles",
     "pairing_graph",
     "pairing_table",
     "pizza_slice",
     "protocols",
     "random_convex_polygon",
     "replay",
+    "step_graph",
 ]

@@ -6,6 +6,7 @@
 //! around real work (`py.detach`).
 
 mod convert;
+mod cycle;
 mod errors;
 mod grip;
 mod pairing;
@@ -28,6 +29,7 @@ fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<polygon::PyPolygon>()?;
     random::register(m)?;
     pairing::register(m)?;
+    cycle::register(m)?;
     grip::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())
