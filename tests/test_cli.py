@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -13,7 +14,7 @@ import pytest
 from click.testing import CliRunner
 
 import fingertrack as ft
-from fingertrack.cli import DEMO_PARTS, main
+from fingertrack.cli import DEMO_PARTS, FIELDS, main
 
 TRI = [[0, 0], [6, 0], [2, 5]]
 
@@ -25,16 +26,28 @@ def run(*args: str) -> tuple[int, str, str]:
     return result.exit_code, result.stdout, result.stderr
 
 
-def test_demo_prints_every_part(tmp_path: Path) -> None:
+def test_demo_prints_verdicts_and_certificates(tmp_path: Path) -> None:
     code, out, _ = run("demo", "--out", str(tmp_path / "o"))
     assert code == 0
     for name in DEMO_PARTS:
         assert name in out
+    assert "robust 3-cycle on edges [0, 2, 1]" in out  # TV1 (SPEC 3, Thm 2.14)
+    assert "robust 3-cycle on edges [0, 4, 2]" in out  # TV4
+    assert "obtuse triangle: not_rotatable" in out
     doc = json.loads((tmp_path / "o" / "demo.json").read_text())
     assert [r["id"] for r in doc["rows"]] == list(DEMO_PARTS)
     assert doc["polygons"]["TV1 triangle"] == [[0, 0], [6, 0], [2, 5]]
-    tv4 = next(r for r in doc["rows"] if r["id"] == "TV4 hexagon")
+    rows = {r["id"]: r for r in doc["rows"]}
+    tv4 = rows["TV4 hexagon"]
     assert tv4["n"] == 6 and tv4["convex"] is True and tv4["error"] is None
+    assert tv4["verdict"] == "rotatable" and tv4["cycle"] == [0, 4, 2]
+    assert tv4["rotation_per_lap"] == pytest.approx(math.pi)
+    assert rows["obtuse triangle"]["verdict"] == "not_rotatable"
+    x = doc["analyses"]["TV4 hexagon"]["cycle"]["landing_distances"]
+    assert [round(v / 20, 3) for v in x] == [3.509, 2.491, 2.894]
+    for figure in ("demo.png", "demo.gif"):
+        data = (tmp_path / "o" / figure).read_bytes()
+        assert data[:4] in (b"\x89PNG", b"GIF8") and len(data) > 1000
 
 
 def test_analyze_json_single_and_list(tmp_path: Path) -> None:
@@ -47,8 +60,11 @@ def test_analyze_json_single_and_list(tmp_path: Path) -> None:
     rows = [json.loads(line) for line in out.splitlines()]
     assert [r["id"] for r in rows] == [f"{one}:0", f"{many}:0", f"{many}:1"]
     assert [r["n"] for r in rows] == [3, 3, 4]
-    assert rows[2]["area"] == 1.0 and rows[2]["convex"] is True
-    assert all(r["error"] is None and r["source"] for r in rows)
+    assert rows[2]["convex"] is True and rows[2]["verdict"] == "not_rotatable"  # a square
+    assert rows[0]["verdict"] == "rotatable" and rows[0]["cycle"] == [0, 2, 1]
+    assert rows[0]["direction"] == "ccw" and rows[0]["slack"] > 0 and rows[0]["n_pairs"] == 3
+    assert all(r["error"] is None and r["source"] and r["seconds"] >= 0 for r in rows)
+    assert set(rows[0]) == set(FIELDS)
 
 
 def test_analyze_bad_data_is_a_row_and_exit_1(tmp_path: Path) -> None:
@@ -89,11 +105,11 @@ def test_table_and_csv(tmp_path: Path) -> None:
     code, out, _ = run("analyze", str(f))
     assert code == 1
     lines = out.splitlines()
-    assert lines[0].split()[:4] == ["id", "n", "convex", "area"]
+    assert lines[0].split()[:4] == ["id", "n", "convex", "verdict"]
     assert "TooFewVerticesError" in lines[-1]
     code, out, _ = run("analyze", str(f), "--format", "csv")
     rows = list(csv.DictReader(io.StringIO(out)))
-    assert rows[0]["n"] == "3" and rows[0]["error"] == ""
+    assert rows[0]["n"] == "3" and rows[0]["error"] == "" and rows[0]["cycle"] == "0 2 1"
     assert rows[1]["n"] == "" and rows[1]["error"].startswith("TooFewVerticesError")
 
 
@@ -125,7 +141,7 @@ def test_other_input_formats(tmp_path: Path) -> None:
     assert rows[f"{wkt}:1"]["error"].startswith("TooFewVerticesError")
     assert rows["a"]["n"] == 3 and rows["b"]["n"] == 3
     assert rows[f"{geo}:2"]["error"].startswith("InvalidInputError")
-    assert rows["q"]["area"] == 15.0
+    assert rows["q"]["n"] == 3 and rows["q"]["verdict"] == "rotatable"
     assert "line 6" in rows["r"]["error"]
 
 
@@ -148,6 +164,14 @@ def test_python_m_and_console_script(tmp_path: Path) -> None:
         check=True,
     )
     assert ft.__version__ in proc.stdout
+
+
+def test_max_length_option(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([[12, 0], [102, 0], [108, 15], [48, 90], [36, 90], [4, 10]]))
+    code, out, _ = run("analyze", str(f), "--format", "jsonl", "--max-length", "2")
+    row = json.loads(out)
+    assert code == 0 and row["verdict"] == "unknown" and row["reason"] == "search_bound"
 
 
 @pytest.mark.parametrize("fmt", ["table", "json", "jsonl", "csv"])

@@ -30,16 +30,43 @@ from typing import Any
 import click
 import numpy as np
 
+from fingertrack.analysis import Analysis, analyze
 from fingertrack.errors import FingertrackError
 from fingertrack.geometry import Polygon, _exterior_of_geojson, random_convex_polygon
 
 __all__ = ["DEMO_PARTS", "analyse_polygon", "main", "read_polygons"]
 
 #: Row fields of ``analyze`` output, in order.
-FIELDS = ("id", "source", "n", "convex", "area", "seconds", "error")
+FIELDS = (
+    "id",
+    "source",
+    "n",
+    "convex",
+    "verdict",
+    "reason",
+    "cycle",
+    "direction",
+    "rotation_per_lap",
+    "slack",
+    "n_pairs",
+    "seconds",
+    "error",
+)
 
-#: Columns of the ``demo`` table.
-DEMO_COLUMNS = ("id", "n", "convex", "area")
+#: Columns of the text tables (``demo`` and ``analyze --format table``).
+TABLE_COLUMNS = (
+    "id",
+    "n",
+    "convex",
+    "verdict",
+    "reason",
+    "cycle",
+    "direction",
+    "rotation_per_lap",
+    "slack",
+    "n_pairs",
+    "error",
+)
 
 #: The built-in parts of ``fingertrack demo``: name -> coordinates (or a factory).
 DEMO_PARTS: dict[str, Callable[[], Any]] = {
@@ -186,8 +213,10 @@ def _error_text(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
 
 
-def analyse_polygon(ident: str, source: str, data: Any) -> dict[str, Any]:
-    """One output row for one polygon (its fields are :data:`FIELDS`).
+def analyse_polygon(
+    ident: str, source: str, data: Any, max_length: int = 9
+) -> tuple[dict[str, Any], Analysis | None]:
+    """One output row for one polygon (its fields are :data:`FIELDS`), and its analysis.
 
     Parameters
     ----------
@@ -195,40 +224,54 @@ def analyse_polygon(ident: str, source: str, data: Any) -> dict[str, Any]:
         The row's id and input file.
     data : array_like or Polygon
         The polygon.
+    max_length : int, default 9
+        Longest cycle searched (see :func:`fingertrack.analyze`).
 
     Returns
     -------
-    dict
+    row : dict
         ``error`` is None when the polygon was analysed, else ``"ClassName: message"``.
+    analysis : Analysis or None
+        None when the polygon failed.
 
     Examples
     --------
-    >>> row = analyse_polygon("t", "-", [[0, 0], [6, 0], [2, 5]])
-    >>> row["n"], row["convex"], row["area"], row["error"]
-    (3, True, 15.0, None)
-    >>> analyse_polygon("bad", "-", [[0, 0], [1, 1]])["error"]
+    >>> row, a = analyse_polygon("t", "-", [[0, 0], [6, 0], [2, 5]])
+    >>> row["n"], row["convex"], row["verdict"], row["cycle"], row["error"]
+    (3, True, 'rotatable', [0, 2, 1], None)
+    >>> analyse_polygon("bad", "-", [[0, 0], [1, 1]])[0]["error"]
     'TooFewVerticesError: polygon needs at least 3 vertices, got 2'
     """
     row: dict[str, Any] = dict.fromkeys(FIELDS)
     row.update(id=ident, source=source)
     start = time.perf_counter()
+    a = None
     try:
         P = data if isinstance(data, Polygon) else Polygon(data)
-        row.update(n=P.n, convex=P.is_convex, area=P.area)
+        row.update(n=P.n, convex=P.is_convex)
+        a = analyze(P, max_length=max_length)
+        row.update(verdict=a.verdict, reason=a.reason, n_pairs=a.n_pairs)
+        if a.cycle is not None:
+            row.update(
+                cycle=list(a.cycle.edges),
+                direction=a.cycle.direction,
+                rotation_per_lap=a.cycle.rotation_per_lap,
+                slack=a.cycle.slack,
+            )
     except FingertrackError as e:
         row["error"] = _error_text(e)
     row["seconds"] = time.perf_counter() - start
-    return row
+    return row, a
 
 
-def _rows(items: Iterable[Item]) -> Iterator[dict[str, Any]]:
+def _rows(items: Iterable[Item], max_length: int) -> Iterator[dict[str, Any]]:
     for item in items:
         if item.error is not None:
             row: dict[str, Any] = dict.fromkeys(FIELDS)
             row.update(id=item.id, source=item.source, error=item.error, seconds=0.0)
             yield row
         else:
-            yield analyse_polygon(item.id, item.source, item.data)
+            yield analyse_polygon(item.id, item.source, item.data, max_length)[0]
 
 
 # ---------------------------------------------------------------------------- output
@@ -277,8 +320,7 @@ def _jsonable(value: Any) -> Any:
 
 def _write(rows: list[dict[str, Any]], fmt: str, out: Any) -> None:
     if fmt == "table":
-        cols = [c for c in FIELDS if c not in ("source", "seconds")]
-        out.write(render_table(rows, cols) + "\n")
+        out.write(render_table(rows, TABLE_COLUMNS) + "\n")
     elif fmt == "json":
         clean = [{k: _jsonable(v) for k, v in r.items()} for r in rows]
         out.write(json.dumps(clean, indent=2) + "\n")
@@ -301,33 +343,142 @@ def main() -> None:
     """fingertrack: can a polygon be rotated robustly forever by finger tracking?"""
 
 
+def _fmt_point(p: Sequence[float]) -> str:
+    return f"({p[0]:.6g}, {p[1]:.6g})"
+
+
+def _certificate_text(name: str, a: Analysis) -> str:
+    """A few lines describing an analysis: the verdict's reason, or the cycle and its
+    finger schedule."""
+    if a.cycle is None:
+        return f"{name}: {a.verdict} ({a.reason}): {a.reason_text}"
+    c = a.cycle
+    lines = [
+        f"{name}: {a.verdict}: robust {len(c)}-cycle on edges {list(c.edges)}, object turns "
+        f"{c.direction}, {c.rotation_per_lap:.6g} rad per lap, slack {c.slack:.3g}, "
+        f"{c.fingers} fingers"
+    ]
+    for k, s in enumerate(c.schedule):
+        f0, f1 = s.fixed
+        lines.append(
+            f"  step {k}: fixed f{f0.finger} on e{f0.edge} at {_fmt_point(f0.point)}"
+            f" and f{f1.finger} on e{f1.edge} at {_fmt_point(f1.point)}, tracker"
+            f" f{s.tracker.finger} on e{s.tracker.edge}; turn {c.step_angles[k]:.6g} rad about"
+            f" {_fmt_point(c.apexes[k])}; release f{s.release}"
+        )
+    return "\n".join(lines)
+
+
+def _draw_demo(path: Path, parts: dict[str, tuple[Polygon, Analysis]]) -> None:
+    """One panel per part: the polygon, its strict pairs (chords between edge midpoints)
+    and the certified cycle (grip centres and apexes)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(parts), figsize=(4 * len(parts), 4))
+    for ax, (name, (P, a)) in zip(np.atleast_1d(axes), parts.items(), strict=True):
+        v = np.vstack([P.vertices, P.vertices[:1]])
+        ax.fill(v[:, 0], v[:, 1], color="#dde6f0", edgecolor="#334", linewidth=1.2)
+        mid = (P.vertices + np.roll(P.vertices, -1, axis=0)) / 2
+        for i, j in a.graph.edges:
+            ax.plot(*zip(mid[i], mid[j], strict=True), color="#999", linewidth=0.8, ls="--")
+        if a.cycle is not None:
+            g = np.vstack([a.cycle.grip_centres, a.cycle.grip_centres[:1]])
+            ax.plot(g[:, 0], g[:, 1], "o-", color="#c33", markersize=4, linewidth=1)
+            ax.plot(a.cycle.apexes[:, 0], a.cycle.apexes[:, 1], "x", color="#36c")
+        ax.set_title(f"{name}\n{a.verdict}", fontsize=9)
+        ax.set_aspect("equal")
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _animate_demo(path: Path, P: Polygon, a: Analysis) -> None:
+    """A GIF of one lap of the certified cycle, replayed (world frame)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    from fingertrack.replay import replay
+
+    assert a.cycle is not None
+    T = replay(P, a.cycle, laps=1, samples_per_step=12)
+    fig, ax = plt.subplots(figsize=(4, 4))
+    c, s = np.cos(T.phi), np.sin(T.phi)
+    world = (
+        np.einsum(
+            "nij,kj->nki", np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1), P.vertices
+        )
+        + T.t[:, None, :]
+    )
+    lo, hi = world.reshape(-1, 2).min(0), world.reshape(-1, 2).max(0)
+    pad = 0.1 * float((hi - lo).max())
+    (outline,) = ax.plot([], [], color="#334")
+    (fingers,) = ax.plot([], [], "o", color="#c33")
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    ax.axis("off")
+
+    def frame(k: int) -> tuple[Any, ...]:
+        w = np.vstack([world[k], world[k][:1]])
+        outline.set_data(w[:, 0], w[:, 1])
+        fingers.set_data(T.contacts[k][:, 0], T.contacts[k][:, 1])
+        return outline, fingers
+
+    anim = FuncAnimation(fig, frame, frames=len(T.phi), blit=True)
+    anim.save(path, writer=PillowWriter(fps=12))
+    plt.close(fig)
+
+
 @main.command()
 @click.option(
     "--out",
     type=click.Path(file_okay=False, path_type=Path),
     default=None,
-    help="Directory for the results (demo.json).",
+    help="Directory for the results: demo.json, demo.png and demo.gif.",
 )
-def demo(out: Path | None) -> None:
-    """Analyse the built-in example parts and print the results."""
+@click.option("--max-length", default=9, show_default=True, help="Longest cycle searched.")
+def demo(out: Path | None, max_length: int) -> None:
+    """Analyse the built-in example parts; print verdicts and certificates."""
     rows = []
+    parts: dict[str, tuple[Polygon, Analysis]] = {}
     for name, make in DEMO_PARTS.items():
-        rows.append(analyse_polygon(name, "demo", make()))
-    click.echo(render_table(rows, DEMO_COLUMNS))
+        P = Polygon(make())
+        row, a = analyse_polygon(name, "demo", P, max_length)
+        rows.append(row)
+        if a is not None:
+            parts[name] = (P, a)
+    click.echo("Can each part be rotated robustly forever by finger tracking?\n")
+    click.echo(render_table(rows, [c for c in TABLE_COLUMNS if c != "error"]))
+    click.echo("\nCertificates and proofs (edges in canonical CCW order):")
+    for name, (_, a) in parts.items():
+        click.echo(_certificate_text(name, a))
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        polygons = {name: Polygon(make()).vertices.tolist() for name, make in DEMO_PARTS.items()}
         doc = {
             "rows": [{k: _jsonable(v) for k, v in r.items()} for r in rows],
-            "polygons": polygons,
+            "polygons": {name: P.vertices.tolist() for name, (P, _) in parts.items()},
+            "analyses": {name: a.to_dict() for name, (_, a) in parts.items()},
         }
         (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-        click.echo(f"wrote {out / 'demo.json'}")
+        _draw_demo(out / "demo.png", parts)
+        first = next(((P, a) for P, a in parts.values() if a.cycle is not None), None)
+        written = ["demo.json", "demo.png"]
+        if first is not None:
+            _animate_demo(out / "demo.gif", *first)
+            written.append("demo.gif")
+        click.echo(f"\nwrote {', '.join(str(out / w) for w in written)}")
     if any(r["error"] for r in rows):
         sys.exit(1)
 
 
-@main.command()
+@main.command("analyze")
 @click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
 @click.option(
     "--format",
@@ -343,10 +494,11 @@ def demo(out: Path | None) -> None:
     show_default=True,
     help="GeoJSON property naming a feature that has no id.",
 )
-def analyze(files: tuple[Path, ...], fmt: str, id_field: str) -> None:
+@click.option("--max-length", default=9, show_default=True, help="Longest cycle searched.")
+def analyze_command(files: tuple[Path, ...], fmt: str, id_field: str, max_length: int) -> None:
     """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV)."""
     items = [item for path in files for item in read_polygons(path, id_field)]
-    rows = list(_rows(items))
+    rows = list(_rows(items, max_length))
     out = click.get_text_stream("stdout")
     _write(rows, fmt, out)
     failed = sum(1 for r in rows if r["error"])
