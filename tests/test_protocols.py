@@ -4,6 +4,7 @@ failure), grasp tests, Algorithm 3.1 and target rotations."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from typing import Any
@@ -74,7 +75,7 @@ def test_exact_cycle_returns_every_contact_acute_and_obtuse(coords: Any, w: floa
         np.testing.assert_allclose(end[e], start[e], atol=1e-9 * scale)
     # small alpha > 0 with g0 inside: (alpha, beta, gamma) ~ barycentric coordinates of g0,
     # all positive
-    small = pr.exact_cycle(T, g0=g0, alpha=1e-3)
+    small = pr.exact_cycle(T, g0=g0, alpha=plan.info["alpha"] / 100)
     assert all(s.rotation > 0 for s in small.steps)
     assert small.total_rotation > 0
     # the cycle repeats: replay 3 laps, the contacts on the part repeat
@@ -380,4 +381,38 @@ def test_polygon_rotation_reaches_the_target(vectors: dict[str, Any], target: fl
     g0 = plan.steps[0].grip_centre_start
     for s in plan.steps[2::3]:
         np.testing.assert_allclose(s.grip_centre_end, g0, atol=1e-9)
+    json.dumps(plan.to_dict())
+
+
+@pytest.mark.parametrize("start", [(0, 2, 5), (1, 2, 4), (1, 3, 4), (1, 3, 5)])
+def test_polygon_rotation_walks_the_transition_graph(
+    vectors: dict[str, Any], start: tuple[int, int, int]
+) -> None:
+    H = ft.Polygon(vectors["TV4_hexagon"]["vertices_ccw"])
+    S = pr.transition_graph(H)
+    plan = pr.polygon_rotation(H, 4.0, start=start)
+    path = plan.info["path"]
+    assert path[0] == start and len(path) > 1 and plan.fingers == 4
+    assert all(S.has_edge(u, w) for u, w in itertools.pairwise(path))
+    assert plan.total_rotation == pytest.approx(4.0, abs=1e-9)
+    # every step's grip is on the current triple; the hand-offs place the fourth finger on
+    # the new edge at the foot of the grip centre and release the finger of the dropped edge
+    handoffs = [s for s in plan.steps if s.handoff]
+    assert len(handoffs) == len(path) - 1
+    for s, (u, w) in zip(handoffs, itertools.pairwise(path), strict=True):
+        h = s.handoff
+        (new_edge,) = set(w) - set(u)
+        assert h["place"]["edge"] == new_edge
+        assert -1e-9 <= pr._foot_param(H, new_edge, s.grip_centre_end) <= 1 + 1e-9
+        np.testing.assert_allclose(
+            h["place"]["point"], pr._foot(H, new_edge, s.grip_centre_end), atol=1e-12
+        )
+    hop = 0
+    for s in plan.steps:
+        assert set(s.edges) == set(path[hop])
+        if s.handoff:
+            hop += 1
+    assert hop == len(path) - 1
+    tr = ft.replay(H, plan, samples_per_step=3)
+    assert tr.phi[-1] == pytest.approx(4.0, abs=1e-9)
     json.dumps(plan.to_dict())

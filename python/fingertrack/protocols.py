@@ -419,6 +419,13 @@ class _Runner:
         self.g = g_end
         return None
 
+    def clone(self) -> _Runner:
+        """A copy carrying the same motion (the steps themselves are immutable)."""
+        other = _Runner(self.P, self.g.copy(), self.tol)
+        other.pose = self.pose
+        other.steps = list(self.steps)
+        return other
+
     def set_handoff(self, handoff: dict[str, Any]) -> None:
         s = self.steps[-1]
         object.__setattr__(s, "handoff", handoff)
@@ -1311,64 +1318,220 @@ def transition_graph(
     return S
 
 
+def _apex_roles(e: tuple[int, int, int]) -> list[tuple[tuple[int, int], int]]:
+    """For the ordered triple (E0, E1, E2) with triangle vertices A, B, C: the fixed edges and
+    the tracker of a step about A, B and C (Lemma 2.11's roles)."""
+    e0, e1, e2 = e
+    return [((e0, e2), e1), ((e0, e1), e2), ((e2, e1), e0)]
+
+
+def _move_centre(
+    run: _Runner,
+    P: Polygon,
+    e: tuple[int, int, int],
+    T: NDArray[np.float64],
+    finger: dict[int, int],
+    q: NDArray[np.float64],
+) -> bool:
+    """Moves the grip centre from ``run.g`` to ``q`` with two exact steps on the triple ``e``:
+    about apex X to the meet of circle(X, |X g|) and circle(Y, |Y q|), then about Y to ``q``.
+    Tries the three apex pairs and both meeting points, smallest total rotation first; on
+    success the steps are appended to ``run``."""
+    roles = _apex_roles(e)
+    g = run.g
+    options = []
+    for x, y in ((0, 1), (1, 2), (2, 0), (1, 0), (2, 1), (0, 2)):
+        X, Y = T[x], T[y]
+        r1 = float(np.linalg.norm(g - X))
+        r2 = float(np.linalg.norm(q - Y))
+        d = float(np.linalg.norm(Y - X))
+        if d == 0 or r1 + r2 < d or abs(r1 - r2) > d:
+            continue
+        a = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
+        h = math.sqrt(max(r1 * r1 - a * a, 0.0))
+        u = (Y - X) / d
+        for sgn in (1.0, -1.0):
+            g1 = X + a * u + sgn * h * np.array([-u[1], u[0]])
+            alpha = _signed_angle(g - X, g1 - X)
+            beta = _signed_angle(g1 - Y, q - Y)
+            options.append((abs(alpha) + abs(beta), x, y, alpha, beta))
+    for _cost, x, y, alpha, beta in sorted(options):
+        saved = (list(run.steps), run.pose, run.g.copy())
+        ok = True
+        for apex, psi in ((x, alpha), (y, beta)):
+            (fa, fb), k = roles[apex]
+            sense = "ccw" if psi >= 0 else "cw"
+            if run.step(
+                ((finger[fa], fa), (finger[fb], fb)), (finger[k], k), sense, "angle", abs(psi)
+            ):
+                ok = False
+                break
+        if ok and np.linalg.norm(run.g - q) <= 1e-9 * max(P.diameter, 1e-300):
+            return True
+        run.steps, run.pose, run.g = saved
+    return False
+
+
 def polygon_rotation(
     P: Polygon | ArrayLike,
     target: float,
     *,
-    triple: tuple[int, int, int] | None = None,
+    start: tuple[int, int, int] | None = None,
     on_edge_tol: float = 1e-12,
 ) -> Plan:
     """Algorithm 3.1 with Theorem 3.1's construction: a plan turning a convex polygon by the
-    signed angle ``target``.
+    signed angle ``target``, on the equilibrium triples ``V`` and the transition graph ``S``.
 
-    The plan repeats Lemma 2.11's exact 3-cycle on one equilibrium triple of ``V`` (the
-    self-loops of ``S``): the grip centre starts at the centroid of the triple's common shadow
-    region and returns there after every cycle, so the fingers' contacts on the part repeat.
-    ``N = ceil(|target| / r)`` cycles are used, where ``r`` is the largest net rotation per
-    cycle found for that triple (the first step's rotation halved from 0.9 times its
-    one-step limit until the cycle is valid), and the first step's rotation is then adjusted
-    so that the N cycles turn by exactly ``target``.
+    On one triple of ``V`` the plan repeats Lemma 2.11's exact 3-cycle (the self-loops of
+    ``S``): the grip centre starts at the centroid of the triple's common shadow region and
+    returns there after every cycle, so the contacts on the part repeat. Its per-cycle
+    rotation ``r(v)`` is the largest found by halving the first step's rotation from 0.9
+    times its one-step limit until the cycle is valid.
 
-    "Optimal" here means: the fewest tracking steps among such plans, i.e. the triple of V
-    with the largest ``r`` (or the given ``triple``); no regrasp is needed. It is not a claim
-    about all finger tracking plans.
+    With ``start`` (the triple the hand holds at the beginning), the plan may first walk a
+    path of ``S`` to a better triple: for each arc ``u -> w`` two exact steps move the grip
+    centre to the arc's hand-off point (whose feet lie on all four edges), then a fourth
+    finger is placed on the new edge and the finger on the dropped edge released (the
+    ``handoff`` of the step); two more steps bring the centre to the centroid of the last
+    triple. The last cycles' first rotation is tuned so that the total is exactly
+    ``target`` (the moves' own rotation included).
+
+    "Optimal" means: the plan minimises the estimated number of tracking steps
+    ``2 hops + 2 [hops > 0] + 3 ceil(|target| / r(v))`` over the triples ``v`` reachable from
+    ``start`` in ``S`` (over all of ``V`` when ``start`` is None, with no hop), using shortest
+    paths of ``S``. The estimate ignores the few hundredths of a radian the moves themselves
+    turn; it is not a claim about all finger tracking plans.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> H = ft.Polygon([[0.6, 0], [5.1, 0], [5.4, 0.75], [2.4, 4.5], [1.8, 4.5], [0.2, 0.5]])
+    >>> plan = ft.protocols.polygon_rotation(H, 10.0)
+    >>> round(plan.total_rotation, 12), plan.info["cycles"] * 3 == len(plan.steps)
+    (10.0, True)
     """
+
     P = as_polygon(P)
     target = float(target)
     if not math.isfinite(target):
         raise InvalidInputError(f"target must be finite, got {target}")
-    V = [triple] if triple is not None else equilibrium_triples(P)
-    if not V:
+    S = transition_graph(P)
+    if S.number_of_nodes() == 0:
         raise InvalidGripError("the polygon has no equilibrium triple of edges")
-    sign = 1.0 if target >= 0 else -1.0
-    best: tuple[float, Plan] | None = None
-    for v in V:
+    if start is not None:
+        start = tuple(sorted(int(e) for e in start))  # type: ignore[assignment]
+        if start not in S:
+            raise InvalidGripError(f"start triple {start} is not an equilibrium triple of V")
+    rate: dict[Any, tuple[float, Plan]] = {}
+    for v in S.nodes:
         try:
             plan = exact_cycle(P, edges=v, on_edge_tol=on_edge_tol)
         except InvalidGripError:
             continue
         r = plan.info["net_rotation_per_cycle"]
-        if r > 0 and (best is None or r > best[0]):
-            best = (r, plan)
-    if best is None:
+        if r > 0:
+            rate[v] = (r, plan)
+    if not rate:
         raise InvalidGripError("no equilibrium triple admits an exact cycle")
-    r, plan = best
-    info = dict(plan.info)
-    if target == 0:
-        return Plan("polygon_rotation", P, (), 3, None, {**info, "target": 0.0, "cycles": 0})
-    N = max(1, math.ceil(abs(target) / r - 1e-12))
-    want = abs(target) / N
-    edges = info["edges"]
-    T = info["triangle"]
-    g0 = info["g0"]
-    alpha_hi = info["alpha"]
-    # net(alpha) grows with alpha on (0, alpha_hi]: bisection for net = want
-    lo, hi = 0.0, alpha_hi
+
+    def estimate(v: Any, hops: int) -> int:
+        r = rate[v][0]
+        n = max(1, math.ceil(abs(target) / r - 1e-12)) if target != 0 else 0
+        return 2 * hops + (2 if hops else 0) + 3 * n
+
+    if start is None:
+        best = min(rate, key=lambda v: (estimate(v, 0), -rate[v][0], v))
+        run = _Runner(P, rate[best][1].info["g0"], on_edge_tol)
+        path: list[Any] = [best]
+        finger = {e: m for m, e in enumerate(sorted(best))}
+    else:
+        # breadth-first over S, carrying the motion: an arc is usable when two exact steps
+        # (or four, via the region's centroid) bring the grip centre to its hand-off point
+        run0 = _Runner(P, S.nodes[start]["region"].mean(axis=0), on_edge_tol)
+        f0 = {e: m for m, e in enumerate(sorted(start))}
+        reached: dict[Any, tuple[_Runner, list[Any], dict[int, int], int]] = {
+            start: (run0, [start], f0, 3)
+        }
+        frontier = [start]
+        while frontier:
+            nxt = []
+            for u in frontier:
+                ru, pu, fu, spare_u = reached[u]
+                ue, uT = _triple_triangle(P, u)
+                for w in sorted(S.neighbors(u)):
+                    if w in reached:
+                        continue
+                    h = S.edges[u, w]["handoff"]
+                    rw = ru.clone()
+                    ok = _move_centre(rw, P, ue, uT, fu, h)
+                    if not ok:
+                        c = S.nodes[u]["region"].mean(axis=0)
+                        rw = ru.clone()
+                        ok = _move_centre(rw, P, ue, uT, fu, c) and _move_centre(
+                            rw, P, ue, uT, fu, h
+                        )
+                    if not ok:
+                        continue
+                    (new_edge,) = set(w) - set(u)
+                    (old_edge,) = set(u) - set(w)
+                    fw = dict(fu)
+                    released = fw.pop(old_edge)
+                    fw[new_edge] = spare_u
+                    rw.set_handoff(
+                        {
+                            "place": {
+                                "finger": spare_u,
+                                "edge": new_edge,
+                                "point": _foot(P, new_edge, rw.g),
+                            },
+                            "release": released,
+                        }
+                    )
+                    reached[w] = (rw, [*pu, w], fw, released)
+                    nxt.append(w)
+            frontier = nxt
+        order = sorted(
+            (v for v in rate if v in reached),
+            key=lambda v: (estimate(v, len(reached[v][1]) - 1), -rate[v][0], v),
+        )
+        for best in order:
+            rb, path, finger, _spare = reached[best]
+            run = rb.clone()
+            if len(path) == 1:
+                run = _Runner(P, rate[best][1].info["g0"], on_edge_tol)
+                break
+            be, bT = _triple_triangle(P, best)
+            if _move_centre(run, P, be, bT, finger, rate[best][1].info["g0"]):
+                break
+        else:
+            raise InvalidGripError(f"no triple reachable from {start} admits an exact cycle")
+    info_best = rate[best][1].info
+    edges = info_best["edges"]
+    T = info_best["triangle"]
+    g_best = info_best["g0"]
+    moved = sum(s.rotation for s in run.steps)
+    remaining = target - moved
+    info: dict[str, Any] = {
+        "target": target,
+        "path": path,
+        "V": list(S.nodes),
+        "rate_per_cycle": rate[best][0],
+        **{k: info_best[k] for k in ("edges", "triangle", "g0")},
+    }
+    if remaining == 0:
+        info["cycles"] = 0
+        return Plan("polygon_rotation", P, tuple(run.steps), 4 if len(path) > 1 else 3, None, info)
+    r = rate[best][0]
+    N = max(1, math.ceil(abs(remaining) / r - 1e-12))
+    want = remaining / N
+    alpha_hi = info_best["alpha"]
 
     def net(a: float) -> float:
-        angs = _cycle_angles(T, g0, a)
-        return -math.inf if angs is None else float(sum(angs))
+        angs = _cycle_angles(T, g_best, a)
+        return math.nan if angs is None else float(sum(angs))
 
+    # net(alpha) is increasing through 0 on [-alpha_hi, alpha_hi]: bisection for net = want
+    lo, hi = (0.0, alpha_hi) if want > 0 else (-alpha_hi, 0.0)
     for _ in range(100):
         mid = 0.5 * (lo + hi)
         if net(mid) < want:
@@ -1376,18 +1539,16 @@ def polygon_rotation(
         else:
             hi = mid
     alpha = 0.5 * (lo + hi)
-    if sign < 0:
-        # the mirror: turn clockwise by running the cycle backwards is not Lemma 2.11's
-        # order; use negative alpha (net rotation is odd in alpha to first order)
-        lo, hi = -alpha_hi, 0.0
-        for _ in range(100):
-            mid = 0.5 * (lo + hi)
-            if net(mid) > -want:
-                hi = mid
-            else:
-                lo = mid
-        alpha = 0.5 * (lo + hi)
-    final = exact_cycle(P, g0=g0, alpha=alpha, edges=edges, cycles=N, on_edge_tol=on_edge_tol)
-    info = dict(final.info)
-    info.update({"target": target, "cycles": N, "V": V, "steps": 3 * N})
-    return Plan("polygon_rotation", P, final.steps, 3, None, info)
+    angs = _cycle_angles(T, g_best, alpha)
+    if angs is None:
+        raise InvalidGripError("the exact cycle for the target rotation does not exist")
+    for _ in range(N):
+        for ((fa, fb), k), psi in zip(_apex_roles(edges), angs, strict=True):
+            d = "ccw" if psi >= 0 else "cw"
+            fail = run.step(
+                ((finger[fa], fa), (finger[fb], fb)), (finger[k], k), d, "angle", abs(psi)
+            )
+            if fail is not None:
+                raise InvalidGripError(f"the exact cycle for the target fails: {fail.message}")
+    info.update({"cycles": N, "alpha": angs[0], "beta": angs[1], "gamma": angs[2]})
+    return Plan("polygon_rotation", P, tuple(run.steps), 4 if len(path) > 1 else 3, None, info)
