@@ -36,4 +36,4 @@ pub use search::{
     SearchStats, ANGLE_PRUNE_MARGIN, DEFAULT_SEARCH_BUDGET, FIXED_POINT_UPDATES_PER_NODE,
 };
 pub use step_graph::{step_graph, StepArc, StepGraph, StepNode};
-pub use walk::{check_walk, WalkCheck, WalkFailure};
+pub use walk::{check_walk, landing_solution, LandingSolution, WalkCheck, WalkFailure};

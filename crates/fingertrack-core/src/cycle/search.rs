@@ -327,14 +327,12 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
             }
         }
     }
-    let mut z = vec![Z::EMPTY; nn];
-    for v in 0..nn {
-        for (a, _) in g.out_arcs(v) {
-            if let Some(s) = sa[a] {
-                z[v] = z[v].hull(&s);
-            }
-        }
-    }
+    let z0 = |v: usize| {
+        g.out_arcs(v)
+            .filter_map(|(a, _)| sa[a])
+            .fold(Z::EMPTY, |acc, s| acc.hull(&s))
+    };
+    let mut z: Vec<Z> = (0..nn).map(z0).collect();
     let mut queue: std::collections::VecDeque<u32> = (0..nn as u32)
         .filter(|&v| !z[v as usize].is_empty())
         .collect();
@@ -803,15 +801,11 @@ fn dfs(
             if close_ok {
                 res.stats.walks_closed += 1;
                 match moved.close(ctx) {
-                    Closure::Feasible { .. } => {
-                        if canonical_and_primitive(&path) {
-                            match check(ctx, &path) {
-                                Ok(f) => found.push(f),
-                                Err(super::walk::WalkFailure::Unknown) => {
-                                    res.exact_incomplete = true
-                                }
-                                Err(_) => {}
-                            }
+                    Closure::Feasible { .. } if canonical_and_primitive(&path) => {
+                        match check(ctx, &path) {
+                            Ok(f) => found.push(f),
+                            Err(super::walk::WalkFailure::Unknown) => res.exact_incomplete = true,
+                            Err(_) => {}
                         }
                     }
                     Closure::Unknown => res.exact_incomplete = true,

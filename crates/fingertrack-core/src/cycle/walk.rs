@@ -566,3 +566,71 @@ pub fn check_walk(p: &Polygon, edges: &[usize]) -> Result<WalkCheck> {
         Err(f) => WalkCheck::Infeasible(f),
     })
 }
+
+/// The landing system of Theorem 3.7 for a convex cycle, `x_k + x_{k+1} = l_k`
+/// (indices mod m), solved in f64 (SPEC 6; TV6).
+#[derive(Debug, Clone, PartialEq)]
+pub enum LandingSolution {
+    /// Odd `m`: the unique solution `x_j = 1/2 sum_i (-1)^i l_{(j+i) mod m}`.
+    Unique(Vec<f64>),
+    /// Even `m` with `sum (-1)^i l_i = 0`: the family `base + s (1, -1, 1, ...)`; `base` is
+    /// the member with `x_0 = 0`.
+    Family {
+        /// The solution with `x_0 = 0`.
+        base: Vec<f64>,
+    },
+    /// Even `m` with a nonzero alternating sum: no solution; each lap drifts by
+    /// `-alternating_sum`.
+    Inconsistent {
+        /// `sum (-1)^i l_i`.
+        alternating_sum: f64,
+    },
+}
+
+/// Solves `x_k + x_{k+1} = l_k`, `k = 0..m-1` (indices mod m): Theorem 3.7's system with the
+/// `1/2` over the whole sum, for odd and even `m` (the paper covers odd `m` only).
+///
+/// # Errors
+/// [`Error::InvalidInput`] for an empty `l`.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::cycle::{landing_solution, LandingSolution};
+/// assert_eq!(landing_solution(&[3.0, 4.0, 5.0]).unwrap(), LandingSolution::Unique(vec![2.0, 1.0, 3.0]));
+/// assert_eq!(landing_solution(&[1.0, 2.0, 3.0, 5.0]).unwrap(),
+///            LandingSolution::Inconsistent { alternating_sum: -3.0 });
+/// ```
+pub fn landing_solution(l: &[f64]) -> Result<LandingSolution> {
+    let m = l.len();
+    if m == 0 {
+        return Err(Error::InvalidInput(
+            "the landing system needs at least one length".to_string(),
+        ));
+    }
+    let alt = |start: usize| -> f64 {
+        (0..m)
+            .map(|i| {
+                let v = l[(start + i) % m];
+                if i % 2 == 0 {
+                    v
+                } else {
+                    -v
+                }
+            })
+            .sum()
+    };
+    if m % 2 == 1 {
+        return Ok(LandingSolution::Unique(
+            (0..m).map(|j| 0.5 * alt(j)).collect(),
+        ));
+    }
+    let a = alt(0);
+    if a != 0.0 {
+        return Ok(LandingSolution::Inconsistent { alternating_sum: a });
+    }
+    let mut base = vec![0.0; m];
+    for k in 0..m - 1 {
+        base[k + 1] = l[k] - base[k];
+    }
+    Ok(LandingSolution::Family { base })
+}
