@@ -18,11 +18,18 @@
 //! mod n, all below `j`). The sweep over `i` keeps `{j : i in wrapped R'_j}` in an ordered set
 //! of indices (a 64-ary bit tree: insert, remove and successor in O(log_64 n)) and lists the
 //! members inside the unwrapped `R'_i`: n insertions, n removals, n successor queries plus one
-//! per pair.
+//! per pair. Queries of at most 16 candidates are answered by testing each candidate directly
+//! (O(1) each, and no sweep at all when every query is short, as on random polygons); the
+//! sweep runs only when some band holds more, and answers only those long queries.
+//!
+//! Edges are processed in parallel chunks (rayon) of 2^15: the ranges chunk by chunk, the
+//! pairs chunk by chunk (each pair passing the caller's filter, such as the strict test),
+//! concatenated in order.
 
 use super::filter::dot_sign;
 use crate::error::{Error, Result};
 use crate::geometry::Point;
+use rayon::prelude::*;
 
 /// Stripped band ranges of every edge: edge `i`'s non-neighbour band edges are
 /// `i + lo[i] ..= i + hi[i]` (mod n), empty when `lo[i] > hi[i]`.
@@ -31,8 +38,12 @@ pub(crate) struct BandRanges {
     pub(crate) hi: Vec<u32>,
 }
 
+/// Steps probed one by one from the hint before the search starts galloping.
+const LINEAR_PROBES: usize = 4;
+
 /// First `o` in `[lo, hi]` with `pred(o)`, for `pred` monotone (false then true); `hi + 1`
-/// when there is none. Starts at `hint` and gallops: O(log |answer - hint|) evaluations.
+/// when there is none. Probes the neighbours of `hint` one by one, then gallops: O(log
+/// |answer - hint|) evaluations, and few unpredictable branches when the answer is near.
 #[inline]
 fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -> bool) -> usize {
     if lo > hi {
@@ -43,8 +54,14 @@ fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -
     let (mut a, mut b);
     if pred(h) {
         b = h;
+        for _ in 0..LINEAR_PROBES {
+            if b == lo || !pred(b - 1) {
+                return b;
+            }
+            b -= 1;
+        }
         a = lo;
-        let mut step = 1usize;
+        let mut step = 2usize;
         while b > lo {
             let c = b.saturating_sub(step).max(lo);
             if pred(c) {
@@ -57,8 +74,17 @@ fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -
         }
     } else {
         a = h + 1;
+        for _ in 0..LINEAR_PROBES {
+            if a > hi {
+                return a;
+            }
+            if pred(a) {
+                return a;
+            }
+            a += 1;
+        }
         b = hi + 1;
-        let mut step = 1usize;
+        let mut step = 2usize;
         while a <= hi {
             let c = (a - 1).saturating_add(step).min(hi);
             if pred(c) {
@@ -80,32 +106,97 @@ fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -
     a
 }
 
+/// Exact sign of `(w - o)·d` where `d = fl(b - a)` was computed from the edge `a b` exactly as
+/// [`dot_sign`] computes it: the same certified filter, with the edge direction hoisted out of
+/// the search loops; the exact fallback is [`crate::predicates::dot_sign`].
+#[inline]
+fn edge_dot_sign(a: &Point, b: &Point, d: (f64, f64), o: &Point, w: &Point) -> i8 {
+    let p1 = d.0 * (w.x - o.x);
+    let p2 = d.1 * (w.y - o.y);
+    let s = p1 + p2;
+    let mag = p1.abs() + p2.abs();
+    if super::filter::static_bound_decides(s, mag) {
+        return if s > 0.0 { 1 } else { -1 };
+    }
+    dot_sign(a, b, o, w)
+}
+
+/// Edges per parallel work item (and the size below which everything runs on one thread).
+pub(crate) const CHUNK: usize = 1 << 15;
+
 /// The stripped band range of every edge of a strictly convex polygon (counter-clockwise).
+/// Chunks of [`CHUNK`] edges run in parallel (rayon); each chunk's first search starts from
+/// the middle, the others from the previous edge's answers.
 pub(crate) fn band_ranges(v: &[Point]) -> Result<BandRanges> {
+    band_ranges_chunked(v, CHUNK)
+}
+
+/// [`band_ranges`] with chunks of `chunk` edges (any `chunk >= 1` gives the same ranges).
+fn band_ranges_chunked(v: &[Point], chunk: usize) -> Result<BandRanges> {
     let n = v.len();
     if n > u32::MAX as usize / 2 {
         return Err(Error::InvalidInput(format!(
             "the convex pairing method supports at most 2^31 edges, got {n}"
         )));
     }
-    let at = |k: usize| &v[if k >= n { k - n } else { k }];
     let mut lo = vec![0u32; n];
     let mut hi = vec![0u32; n];
-    // hints: offsets of the previous edge's answers, shifted by one
-    let (mut hint_s, mut hint_t) = (n / 2, n / 2);
-    for i in 0..n {
-        let (a, b) = (&v[i], at(i + 1));
-        // sigma: first o in [2, n-1] with val(v_{i+o}) <= D, i.e. (v_{i+o} - v_{i+1})·d_i <= 0
-        let sigma = gallop_first(2, n - 1, hint_s, |o| dot_sign(a, b, b, at(i + o)) <= 0);
-        // tau + 1: first o in [2, n-1] with val(v_{i+o}) < 0
-        let tau1 = gallop_first(2, n - 1, hint_t, |o| dot_sign(a, b, a, at(i + o)) < 0);
-        // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
-        lo[i] = (sigma - 1).max(2) as u32;
-        hi[i] = (tau1 - 1).min(n - 2) as u32;
-        hint_s = sigma.saturating_sub(1);
-        hint_t = tau1.saturating_sub(1);
+    if n > chunk {
+        lo.par_chunks_mut(chunk)
+            .zip(hi.par_chunks_mut(chunk))
+            .enumerate()
+            .for_each(|(c, (lo, hi))| ranges_of_chunk(v, c * chunk, lo, hi));
+    } else {
+        ranges_of_chunk(v, 0, &mut lo, &mut hi);
     }
     Ok(BandRanges { lo, hi })
+}
+
+/// The stripped ranges of edges `first .. first + lo.len()`.
+///
+/// With offsets relative to edge `i`, `sigma_i` is the first `o` in `[2, n - 1]` with
+/// `val_i(v_{i+o}) <= D_i` (`n` if none) and `tau_i + 1` the first with `val_i(v_{i+o}) < 0`.
+/// The first edge of the chunk searches from the middle; each later search gallops from the
+/// previous edge's answer (a band's ends move little from one edge to the next, even where
+/// the band holds Θ(n) edges, as on the pizza slice) within bounds proven from it:
+/// - `tau_i + 1 >= sigma_{i-1} - 1`: the vertices before `s_{i-1}` (absolute) lie beyond the
+///   perpendicular of `e_{i-1}` at `v_i`, `(w - v_i)·d_{i-1} > 0`, and inside the polygon, left
+///   of `e_i`; such a `w` makes an angle in `[alpha, pi/2)` with `d_{i-1}`, where `alpha` is the
+///   exterior angle at `v_i`, so `(w - v_i)·d_i >= 0`: `val_i(w) >= 0`;
+/// - `sigma_i <= tau_i + 1`: vertices before `s_i` have `val_i > D_i >= 0`.
+///
+/// (Searching from those bounds alone is slower on the pizza slice, whose crust edges have
+/// bands of Θ(n) edges between the bound and the answer.)
+fn ranges_of_chunk(v: &[Point], first: usize, lo: &mut [u32], hi: &mut [u32]) {
+    let n = v.len();
+    let at = |k: usize| &v[if k >= n { k - n } else { k }];
+    let mut prev: Option<(usize, usize)> = None;
+    for (k, (lo, hi)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+        let i = first + k;
+        let (a, b) = (&v[i], at(i + 1));
+        let d = (b.x - a.x, b.y - a.y);
+        // val(v_{i+o}) <= D, i.e. (v_{i+o} - v_{i+1})·d_i <= 0
+        let within_end = |o: usize| edge_dot_sign(a, b, d, b, at(i + o)) <= 0;
+        // val(v_{i+o}) < 0
+        let behind_start = |o: usize| edge_dot_sign(a, b, d, a, at(i + o)) < 0;
+        let (sigma, tau1) = match prev {
+            None => (
+                gallop_first(2, n - 1, n / 2, within_end),
+                gallop_first(2, n - 1, n / 2, behind_start),
+            ),
+            Some((ps, pt)) => {
+                // tau1 >= ps - 1; the hint is the previous tau1
+                let low = (ps - 1).max(2);
+                let tau1 = gallop_first(low, n - 1, pt - 1, behind_start);
+                // sigma <= tau1; the hint is the previous sigma
+                (gallop_first(2, tau1 - 1, ps - 1, within_end), tau1)
+            }
+        };
+        // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
+        *lo = (sigma - 1).max(2) as u32;
+        *hi = (tau1 - 1).min(n - 2) as u32;
+        prev = Some((sigma, tau1));
+    }
 }
 
 /// An ordered set of indices `0..n`: a 64-ary tree of bit words.
@@ -182,42 +273,44 @@ impl BitTree {
     }
 }
 
-/// Calls `emit(i, j)` for every literal pair `i < j` of a strictly convex polygon with the
-/// given band ranges, in increasing `(i, j)` order: neighbours and mutual band pairs.
-pub(crate) fn for_each_literal_pair(r: &BandRanges, mut emit: impl FnMut(usize, usize)) {
-    let n = r.lo.len();
-    // wrapped part of R'_j: positions max(j + lo_j, n) - n ..= j + hi_j - n (all < j)
-    let mut start_count = vec![0u32; n + 1];
-    let mut end_count = vec![0u32; n + 1];
-    let wrapped = |j: usize| -> Option<(usize, usize)> {
-        let (lo, hi) = (r.lo[j] as usize, r.hi[j] as usize);
-        if lo > hi || j + hi < n {
-            return None;
+/// Queries of at most this many edges are answered by scanning them (each candidate `j` is
+/// tested directly for `i` in its wrapped range); longer ones by the ordered set.
+const SCAN_LIMIT: usize = 16;
+
+/// The insertion and removal events of the sweep's ordered set (CSR lists by position).
+struct Events {
+    start_at: Vec<u32>,
+    start_list: Vec<u32>,
+    end_at: Vec<u32>,
+    end_list: Vec<u32>,
+}
+
+impl Events {
+    /// `wrapped(j)`: the positions `(first, last)` of the wrapped part of `R'_j`, if any.
+    fn new(n: usize, wrapped: impl Fn(usize) -> Option<(usize, usize)>) -> Events {
+        let mut start_at = vec![0u32; n + 1];
+        let mut end_at = vec![0u32; n + 1];
+        for j in 0..n {
+            if let Some((s, e)) = wrapped(j) {
+                start_at[s] += 1;
+                end_at[e + 1] += 1;
+            }
         }
-        Some(((j + lo).max(n) - n, j + hi - n))
-    };
-    for j in 0..n {
-        if let Some((s, e)) = wrapped(j) {
-            start_count[s] += 1;
-            end_count[e + 1] += 1;
-        }
-    }
-    let prefix = |c: &mut Vec<u32>| {
-        let mut acc = 0u32;
-        for x in c.iter_mut() {
-            let here = *x;
-            *x = acc;
-            acc += here;
-        }
-    };
-    prefix(&mut start_count);
-    prefix(&mut end_count);
-    let total = start_count[n] as usize;
-    let mut start_list = vec![0u32; total];
-    let mut end_list = vec![0u32; total];
-    {
-        let mut sfill = start_count.clone();
-        let mut efill = end_count.clone();
+        let prefix = |c: &mut Vec<u32>| {
+            let mut acc = 0u32;
+            for x in c.iter_mut() {
+                let here = *x;
+                *x = acc;
+                acc += here;
+            }
+        };
+        prefix(&mut start_at);
+        prefix(&mut end_at);
+        let total = start_at[n] as usize;
+        let mut start_list = vec![0u32; total];
+        let mut end_list = vec![0u32; total];
+        let mut sfill = start_at.clone();
+        let mut efill = end_at.clone();
         for j in 0..n {
             if let Some((s, e)) = wrapped(j) {
                 start_list[sfill[s] as usize] = j as u32;
@@ -226,34 +319,152 @@ pub(crate) fn for_each_literal_pair(r: &BandRanges, mut emit: impl FnMut(usize, 
                 efill[e + 1] += 1;
             }
         }
+        Events {
+            start_at,
+            start_list,
+            end_at,
+            end_list,
+        }
     }
-    let mut set = BitTree::new(n);
-    for i in 0..n {
-        for &j in &end_list[end_count[i] as usize..end_count[i + 1] as usize] {
+
+    /// Brings `set` from position `i - 1` to `i`: `{j : i in wrapped R'_j}`.
+    #[inline]
+    fn advance(&self, set: &mut BitTree, i: usize) {
+        let ends = self.end_at[i] as usize..self.end_at[i + 1] as usize;
+        for &j in &self.end_list[ends] {
             set.remove(j as usize);
         }
-        for &j in &start_list[start_count[i] as usize..start_count[i + 1] as usize] {
+        let starts = self.start_at[i] as usize..self.start_at[i + 1] as usize;
+        for &j in &self.start_list[starts] {
             set.insert(j as usize);
         }
-        if i + 1 < n {
-            emit(i, i + 1);
-        }
+    }
+}
+
+/// The literal pairs `i < j` of a strictly convex polygon with the given band ranges
+/// (neighbours and mutual band pairs), each passed through `keep`, which returns the record to
+/// list or None; the records come in increasing `(i, j)` order. Chunks of edges run in
+/// parallel; long queries (more than [`SCAN_LIMIT`] candidates, as on the pizza slice) are
+/// answered by one sequential sweep over the ordered set and merged in.
+pub(crate) fn literal_pairs<T: Send + Sync + Clone>(
+    r: &BandRanges,
+    keep: impl Fn(usize, usize) -> Option<T> + Sync,
+) -> Vec<T> {
+    literal_pairs_chunked(r, keep, CHUNK)
+}
+
+/// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
+fn literal_pairs_chunked<T: Send + Sync + Clone>(
+    r: &BandRanges,
+    keep: impl Fn(usize, usize) -> Option<T> + Sync,
+    size: usize,
+) -> Vec<T> {
+    let n = r.lo.len();
+    // the unwrapped part of R'_i: positions first..=last (all > i)
+    let unwrapped = |i: usize| -> Option<(usize, usize)> {
         let (lo, hi) = (r.lo[i] as usize, r.hi[i] as usize);
-        if lo <= hi && i + lo < n {
-            let last = (i + hi).min(n - 1);
-            let mut x = i + lo;
+        if lo > hi || i + lo >= n {
+            return None;
+        }
+        Some((i + lo, (i + hi).min(n - 1)))
+    };
+    let is_long = |q: (usize, usize)| q.1 - q.0 >= SCAN_LIMIT;
+    // i < j is in the wrapped part of R'_j
+    let holds = |j: usize, i: usize| {
+        let (lo, hi) = (r.lo[j] as usize, r.hi[j] as usize);
+        j + lo <= i + n && i + n <= j + hi
+    };
+    // the long queries first (one sweep), as rows (i, record) sorted by (i, j)
+    let long: Vec<(u32, T)> = if (0..n).any(|i| unwrapped(i).is_some_and(is_long)) {
+        long_queries(r, &unwrapped, &is_long, &keep)
+    } else {
+        Vec::new()
+    };
+    let chunk = |c: usize| -> Vec<T> {
+        let mut out = Vec::new();
+        let push = |out: &mut Vec<T>, i: usize, j: usize| {
+            if let Some(t) = keep(i, j) {
+                out.push(t);
+            }
+        };
+        for i in c * size..((c + 1) * size).min(n) {
+            if i + 1 < n {
+                push(&mut out, i, i + 1);
+            }
+            match unwrapped(i) {
+                Some(q) if is_long(q) => {
+                    let from = long.partition_point(|x| (x.0 as usize) < i);
+                    let to = long.partition_point(|x| (x.0 as usize) <= i);
+                    for x in &long[from..to] {
+                        out.push(x.1.clone());
+                    }
+                }
+                Some(q) => {
+                    for j in q.0..=q.1 {
+                        if holds(j, i) {
+                            push(&mut out, i, j);
+                        }
+                    }
+                }
+                None => {}
+            }
+            if i == 0 && n >= 3 {
+                push(&mut out, 0, n - 1);
+            }
+        }
+        out
+    };
+    let chunks = n.div_ceil(size);
+    let parts: Vec<Vec<T>> = if chunks > 1 {
+        (0..chunks).into_par_iter().map(chunk).collect()
+    } else {
+        (0..chunks).map(chunk).collect()
+    };
+    if parts.len() == 1 {
+        return parts.into_iter().next().unwrap_or_default();
+    }
+    let mut out = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+    for part in parts {
+        out.extend(part);
+    }
+    out
+}
+
+/// The sweep over the ordered set, answering the long queries only.
+fn long_queries<T>(
+    r: &BandRanges,
+    unwrapped: &impl Fn(usize) -> Option<(usize, usize)>,
+    is_long: &impl Fn((usize, usize)) -> bool,
+    keep: &impl Fn(usize, usize) -> Option<T>,
+) -> Vec<(u32, T)> {
+    let n = r.lo.len();
+    // the wrapped part of R'_j: positions max(j + lo_j, n) - n ..= j + hi_j - n (all < j)
+    let wrapped = |j: usize| -> Option<(usize, usize)> {
+        let (lo, hi) = (r.lo[j] as usize, r.hi[j] as usize);
+        if lo > hi || j + hi < n {
+            return None;
+        }
+        Some(((j + lo).max(n) - n, j + hi - n))
+    };
+    let events = Events::new(n, wrapped);
+    let mut set = BitTree::new(n);
+    let mut out = Vec::new();
+    for i in 0..n {
+        events.advance(&mut set, i);
+        if let Some((first, last)) = unwrapped(i).filter(|&q| is_long(q)) {
+            let mut x = first;
             while let Some(j) = set.next(x) {
                 if j > last {
                     break;
                 }
-                emit(i, j);
+                if let Some(t) = keep(i, j) {
+                    out.push((i as u32, t));
+                }
                 x = j + 1;
             }
         }
-        if i == 0 && n >= 3 {
-            emit(0, n - 1);
-        }
     }
+    out
 }
 
 #[cfg(test)]
@@ -277,6 +488,50 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Chunked (parallel) ranges and listings equal the one-chunk ones, with long queries
+    /// (arc, pizza) merged into chunk output, and the pairs equal the exact brute force.
+    #[test]
+    fn chunking_does_not_change_the_result() {
+        use crate::random::{arc_over_long_edge, pizza_slice, random_convex_polygon};
+        use crate::Polygon;
+        let polys = [
+            random_convex_polygon(300, 4).unwrap(),
+            arc_over_long_edge(257).unwrap(),
+            pizza_slice(301).unwrap(),
+        ];
+        for v in polys {
+            let p = Polygon::new(&v).unwrap();
+            let n = p.n();
+            let whole = band_ranges_chunked(p.vertices(), n).unwrap();
+            let list =
+                |r: &BandRanges, size: usize| literal_pairs_chunked(r, |i, j| Some((i, j)), size);
+            let reference = list(&whole, n);
+            let mut brute = vec![];
+            for i in 0..n {
+                for j in i + 1..n {
+                    if crate::wedge::literal_pairable(&p, i, j) {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(reference, brute);
+            for size in [1usize, 7, 64] {
+                let r = band_ranges_chunked(p.vertices(), size).unwrap();
+                assert_eq!((&r.lo, &r.hi), (&whole.lo, &whole.hi));
+                assert_eq!(list(&r, size), reference);
+            }
+            // a filter that keeps every third pair keeps the order
+            let third =
+                literal_pairs_chunked(&whole, |i, j| ((i + j) % 3 == 0).then_some((i, j)), 5);
+            let want: Vec<_> = reference
+                .iter()
+                .copied()
+                .filter(|&(i, j)| (i + j) % 3 == 0)
+                .collect();
+            assert_eq!(third, want);
         }
     }
 

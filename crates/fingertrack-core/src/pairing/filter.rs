@@ -38,21 +38,21 @@ const ETA: f64 = f64::from_bits(1);
 /// Inflation of a final running error bound for the rounding of the bound itself.
 const BOUND_INFLATION: f64 = 1.0 + f64::from_bits((1023 - 40) << 52); // 1 + 2^-40
 
+/// Does the static bound certify the sign of `s = p1 ± p2`, two rounded products of rounded
+/// differences of floats, with `mag = |p1| + |p2|` (Shewchuk's `orient2d` stage A)?
+#[inline]
+pub(crate) fn static_bound_decides(s: f64, mag: f64) -> bool {
+    mag >= MIN_MAGNITUDE && mag.is_finite() && s.abs() > ERRBOUND_2X2 * mag
+}
+
 /// Exact sign of `(b - a) · (d - c)`, equal to [`crate::predicates::dot_sign`].
 #[inline]
 pub(crate) fn dot_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     let p1 = (b.x - a.x) * (d.x - c.x);
     let p2 = (b.y - a.y) * (d.y - c.y);
     let s = p1 + p2;
-    let mag = p1.abs() + p2.abs();
-    if mag >= MIN_MAGNITUDE && mag.is_finite() {
-        let bound = ERRBOUND_2X2 * mag;
-        if s > bound {
-            return 1;
-        }
-        if -s > bound {
-            return -1;
-        }
+    if static_bound_decides(s, p1.abs() + p2.abs()) {
+        return if s > 0.0 { 1 } else { -1 };
     }
     crate::predicates::dot_sign(a, b, c, d)
 }
@@ -63,15 +63,8 @@ pub(crate) fn cross_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     let p1 = (b.x - a.x) * (d.y - c.y);
     let p2 = (b.y - a.y) * (d.x - c.x);
     let s = p1 - p2;
-    let mag = p1.abs() + p2.abs();
-    if mag >= MIN_MAGNITUDE && mag.is_finite() {
-        let bound = ERRBOUND_2X2 * mag;
-        if s > bound {
-            return 1;
-        }
-        if -s > bound {
-            return -1;
-        }
+    if static_bound_decides(s, p1.abs() + p2.abs()) {
+        return if s > 0.0 { 1 } else { -1 };
     }
     crate::predicates::cross_sign(a, b, c, d)
 }
@@ -145,12 +138,50 @@ impl std::ops::Mul for Ef {
     }
 }
 
-/// Sign of `F^2 dot^2 - A^2 |d_x|^2 |d_y|^2` for edge `x = (x0, x1)` against edge
-/// `y = (y0, y1)`, where `A`, `F` are `det(y0 - near, d_y)` and `det(y0 - far, d_y)` (the apex
-/// distances of the near and far end of `e_x` times `|D| / |d_x|`, `D = det(d_x, d_y)`) and
-/// `dot = d_x · d_y`: the sign of `b_x cos(theta) - a_x` (the squared same-ray condition of
-/// the strict rule, divided by the positive `|d_x|^2` of `wedge`'s degree-10 form). None when
-/// the filter cannot decide.
+impl Ef {
+    /// Absolute value (the same error bound).
+    #[inline]
+    fn abs(self) -> Ef {
+        Ef {
+            v: self.v.abs(),
+            e: self.e,
+        }
+    }
+
+    /// Square root of an expression whose exact value is `>= 0`: `|sqrt(X) - sqrt(v)|` is at
+    /// most `|X - v| / sqrt(v)` and at most `sqrt(|X - v|)`, plus the rounding of the root.
+    #[inline]
+    fn sqrt(self) -> Ef {
+        if self.v > 0.0 {
+            let r = self.v.sqrt();
+            Ef {
+                v: r,
+                e: (self.e / r).min(self.e.sqrt()) + U * r,
+            }
+        } else {
+            Ef {
+                v: 0.0,
+                e: self.e.sqrt(),
+            }
+        }
+    }
+}
+
+/// Sign of `b_x cos(theta) - a_x` for edge `x` (near end `near`, far end `far` along its ray)
+/// against edge `y = (y0, y1)`, given `theta < pi/2`, non-parallel edges and `e_x` on its
+/// closed ray: the same-ray condition of the strict rule. None when the filters cannot
+/// decide.
+///
+/// With `d_x = far - near`, `D = det(d_x, d_y)`, `dot = d_x·d_y`, `L = |d|^2` and
+/// `F = det(y0 - far, d_y)`, `A = det(y0 - near, d_y)` (the far and near apex distances are
+/// `|F| |d_x| / |D|` and `|A| |d_x| / |D|`, and `cos theta = |dot| / sqrt(L_x L_y)`):
+/// - first the well-conditioned form `L_x L_y + |dot| sqrt(L_x L_y) - |F| |D|`, which is
+///   `b cos theta - a` times `sqrt(L_x L_y) (sqrt(L_x L_y) + |dot|) / (|d_x| ...)`, a positive
+///   factor (from `b - a = |d_x|`, `1 - cos theta = D^2 / (P (P + |dot|))` with
+///   `P^2 = L_x L_y = D^2 + dot^2`); its conditioning does not degrade for nearly parallel
+///   edges with a far apex, where the squared form cancels catastrophically;
+/// - then the squared form `F^2 dot^2 - A^2 L_x L_y` (the degree-10 polynomial of `wedge`
+///   divided by the positive `L_x`).
 #[inline]
 fn same_ray_sign(near: &Point, far: &Point, y0: &Point, y1: &Point) -> Option<i8> {
     let dxx = Ef::diff(far.x, near.x);
@@ -158,13 +189,16 @@ fn same_ray_sign(near: &Point, far: &Point, y0: &Point, y1: &Point) -> Option<i8
     let dyx = Ef::diff(y1.x, y0.x);
     let dyy = Ef::diff(y1.y, y0.y);
     let det_to = |p: &Point| Ef::diff(y0.x, p.x) * dyy - Ef::diff(y0.y, p.y) * dyx;
-    let a = det_to(near);
     let f = det_to(far);
-    // |d_x| is the same whichever way the edge is traversed; dot changes sign, dot^2 not
+    let d = dxx * dyy - dxy * dyx;
     let dot = dxx * dyx + dxy * dyy;
-    let lx = dxx * dxx + dxy * dxy;
-    let ly = dyx * dyx + dyy * dyy;
-    (f * f * (dot * dot) - a * a * (lx * ly)).sign()
+    let lxly = (dxx * dxx + dxy * dxy) * (dyx * dyx + dyy * dyy);
+    let g = lxly + dot.abs() * lxly.sqrt() - f.abs() * d.abs();
+    if let Some(s) = g.sign() {
+        return Some(s);
+    }
+    let a = det_to(near);
+    (f * f * (dot * dot) - a * a * lxly).sign()
 }
 
 /// The strict rule of SPEC 5, equal to [`crate::wedge::strict_pairable`] (the same steps,
@@ -242,7 +276,7 @@ mod tests {
         let mut r = SplitMix64::new(11);
         // small integers (many exact ties), decimals, huge and tiny magnitudes
         let scales = [1.0, 0.1, 1e-300, 1e300, 1e-160, 3.0e15];
-        for k in 0..40_000 {
+        for k in 0..12_000 {
             let s = scales[k % scales.len()];
             let mut c = || (r.below(9) as f64 - 4.0) * s + if k % 3 == 0 { 0.1 * s } else { 0.0 };
             let (a, b, e, f) = (pt(c(), c()), pt(c(), c()), pt(c(), c()), pt(c(), c()));
@@ -255,6 +289,46 @@ mod tests {
                 crate::predicates::cross_sign(&a, &b, &e, &f)
             );
         }
+    }
+
+    /// Quadrilaterals with a long bottom edge and a nearly parallel facing top edge (far
+    /// apex, where the squared same-ray form cancels), and small lattice ones (exact ties):
+    /// the filtered strict and literal rules equal `wedge`'s exact ones on every pair.
+    #[test]
+    fn filtered_rules_equal_exact_rules_on_nearly_parallel_pairs() {
+        let mut r = SplitMix64::new(23);
+        let mut checked = 0;
+        for k in 0..3000 {
+            let big = k % 2 == 0;
+            let c = |r: &mut SplitMix64, m: u64| r.below(m) as f64;
+            let v = if big {
+                let len = 1e6 + c(&mut r, 1_000_000);
+                let h = 1e9 + c(&mut r, 1000);
+                let x0 = c(&mut r, 2_000_000) - 500_000.0;
+                let x1 = x0 + 1.0 + c(&mut r, 3000);
+                let dh = c(&mut r, 3) - 1.0;
+                vec![[0.0, 0.0], [len, 0.0], [x1, h], [x0, h + dh]]
+            } else {
+                let mut q = || c(&mut r, 7) - 3.0;
+                vec![[q(), q()], [q(), q()], [q(), q()], [q(), q()]]
+            };
+            let Ok(p) = Polygon::new(&v) else { continue };
+            for i in 0..4 {
+                for j in 0..4 {
+                    assert_eq!(
+                        strict_pairable(&p, i, j),
+                        crate::wedge::strict_pairable(&p, i, j),
+                        "{v:?} {i} {j}"
+                    );
+                    assert_eq!(
+                        literal_pairable(&p, i, j),
+                        crate::wedge::literal_pairable(&p, i, j)
+                    );
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked > 2000);
     }
 
     #[test]

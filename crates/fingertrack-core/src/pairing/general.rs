@@ -14,6 +14,7 @@
 use super::filter;
 use crate::geometry::Point;
 use crate::polygon::Polygon;
+use rayon::prelude::*;
 
 /// Relative margin of the conservative band tests: the computed projections are within about
 /// `10 u` (`u = 2^-53`) of the exact ones; this margin is a million times larger.
@@ -97,23 +98,39 @@ impl Band {
     }
 }
 
-/// Calls `emit(i, j)` for every literal pair (Def 3.3 by projection, exact) `i < j` of a
-/// simple polygon, in increasing `(i, j)` order.
-pub(crate) fn for_each_literal_pair(p: &Polygon, mut emit: impl FnMut(usize, usize)) {
+/// Edges `i` per parallel work item.
+const CHUNK: usize = 1 << 10;
+
+/// The literal pairs (Def 3.3 by projection, exact) `i < j` of a simple polygon, each passed
+/// through `keep` (the record to list, or None), in increasing `(i, j)` order. Chunks of `i`
+/// run in parallel.
+pub(crate) fn literal_pairs<T: Send>(
+    p: &Polygon,
+    keep: impl Fn(usize, usize) -> Option<T> + Sync,
+) -> Vec<T> {
+    literal_pairs_chunked(p, keep, CHUNK)
+}
+
+/// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
+fn literal_pairs_chunked<T: Send>(
+    p: &Polygon,
+    keep: impl Fn(usize, usize) -> Option<T> + Sync,
+    size: usize,
+) -> Vec<T> {
     let n = p.n();
-    let size = n.next_power_of_two();
+    let leaves = n.next_power_of_two();
     let empty = Aabb {
         x0: f64::INFINITY,
         y0: f64::INFINITY,
         x1: f64::NEG_INFINITY,
         y1: f64::NEG_INFINITY,
     };
-    let mut boxes = vec![empty; 2 * size];
+    let mut boxes = vec![empty; 2 * leaves];
     for j in 0..n {
         let (a, b) = p.edge(j);
-        boxes[size + j] = Aabb::of_segment(a, b);
+        boxes[leaves + j] = Aabb::of_segment(a, b);
     }
-    for k in (1..size).rev() {
+    for k in (1..leaves).rev() {
         boxes[k] = boxes[2 * k].union(&boxes[2 * k + 1]);
     }
     let bands: Vec<Band> = (0..n)
@@ -122,32 +139,80 @@ pub(crate) fn for_each_literal_pair(p: &Polygon, mut emit: impl FnMut(usize, usi
             Band::of(a, b)
         })
         .collect();
-    // stack of (node, first index, end index)
-    let mut stack: Vec<(usize, usize, usize)> = Vec::with_capacity(64);
-    for i in 0..n {
-        let band = bands[i];
-        let (ai, bi) = p.edge(i);
-        stack.clear();
-        stack.push((1, 0, size));
-        while let Some((node, first, end)) = stack.pop() {
-            if end <= i + 1 || first >= n || !band.may_meet_box(&boxes[node]) {
-                continue;
-            }
-            if end - first == 1 {
-                let j = first;
-                let (aj, bj) = p.edge(j);
-                if band.may_meet_segment(aj, bj)
-                    && bands[j].may_meet_segment(ai, bi)
-                    && filter::literal_pairable(p, i, j)
-                {
-                    emit(i, j);
+    let chunk = |c: usize| -> Vec<T> {
+        let mut out = Vec::new();
+        // stack of (node, first index, end index)
+        let mut stack: Vec<(usize, usize, usize)> = Vec::with_capacity(64);
+        for i in c * size..((c + 1) * size).min(n) {
+            let band = bands[i];
+            let (ai, bi) = p.edge(i);
+            stack.clear();
+            stack.push((1, 0, leaves));
+            while let Some((node, first, end)) = stack.pop() {
+                if end <= i + 1 || first >= n || !band.may_meet_box(&boxes[node]) {
+                    continue;
                 }
-                continue;
+                if end - first == 1 {
+                    let j = first;
+                    let (aj, bj) = p.edge(j);
+                    if band.may_meet_segment(aj, bj)
+                        && bands[j].may_meet_segment(ai, bi)
+                        && filter::literal_pairable(p, i, j)
+                    {
+                        if let Some(t) = keep(i, j) {
+                            out.push(t);
+                        }
+                    }
+                    continue;
+                }
+                let mid = first + (end - first) / 2;
+                // right child first so that the left one (smaller indices) is searched first
+                stack.push((2 * node + 1, mid, end));
+                stack.push((2 * node, first, mid));
             }
-            let mid = first + (end - first) / 2;
-            // right child first so that the left one (smaller indices) is searched first
-            stack.push((2 * node + 1, mid, end));
-            stack.push((2 * node, first, mid));
+        }
+        out
+    };
+    let chunks = n.div_ceil(size);
+    let parts: Vec<Vec<T>> = if chunks > 1 {
+        (0..chunks).into_par_iter().map(chunk).collect()
+    } else {
+        (0..chunks).map(chunk).collect()
+    };
+    parts.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::{pizza_slice, SplitMix64};
+
+    #[test]
+    fn chunking_does_not_change_the_result() {
+        let mut r = SplitMix64::new(8);
+        // a non-convex star polygon and a convex pizza slice
+        let star: Vec<[f64; 2]> = (0..200)
+            .map(|k| {
+                let t = k as f64 / 200.0 * std::f64::consts::TAU;
+                let rad = 50.0 + r.below(50) as f64;
+                [(rad * t.cos()).round(), (rad * t.sin()).round()]
+            })
+            .collect();
+        for v in [star, pizza_slice(150).unwrap()] {
+            let Ok(p) = Polygon::new(&v) else { continue };
+            let whole = literal_pairs_chunked(&p, |i, j| Some((i, j)), p.n());
+            let mut brute = vec![];
+            for i in 0..p.n() {
+                for j in i + 1..p.n() {
+                    if crate::wedge::literal_pairable(&p, i, j) {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(whole, brute);
+            for size in [1usize, 3, 64] {
+                assert_eq!(literal_pairs_chunked(&p, |i, j| Some((i, j)), size), whole);
+            }
         }
     }
 }

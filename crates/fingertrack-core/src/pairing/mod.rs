@@ -233,17 +233,20 @@ fn resolve(p: &Polygon, method: Method) -> Result<Method> {
     }
 }
 
-/// Calls `emit(i, j)` for every literal pair `i < j`, in increasing order, by the resolved
-/// method (`BinarySearch` or `AllPairs`).
-fn for_each_literal(p: &Polygon, method: Method, emit: impl FnMut(usize, usize)) -> Result<()> {
-    match resolve(p, method)? {
+/// The literal pairs `i < j` by the resolved method, each passed through `keep` (which
+/// returns the record to list, or None), in increasing `(i, j)` order.
+fn literal_pairs_with<T: Send + Sync + Clone>(
+    p: &Polygon,
+    method: Method,
+    keep: impl Fn(usize, usize) -> Option<T> + Sync,
+) -> Result<Vec<T>> {
+    Ok(match resolve(p, method)? {
         Method::BinarySearch => {
             let r = convex::band_ranges(p.vertices())?;
-            convex::for_each_literal_pair(&r, emit);
+            convex::literal_pairs(&r, keep)
         }
-        _ => general::for_each_literal_pair(p, emit),
-    }
-    Ok(())
+        _ => general::literal_pairs(p, keep),
+    })
 }
 
 /// The pairing graph of `p` (SPEC 5): its pairs sorted by `(i, j)`, `i < j`, with their
@@ -274,36 +277,28 @@ pub fn pairing_graph(p: &Polygon, opts: &PairingOptions) -> Result<Vec<Pair>> {
             opts.min_theta
         )));
     }
-    let mut out = Vec::new();
     let keep_theta = |pair: &Pair| pair.theta.is_some_and(|t| t >= opts.min_theta);
     match opts.rule {
-        Rule::Strict => {
-            for_each_literal(p, opts.method, |i, j| {
-                if filter::strict_pairable(p, i, j) {
-                    let pair = make_pair(p, i, j, true);
-                    if keep_theta(&pair) {
-                        out.push(pair);
-                    }
-                }
-            })?;
-        }
-        Rule::Literal => {
-            for_each_literal(p, opts.method, |i, j| {
-                let strict = filter::strict_pairable(p, i, j);
-                let mut pair = make_pair(p, i, j, strict);
-                if opts.restricted && pair.parallel {
-                    return;
-                }
-                if pair.strict && !keep_theta(&pair) {
-                    pair.strict = false;
-                    pair.rho_interval = None;
-                    pair.length_interval = None;
-                }
-                out.push(pair);
-            })?;
-        }
+        Rule::Strict => literal_pairs_with(p, opts.method, |i, j| {
+            if !filter::strict_pairable(p, i, j) {
+                return None;
+            }
+            Some(make_pair(p, i, j, true)).filter(keep_theta)
+        }),
+        Rule::Literal => literal_pairs_with(p, opts.method, |i, j| {
+            let strict = filter::strict_pairable(p, i, j);
+            let mut pair = make_pair(p, i, j, strict);
+            if opts.restricted && pair.parallel {
+                return None;
+            }
+            if pair.strict && !keep_theta(&pair) {
+                pair.strict = false;
+                pair.rho_interval = None;
+                pair.length_interval = None;
+            }
+            Some(pair)
+        }),
     }
-    Ok(out)
 }
 
 /// The strict pairs of `p` as `(i, j)`, `i < j`, sorted: the fast path for analysis (no
@@ -319,13 +314,9 @@ pub fn pairing_graph(p: &Polygon, opts: &PairingOptions) -> Result<Vec<Pair>> {
 /// assert!(strict_pairs(&s).unwrap().is_empty()); // right angles and parallel edges only
 /// ```
 pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
-    let mut out = Vec::new();
-    for_each_literal(p, Method::Auto, |i, j| {
-        if filter::strict_pairable(p, i, j) {
-            out.push((i, j));
-        }
-    })?;
-    Ok(out)
+    literal_pairs_with(p, Method::Auto, |i, j| {
+        filter::strict_pairable(p, i, j).then_some((i, j))
+    })
 }
 
 /// The literal pairs (Def 3.3) of a convex polygon by the O(n log n + k) method, sorted.
@@ -341,9 +332,7 @@ pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 /// assert!(literal_pairs_convex(&p).unwrap().contains(&(0, 2)));
 /// ```
 pub fn literal_pairs_convex(p: &Polygon) -> Result<Vec<(usize, usize)>> {
-    let mut out = Vec::new();
-    for_each_literal(p, Method::BinarySearch, |i, j| out.push((i, j)))?;
-    Ok(out)
+    literal_pairs_with(p, Method::BinarySearch, |i, j| Some((i, j)))
 }
 
 /// The literal pairs (Def 3.3 by projection) of any simple polygon, sorted: all pairs, pruned
@@ -358,7 +347,5 @@ pub fn literal_pairs_convex(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 /// assert!(pairs.contains(&(0, 2)) && pairs.contains(&(0, 4)));
 /// ```
 pub fn literal_pairs_all(p: &Polygon) -> Vec<(usize, usize)> {
-    let mut out = Vec::new();
-    general::for_each_literal_pair(p, |i, j| out.push((i, j)));
-    out
+    general::literal_pairs(p, |i, j| Some((i, j)))
 }
