@@ -36,7 +36,17 @@ from fingertrack.errors import (
     InvalidPolygonError,
     NotConvexError,
 )
-from fingertrack.geometry import Polygon, arc_over_long_edge, pizza_slice, random_convex_polygon
+from fingertrack.geometry import (
+    ExtendedShadowPolygon,
+    NormalExit,
+    Polygon,
+    Shadow,
+    arc_over_long_edge,
+    edge_shadows,
+    extended_shadow_polygon,
+    pizza_slice,
+    random_convex_polygon,
+)
 from fingertrack.graph import PairTable, pairing_graph, pairing_table
 from fingertrack.grip import Grip
 from fingertrack.replay import Trajectory, replay
@@ -48,6 +58,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "Analysis",
+    "ExtendedShadowPolygon",
     "FingertrackError",
     "Grip",
     "InternalError",
@@ -55,15 +66,19 @@ __all__ = [
     "InvalidInputError",
     "InvalidInputTypeError",
     "InvalidPolygonError",
+    "NormalExit",
     "NotConvexError",
     "PairTable",
     "Polygon",
     "RobustCycle",
+    "Shadow",
     "Trajectory",
     "__version__",
     "analyze",
     "arc_over_long_edge",
+    "edge_shadows",
     "errors",
+    "extended_shadow_polygon",
     "find_robust_cycle",
     "find_robust_cycles",
     "pairing_graph",

@@ -12,7 +12,8 @@ import math
 import re
 import secrets
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -24,10 +25,15 @@ if TYPE_CHECKING:
     from typing_extensions import Self
 
 __all__ = [
+    "ExtendedShadowPolygon",
+    "NormalExit",
     "Polygon",
+    "Shadow",
     "arc_over_long_edge",
     "as_coordinates",
     "as_polygon",
+    "edge_shadows",
+    "extended_shadow_polygon",
     "pizza_slice",
     "random_convex_polygon",
 ]
@@ -611,3 +617,161 @@ def pizza_slice(n: int) -> Polygon:
     (40, True)
     """
     return Polygon(_fingertrack.pizza_slice(_check_n(n)))
+
+
+# ---------------------------------------------------------------------------- shadows
+ExitMethod = Literal["auto", "binary_search", "sweep", "bvh", "scan"]
+
+
+@dataclass(frozen=True)
+class NormalExit:
+    """Where the inward normal ray at an end of an edge first leaves the polygon (Def 3.1).
+
+    Attributes
+    ----------
+    point : tuple of float
+        The exit point (exactly the vertex when `at_vertex` is set).
+    edge : int
+        The edge holding the exit, half-open: ``k`` when it lies on ``[v_k, v_{k+1})`` (an
+        exit exactly at ``v_k`` is on ``e_{k-1}`` too).
+    at_vertex : int or None
+        ``k`` when the exit is exactly the vertex ``v_k`` (decided exactly).
+    distance : float
+        ``s*``, the distance from the ray's origin to the exit.
+    """
+
+    point: tuple[float, float]
+    edge: int
+    at_vertex: int | None
+    distance: float
+
+
+@dataclass(frozen=True, eq=False)
+class Shadow:
+    """The shadow of one edge (Def 3.2; SPEC 4).
+
+    Attributes
+    ----------
+    edge : int
+        The edge ``i``.
+    vertices : numpy.ndarray, shape (k, 2)
+        Outline of the shadow region, counter-clockwise from ``v_i, v_{i+1}`` (read-only).
+        For a convex polygon: ``v_i, v_{i+1}``, the exit ``v_i^R``, the vertices between
+        the exits, the exit ``v_i^L``.
+    exit_left : NormalExit
+        Exit of the normal at ``v_i`` (the paper's ``e_i^L``).
+    exit_right : NormalExit
+        Exit of the normal at ``v_{i+1}`` (``e_i^R``).
+    """
+
+    edge: int
+    vertices: NDArray[np.float64]
+    exit_left: NormalExit
+    exit_right: NormalExit
+
+
+@dataclass(frozen=True, eq=False)
+class ExtendedShadowPolygon:
+    """The polygon with every normal exit inserted as a vertex (Def 3.1; SPEC 4).
+
+    Attributes
+    ----------
+    vertices : numpy.ndarray, shape (m, 2)
+        Counter-clockwise from ``v_0``, inserted points sorted along each edge; exits
+        exactly equal to each other or to a vertex are merged (``m <= 3 n``).
+    parent_edge : numpy.ndarray of int64, shape (m,)
+        Fragment ``k`` joins ``vertices[k]`` and ``vertices[(k + 1) % m]`` and lies on
+        original edge ``parent_edge[k]``.
+    original : numpy.ndarray of int64, shape (m,)
+        The original vertex index of each vertex, -1 for an inserted exit point.
+    inserted : numpy.ndarray of bool, shape (m,)
+        Whether each vertex is an inserted exit point.
+    flagged : numpy.ndarray of bool, shape (m,)
+        Exactly distinct from a neighbour, but with the same float64 coordinates.
+    """
+
+    vertices: NDArray[np.float64]
+    parent_edge: NDArray[np.int64]
+    original: NDArray[np.int64]
+    inserted: NDArray[np.bool_]
+    flagged: NDArray[np.bool_]
+
+
+def _exits(c: dict[str, Any], side: str) -> list[NormalExit]:
+    points = c[f"{side}_point"].tolist()
+    edges = c[f"{side}_edge"].tolist()
+    vertices = c[f"{side}_vertex"].tolist()
+    distances = c[f"{side}_distance"].tolist()
+    return [
+        NormalExit((p[0], p[1]), e, None if v < 0 else v, d)
+        for p, e, v, d in zip(points, edges, vertices, distances, strict=True)
+    ]
+
+
+def edge_shadows(polygon: Polygon | ArrayLike, method: ExitMethod = "auto") -> list[Shadow]:
+    """The shadow of every edge (Def 3.2; SPEC 4), in canonical edge order.
+
+    ``shadow(e_i)`` is the set swept by the inward normal segments from the points of
+    ``e_i`` up to their first exit from the closed polygon (grazing a vertex or running
+    along an edge is not an exit).
+
+    Parameters
+    ----------
+    polygon : Polygon or array_like
+        The polygon.
+    method : {"auto", "binary_search", "sweep", "bvh", "scan"}, default "auto"
+        How the exits are found; all give the same result. ``binary_search`` and ``sweep``
+        (a galloping sweep, O(n log n) on the adversarial families too) need a convex
+        polygon; ``bvh`` (ray queries against a bounding-volume hierarchy) and ``scan``
+        work on any simple polygon.
+
+    Returns
+    -------
+    list of Shadow
+
+    Raises
+    ------
+    NotConvexError
+        For a convex-only method on a non-convex polygon.
+    InvalidInputError
+        For an unknown method.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> s = ft.edge_shadows([[0, 0], [4, 0], [5, 2], [1, 3]])[0]
+    >>> s.edge, s.exit_left.at_vertex     # acute at v_0: the normal leaves at once
+    (0, 0)
+    >>> s.exit_right.edge, s.exit_right.point    # the normal at (4, 0) exits on edge 2
+    (2, (4.0, 2.25))
+    >>> s.vertices[:2].tolist()
+    [[0.0, 0.0], [4.0, 0.0]]
+    """
+    P = as_polygon(polygon)
+    c = _fingertrack.shadow_columns(P._core, method)
+    outline = _readonly_array(c["outline"])
+    offsets = c["offsets"].tolist()
+    left, right = _exits(c, "left"), _exits(c, "right")
+    return [Shadow(i, outline[offsets[i] : offsets[i + 1]], left[i], right[i]) for i in range(P.n)]
+
+
+def extended_shadow_polygon(polygon: Polygon | ArrayLike) -> ExtendedShadowPolygon:
+    """The extended shadow polygon (Def 3.1; SPEC 4): every exit point inserted as a vertex.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> x = ft.extended_shadow_polygon([[0, 0], [4, 0], [5, 2], [1, 3]])
+    >>> x.vertices[0].tolist(), len(x.vertices) == len(x.parent_edge) <= 3 * 4
+    ([0.0, 0.0], True)
+    >>> int(x.inserted.sum()) == int((x.original < 0).sum())
+    True
+    """
+    P = as_polygon(polygon)
+    c = _fingertrack.extended_shadow_columns(P._core)
+    return ExtendedShadowPolygon(**{k: _readonly_array(v) for k, v in c.items()})
+
+
+def _readonly_array(a: NDArray[Any]) -> NDArray[Any]:
+    a.flags.writeable = False
+    return a

@@ -12,6 +12,7 @@ mod grip;
 mod pairing;
 mod polygon;
 mod random;
+mod shadow;
 
 use pyo3::prelude::*;
 
@@ -28,6 +29,7 @@ fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<polygon::PyPolygon>()?;
     random::register(m)?;
+    shadow::register(m)?;
     pairing::register(m)?;
     cycle::register(m)?;
     grip::register(m)?;
