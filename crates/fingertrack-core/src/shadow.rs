@@ -184,7 +184,8 @@ pub struct ExtendedShadowPolygon {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ExitMethod {
-    /// [`ExitMethod::Sweep`] for convex polygons, [`ExitMethod::Bvh`] otherwise.
+    /// [`ExitMethod::Sweep`] for convex polygons, [`ExitMethod::Bvh`] otherwise
+    /// ([`ExitMethod::Scan`] below 48 vertices).
     #[default]
     Auto,
     /// Convex only: an independent binary search per exit, O(log n).
@@ -252,12 +253,7 @@ pub fn normal_exit(p: &Polygon, i: usize, from_end: bool) -> NormalExit {
 /// assert!(e.iter().all(|(l, r)| l.distance == 0.0 && r.distance == 0.0));
 /// ```
 pub fn normal_exits(p: &Polygon) -> Vec<(NormalExit, NormalExit)> {
-    let method = if p.is_convex() {
-        ExitMethod::Sweep
-    } else {
-        ExitMethod::Bvh
-    };
-    exits_impl(p, method)
+    exits_impl(p, auto_method(p))
 }
 
 /// [`normal_exits`] with a chosen method.
@@ -328,12 +324,7 @@ pub fn edge_shadow(p: &Polygon, i: usize) -> Shadow {
 /// assert_eq!(s[0].vertices.len(), 5);
 /// ```
 pub fn edge_shadows(p: &Polygon) -> Vec<Shadow> {
-    let method = if p.is_convex() {
-        ExitMethod::Sweep
-    } else {
-        ExitMethod::Bvh
-    };
-    shadows_impl(p, method)
+    shadows_impl(p, auto_method(p))
 }
 
 /// [`edge_shadows`] with a chosen method. The convex methods trace the outline along the
@@ -507,29 +498,67 @@ fn enters(v: &[Point], i: usize, from_end: bool) -> bool {
     predicates::orient(prev, w, next) < 0 || dsign(w, prev, w, next) < 0
 }
 
-/// The crossing of segment `ab` with the line through `o` perpendicular to `d` (f64).
+/// `d` scaled by a power of two (exactly) so that its largest component is in `[1, 2)`:
+/// products with coordinate differences then neither overflow (coordinates up to 1e300)
+/// nor underflow (down to 1e-300).
+#[inline]
+fn unit_box(d: &Vector) -> Vector {
+    let m = d.x.abs().max(d.y.abs());
+    if !(m > 0.0 && m.is_finite()) {
+        return *d;
+    }
+    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        // subnormal: scale up exactly first
+        let k = 2f64.powi(600);
+        return unit_box(&Vector::new(d.x * k, d.y * k));
+    }
+    let s = 2f64.powi(1023 - biased);
+    Vector::new(d.x * s, d.y * s)
+}
+
+/// The crossing of segment `ab` with the line through `o` perpendicular to `d` (f64). A
+/// coordinate fixed by an axis-parallel edge or ray is copied exactly.
 #[inline]
 fn crossing_point(a: &Point, b: &Point, o: &Point, d: &Vector) -> Point {
+    let d = unit_box(d);
     let alpha = (a.x - o.x) * d.x + (a.y - o.y) * d.y;
     let beta = (b.x - o.x) * d.x + (b.y - o.y) * d.y;
     let den = alpha - beta;
-    if !(den != 0.0 && den.is_finite()) {
-        return Point::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
-    }
-    let t = alpha / den;
-    if t <= 0.5 {
-        let t = t.max(0.0);
-        Point::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t)
+    let mut x = if !(den != 0.0 && den.is_finite()) {
+        Point::new(0.5 * a.x + 0.5 * b.x, 0.5 * a.y + 0.5 * b.y)
     } else {
-        let u = (-beta / den).clamp(0.0, 0.5);
-        Point::new(b.x + (a.x - b.x) * u, b.y + (a.y - b.y) * u)
+        let t = alpha / den;
+        if t <= 0.5 {
+            let t = t.max(0.0);
+            Point::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t)
+        } else {
+            let u = (-beta / den).clamp(0.0, 0.5);
+            Point::new(b.x + (a.x - b.x) * u, b.y + (a.y - b.y) * u)
+        }
+    };
+    // the ray is vertical when d is horizontal, and so on
+    if d.y == 0.0 {
+        x.x = o.x;
+    } else if d.x == 0.0 {
+        x.y = o.y;
     }
+    if a.y == b.y {
+        x.y = a.y;
+    } else if a.x == b.x {
+        x.x = a.x;
+    }
+    x.x = x.x.clamp(a.x.min(b.x), a.x.max(b.x));
+    x.y = x.y.clamp(a.y.min(b.y), a.y.max(b.y));
+    x
 }
 
+/// Distance along the unit inward normal of direction `d` from `o` to `x` (f64).
 #[inline]
 fn exit_distance(x: &Point, o: &Point, d: &Vector) -> f64 {
+    let d = unit_box(d);
     let len = d.x.hypot(d.y);
-    (((x.x - o.x) * (-d.y) + (x.y - o.y) * d.x) / len).max(0.0)
+    ((x.x - o.x) * (-d.y / len) + (x.y - o.y) * (d.x / len)).max(0.0)
 }
 
 #[inline]
@@ -554,13 +583,19 @@ fn cross_exit(v: &[Point], m: usize, o: &Point, d: &Vector) -> NormalExit {
     }
 }
 
+fn auto_method(p: &Polygon) -> ExitMethod {
+    if p.is_convex() {
+        ExitMethod::Sweep
+    } else if p.n() < SCAN_BELOW {
+        ExitMethod::Scan
+    } else {
+        ExitMethod::Bvh
+    }
+}
+
 fn resolve(p: &Polygon, method: ExitMethod) -> Result<ExitMethod> {
     match method {
-        ExitMethod::Auto => Ok(if p.is_convex() {
-            ExitMethod::Sweep
-        } else {
-            ExitMethod::Bvh
-        }),
+        ExitMethod::Auto => Ok(auto_method(p)),
         ExitMethod::BinarySearch | ExitMethod::Sweep if !p.is_convex() => Err(Error::NotConvex {
             method: method.name().to_string(),
         }),
@@ -804,7 +839,7 @@ impl<'a> General<'a> {
             .max(bb_max.y.abs())
             + (bb_max - bb_min).norm();
         let margin = PRUNE_MARGIN_REL * scale + 1e-300;
-        let bvh = if with_bvh && n >= SCAN_BELOW {
+        let bvh = if with_bvh {
             let leaves: Vec<Aabb> = (0..n)
                 .map(|m| {
                     let a = &v[m];
