@@ -26,7 +26,6 @@
 //! pairs chunk by chunk (each pair passing the caller's filter, such as the strict test),
 //! concatenated in order.
 
-use super::filter::dot_sign;
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use rayon::prelude::*;
@@ -44,7 +43,7 @@ const LINEAR_PROBES: usize = 4;
 /// First `o` in `[lo, hi]` with `pred(o)`, for `pred` monotone (false then true); `hi + 1`
 /// when there is none. Probes the neighbours of `hint` one by one, then gallops: O(log
 /// |answer - hint|) evaluations, and few unpredictable branches when the answer is near.
-#[inline]
+#[inline(always)]
 fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -> bool) -> usize {
     if lo > hi {
         return lo;
@@ -109,7 +108,7 @@ fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -
 /// Exact sign of `(w - o)·d` where `d = fl(b - a)` was computed from the edge `a b` exactly as
 /// [`dot_sign`] computes it: the same certified filter, with the edge direction hoisted out of
 /// the search loops; the exact fallback is [`crate::predicates::dot_sign`].
-#[inline]
+#[inline(always)]
 fn edge_dot_sign(a: &Point, b: &Point, d: (f64, f64), o: &Point, w: &Point) -> i8 {
     let p1 = d.0 * (w.x - o.x);
     let p2 = d.1 * (w.y - o.y);
@@ -118,7 +117,14 @@ fn edge_dot_sign(a: &Point, b: &Point, d: (f64, f64), o: &Point, w: &Point) -> i
     if super::filter::static_bound_decides(s, mag) {
         return if s > 0.0 { 1 } else { -1 };
     }
-    dot_sign(a, b, o, w)
+    exact_dot_sign(a, b, o, w)
+}
+
+/// The exact fallback, kept out of the search loops.
+#[cold]
+#[inline(never)]
+fn exact_dot_sign(a: &Point, b: &Point, o: &Point, w: &Point) -> i8 {
+    crate::predicates::dot_sign(a, b, o, w)
 }
 
 /// Edges per parallel work item (and the size below which everything runs on one thread).
@@ -345,8 +351,9 @@ impl Events {
 /// (neighbours and mutual band pairs), each passed through `keep`, which returns the record to
 /// list or None; the records come in increasing `(i, j)` order. Chunks of edges run in
 /// parallel; long queries (more than [`SCAN_LIMIT`] candidates, as on the pizza slice) are
-/// answered by one sequential sweep over the ordered set and merged in.
-pub(crate) fn literal_pairs<T: Send + Sync + Clone>(
+/// answered first by one sequential sweep over the ordered set, and their pairs filtered in
+/// the chunks.
+pub(crate) fn literal_pairs<T: Send>(
     r: &BandRanges,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
 ) -> Vec<T> {
@@ -354,7 +361,7 @@ pub(crate) fn literal_pairs<T: Send + Sync + Clone>(
 }
 
 /// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
-fn literal_pairs_chunked<T: Send + Sync + Clone>(
+fn literal_pairs_chunked<T: Send>(
     r: &BandRanges,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
     size: usize,
@@ -374,9 +381,10 @@ fn literal_pairs_chunked<T: Send + Sync + Clone>(
         let (lo, hi) = (r.lo[j] as usize, r.hi[j] as usize);
         j + lo <= i + n && i + n <= j + hi
     };
-    // the long queries first (one sweep), as rows (i, record) sorted by (i, j)
-    let long: Vec<(u32, T)> = if (0..n).any(|i| unwrapped(i).is_some_and(is_long)) {
-        long_queries(r, &unwrapped, &is_long, &keep)
+    // the long queries first (one sequential sweep), as pairs (i, j) sorted; their records
+    // are made in the parallel chunks below
+    let long: Vec<(u32, u32)> = if (0..n).any(|i| unwrapped(i).is_some_and(is_long)) {
+        long_queries(r, &unwrapped, &is_long)
     } else {
         Vec::new()
     };
@@ -395,8 +403,8 @@ fn literal_pairs_chunked<T: Send + Sync + Clone>(
                 Some(q) if is_long(q) => {
                     let from = long.partition_point(|x| (x.0 as usize) < i);
                     let to = long.partition_point(|x| (x.0 as usize) <= i);
-                    for x in &long[from..to] {
-                        out.push(x.1.clone());
+                    for &(_, j) in &long[from..to] {
+                        push(&mut out, i, j as usize);
                     }
                 }
                 Some(q) => {
@@ -430,13 +438,12 @@ fn literal_pairs_chunked<T: Send + Sync + Clone>(
     out
 }
 
-/// The sweep over the ordered set, answering the long queries only.
-fn long_queries<T>(
+/// The sweep over the ordered set, answering the long queries only: their pairs `(i, j)`.
+fn long_queries(
     r: &BandRanges,
     unwrapped: &impl Fn(usize) -> Option<(usize, usize)>,
     is_long: &impl Fn((usize, usize)) -> bool,
-    keep: &impl Fn(usize, usize) -> Option<T>,
-) -> Vec<(u32, T)> {
+) -> Vec<(u32, u32)> {
     let n = r.lo.len();
     // the wrapped part of R'_j: positions max(j + lo_j, n) - n ..= j + hi_j - n (all < j)
     let wrapped = |j: usize| -> Option<(usize, usize)> {
@@ -457,9 +464,7 @@ fn long_queries<T>(
                 if j > last {
                     break;
                 }
-                if let Some(t) = keep(i, j) {
-                    out.push((i as u32, t));
-                }
+                out.push((i as u32, j as u32));
                 x = j + 1;
             }
         }

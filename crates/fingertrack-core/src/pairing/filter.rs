@@ -167,38 +167,65 @@ impl Ef {
     }
 }
 
-/// Sign of `b_x cos(theta) - a_x` for edge `x` (near end `near`, far end `far` along its ray)
-/// against edge `y = (y0, y1)`, given `theta < pi/2`, non-parallel edges and `e_x` on its
-/// closed ray: the same-ray condition of the strict rule. None when the filters cannot
-/// decide.
+/// Signs of `b_i cos(theta) - a_i` and `b_j cos(theta) - a_j` (the same-ray conditions of
+/// the strict rule) for edges `a b` and `c d` with near and far ends `ni, fi`, `nj, fj` along
+/// their rays, given `theta < pi/2`, non-parallel edges and both on their closed rays. None
+/// where the filters cannot decide, or where the other edge's sign is already `-1`.
 ///
-/// With `d_x = far - near`, `D = det(d_x, d_y)`, `dot = d_x·d_y`, `L = |d|^2` and
-/// `F = det(y0 - far, d_y)`, `A = det(y0 - near, d_y)` (the far and near apex distances are
-/// `|F| |d_x| / |D|` and `|A| |d_x| / |D|`, and `cos theta = |dot| / sqrt(L_x L_y)`):
-/// - first the well-conditioned form `L_x L_y + |dot| sqrt(L_x L_y) - |F| |D|`, which is
-///   `b cos theta - a` times `sqrt(L_x L_y) (sqrt(L_x L_y) + |dot|) / (|d_x| ...)`, a positive
-///   factor (from `b - a = |d_x|`, `1 - cos theta = D^2 / (P (P + |dot|))` with
-///   `P^2 = L_x L_y = D^2 + dot^2`); its conditioning does not degrade for nearly parallel
-///   edges with a far apex, where the squared form cancels catastrophically;
-/// - then the squared form `F^2 dot^2 - A^2 L_x L_y` (the degree-10 polynomial of `wedge`
+/// For edge `x` against edge `y`: with `D = det(d_x, d_y)`, `dot = d_x·d_y`, `L = |d|^2` and
+/// `F_x = det(y0 - far_x, d_y)`, `A_x = det(y0 - near_x, d_y)` (the far and near apex
+/// distances are `|F_x| |d_x| / |D|` and `|A_x| |d_x| / |D|`, and
+/// `cos theta = |dot| / sqrt(L_x L_y)`):
+/// - first the well-conditioned form `L_x L_y + |dot| sqrt(L_x L_y) - |F_x| |D|`, which is
+///   `b_x cos theta - a_x` times a positive factor (from `b - a = |d_x|`,
+///   `1 - cos theta = D^2 / (P (P + |dot|))` with `P^2 = L_x L_y = D^2 + dot^2`); its
+///   conditioning does not degrade for nearly parallel edges with a far apex, where the
+///   squared form cancels catastrophically; `D`, `dot` and `L_x L_y` are shared by both edges;
+/// - then the squared form `F_x^2 dot^2 - A_x^2 L_x L_y` (the degree-10 polynomial of `wedge`
 ///   divided by the positive `L_x`).
+#[allow(clippy::too_many_arguments)]
 #[inline]
-fn same_ray_sign(near: &Point, far: &Point, y0: &Point, y1: &Point) -> Option<i8> {
-    let dxx = Ef::diff(far.x, near.x);
-    let dxy = Ef::diff(far.y, near.y);
-    let dyx = Ef::diff(y1.x, y0.x);
-    let dyy = Ef::diff(y1.y, y0.y);
-    let det_to = |p: &Point| Ef::diff(y0.x, p.x) * dyy - Ef::diff(y0.y, p.y) * dyx;
-    let f = det_to(far);
-    let d = dxx * dyy - dxy * dyx;
-    let dot = dxx * dyx + dxy * dyy;
-    let lxly = (dxx * dxx + dxy * dxy) * (dyx * dyx + dyy * dyy);
-    let g = lxly + dot.abs() * lxly.sqrt() - f.abs() * d.abs();
-    if let Some(s) = g.sign() {
-        return Some(s);
+fn same_ray_signs(
+    a: &Point,
+    b: &Point,
+    c: &Point,
+    d: &Point,
+    ni: &Point,
+    fi: &Point,
+    nj: &Point,
+    fj: &Point,
+) -> (Option<i8>, Option<i8>) {
+    let (dix, diy) = (Ef::diff(b.x, a.x), Ef::diff(b.y, a.y));
+    let (djx, djy) = (Ef::diff(d.x, c.x), Ef::diff(d.y, c.y));
+    let dd = (dix * djy - diy * djx).abs();
+    let dot = dix * djx + diy * djy;
+    let lilj = (dix * dix + diy * diy) * (djx * djx + djy * djy);
+    let base = lilj + dot.abs() * lilj.sqrt();
+    // det(y0 - w, d_y) for a point w of edge x
+    let det_j = |w: &Point| Ef::diff(c.x, w.x) * djy - Ef::diff(c.y, w.y) * djx;
+    let det_i = |w: &Point| Ef::diff(a.x, w.x) * diy - Ef::diff(a.y, w.y) * dix;
+    let side = |f: Ef, near: &dyn Fn() -> Ef| {
+        (base - f.abs() * dd).sign().or_else(|| {
+            let a = near();
+            (f * f * (dot * dot) - a * a * lilj).sign()
+        })
+    };
+    let side_i = || side(det_j(fi), &|| det_j(ni));
+    let side_j = || side(det_i(fj), &|| det_i(nj));
+    // the shorter edge fails more often: test it first, and stop at a certain failure
+    if (djx * djx + djy * djy).v < (dix * dix + diy * diy).v {
+        let sj = side_j();
+        if sj == Some(-1) {
+            return (None, sj);
+        }
+        (side_i(), sj)
+    } else {
+        let si = side_i();
+        if si == Some(-1) {
+            return (si, None);
+        }
+        (si, side_j())
     }
-    let a = det_to(near);
-    (f * f * (dot * dot) - a * a * lxly).sign()
 }
 
 /// The strict rule of SPEC 5, equal to [`crate::wedge::strict_pairable`] (the same steps,
@@ -218,12 +245,17 @@ pub(crate) fn strict_pairable(p: &Polygon, i: usize, j: usize) -> bool {
     if det == 0 {
         return false;
     }
-    let on_rays = orient(c, d, a) >= 0
-        && orient(c, d, b) >= 0
-        && orient(a, b, c) >= 0
-        && orient(a, b, d) >= 0;
-    if !on_rays {
-        return false;
+    // each edge on its closed ray: both ends in the other's closed inner half-plane, which
+    // holds for every pair of edges of a convex polygon (every vertex is left of or on every
+    // edge line, decided exactly when the polygon was validated)
+    if !p.is_convex() {
+        let on_rays = orient(c, d, a) >= 0
+            && orient(c, d, b) >= 0
+            && orient(a, b, c) >= 0
+            && orient(a, b, d) >= 0;
+        if !on_rays {
+            return false;
+        }
     }
     // rays u_i = -sign(det) t_i, u_j = sign(det) t_j; near end first along the ray
     let (ni, fi) = if det < 0 { (a, b) } else { (b, a) };
@@ -233,7 +265,7 @@ pub(crate) fn strict_pairable(p: &Polygon, i: usize, j: usize) -> bool {
     if si * dot_sign(a, b, ni, fj) < 0 || sj * dot_sign(c, d, nj, fi) < 0 {
         return false;
     }
-    match (same_ray_sign(ni, fi, c, d), same_ray_sign(nj, fj, a, b)) {
+    match same_ray_signs(a, b, c, d, ni, fi, nj, fj) {
         (Some(x), Some(y)) => x >= 0 && y >= 0,
         (Some(x), None) if x < 0 => false,
         (None, Some(y)) if y < 0 => false,

@@ -235,7 +235,7 @@ fn resolve(p: &Polygon, method: Method) -> Result<Method> {
 
 /// The literal pairs `i < j` by the resolved method, each passed through `keep` (which
 /// returns the record to list, or None), in increasing `(i, j)` order.
-fn literal_pairs_with<T: Send + Sync + Clone>(
+fn literal_pairs_with<T: Send>(
     p: &Polygon,
     method: Method,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
