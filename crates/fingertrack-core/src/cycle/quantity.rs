@@ -57,13 +57,13 @@ impl Prim {
 }
 
 #[inline]
-fn vtx<T: Field>(p: &Polygon, e: usize) -> (T, T) {
+pub(crate) fn vtx<T: Field>(p: &Polygon, e: usize) -> (T, T) {
     let v = p.vertex(e);
     (T::from_f64(v.x), T::from_f64(v.y))
 }
 
 #[inline]
-fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
+pub(crate) fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
     let (a, b) = p.edge(e);
     (
         T::from_f64(b.x) - T::from_f64(a.x),
@@ -72,12 +72,12 @@ fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
 }
 
 #[inline]
-fn dot<T: Field>(a: &(T, T), b: &(T, T)) -> T {
+pub(crate) fn dot<T: Field>(a: &(T, T), b: &(T, T)) -> T {
     a.0.clone() * b.0.clone() + a.1.clone() * b.1.clone()
 }
 
 #[inline]
-fn det<T: Field>(a: &(T, T), b: &(T, T)) -> T {
+pub(crate) fn det<T: Field>(a: &(T, T), b: &(T, T)) -> T {
     a.0.clone() * b.1.clone() - a.1.clone() * b.0.clone()
 }
 

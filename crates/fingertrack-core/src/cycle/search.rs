@@ -20,9 +20,9 @@ use super::certificate::RobustCycle;
 use super::quantity::Ctx;
 use super::step_graph::Bound;
 use super::step_graph::{
-    build_graph, shift_form, shift_iv, step_set, step_set_enc, strict_pairs_of, Graph, StepSet,
+    build_graph, shift_form, shift_iv, step_set, step_set_enc, strict_pairs_of, Graph,
 };
-use super::walk::{check, insert, Adv, Closure, Found, WalkState};
+use super::walk::{check, insert, Found};
 use crate::error::{Error, Result};
 use crate::numeric::Interval;
 use crate::polygon::Polygon;
@@ -268,7 +268,11 @@ struct Residual {
     alive: Vec<bool>,
     /// Per node: the fixed-point set.
     z: Vec<Z>,
-    /// Per arc: its step set enclosure.
+    /// Per arc: the outer enclosure of its step set (in the source node's `rho`).
+    sa: Vec<Option<Z>>,
+    /// Per alive arc: the enclosure of its transfer constant `c`.
+    shift: Vec<Interval>,
+    /// Largest step angle among the surviving nodes.
     theta_max: f64,
     n_cyclic: usize,
     n_residual: usize,
@@ -283,6 +287,7 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
     let n_cyclic = (0..nn).filter(|&v| cyclic(v)).count();
     let na = g.arcs.len();
     let mut sa: Vec<Option<Z>> = vec![None; na];
+    let mut shift: Vec<Interval> = vec![Interval::point(0.0); na];
     let mut alive = vec![false; na];
     for v in 0..nn {
         if !cyclic(v) {
@@ -301,6 +306,7 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
                 };
                 if !z.is_empty() {
                     sa[a] = Some(z);
+                    shift[a] = shift_iv(nd, &g.nodes[w]);
                     alive[a] = true;
                 }
             }
@@ -357,8 +363,7 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
             if z[w].is_empty() {
                 continue;
             }
-            let c = shift_iv(&g.nodes[v], &g.nodes[w]);
-            let cand = s.meet(&old).meet(&preimage(&z[w], arc.sigma, c));
+            let cand = s.meet(&old).meet(&preimage(&z[w], arc.sigma, shift[a]));
             if !cand.is_empty() {
                 new = new.hull(&cand);
             }
@@ -411,6 +416,8 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
     Residual {
         alive,
         z,
+        sa,
+        shift,
         theta_max,
         n_cyclic,
         n_residual,
@@ -602,11 +609,104 @@ fn canonical_and_primitive(edges: &[usize]) -> bool {
     true
 }
 
+/// Outer f64 state of a walk prefix: `rho_t = s rho_0 + c` with `c` enclosed, and an outer
+/// interval `[lo, hi]` of the feasible `rho_0` (a superset of the exact `J`).
+#[derive(Debug, Clone, Copy)]
+struct OuterState {
+    s: i8,
+    c: Interval,
+    lo: f64,
+    hi: f64,
+}
+
+impl OuterState {
+    fn start() -> Self {
+        OuterState {
+            s: 1,
+            c: Interval::point(0.0),
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+        }
+    }
+
+    /// The outer range of `rho_t` over the current set.
+    fn range(&self) -> Z {
+        let (lo, hi) = (Interval::point(self.lo), Interval::point(self.hi));
+        let z = if self.s > 0 {
+            Z {
+                lo: (lo + self.c).lo,
+                hi: (hi + self.c).hi,
+            }
+        } else {
+            Z {
+                lo: (self.c - hi).lo,
+                hi: (self.c - lo).hi,
+            }
+        };
+        Z {
+            lo: if z.lo.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                z.lo
+            },
+            hi: if z.hi.is_nan() { f64::INFINITY } else { z.hi },
+        }
+    }
+
+    /// Intersects with `rho_t in set` (outer); `None` when provably empty.
+    fn constrain(&self, set: &Z) -> Option<OuterState> {
+        let (a, b) = (Interval::point(set.lo), Interval::point(set.hi));
+        let (lo, hi) = if self.s > 0 {
+            ((a - self.c).lo, (b - self.c).hi)
+        } else {
+            ((self.c - b).lo, (self.c - a).hi)
+        };
+        let lo = if lo.is_nan() {
+            self.lo
+        } else {
+            self.lo.max(lo)
+        };
+        let hi = if hi.is_nan() {
+            self.hi
+        } else {
+            self.hi.min(hi)
+        };
+        if lo > hi {
+            return None;
+        }
+        Some(OuterState { lo, hi, ..*self })
+    }
+
+    fn moved(&self, sigma: i8, shift: Interval) -> OuterState {
+        let c = if sigma > 0 { self.c } else { -self.c };
+        OuterState {
+            s: self.s * sigma,
+            c: c + shift,
+            ..*self
+        }
+    }
+
+    /// Can the lap close (outer test)? Reflection: `c / 2` in `[lo, hi]`; translation:
+    /// `0` in `c`.
+    fn may_close(&self) -> bool {
+        let (clo, chi) = (self.c.lo, self.c.hi);
+        if clo.is_nan() || chi.is_nan() {
+            return true;
+        }
+        if self.s < 0 {
+            // halving is exact except for subnormals: widen by one ulp
+            !(0.5 * chi).next_up().lt(&self.lo) && !(0.5 * clo).next_down().gt(&self.hi)
+        } else {
+            clo <= 0.0 && chi >= 0.0
+        }
+    }
+}
+
 struct Frame {
     v: usize,
     pos: usize,
     end: usize,
-    state: WalkState,
+    state: OuterState,
     theta_sum: f64,
 }
 
@@ -724,7 +824,6 @@ fn dfs(
         return found; // no closed walk of this length can turn by pi
     }
     let convex_skip = opts.prune_convex_lengths && p.is_convex();
-    let mut sets: HashMap<usize, StepSet> = HashMap::new();
     let mut path: Vec<usize> = Vec::with_capacity(max_len);
     let mut expansions = 0u64;
     'starts: for v0 in 0..g.nodes.len() {
@@ -737,7 +836,7 @@ fn dfs(
             v: v0,
             pos: a0,
             end: a1,
-            state: WalkState::start(),
+            state: OuterState::start(),
             theta_sum: 0.0,
         }];
         path.clear();
@@ -755,6 +854,7 @@ fn dfs(
             if !fp.alive[a] {
                 continue;
             }
+            let Some(set) = fp.sa[a] else { continue };
             let v = top.v;
             let w = g.arcs[a].to as usize;
             let nw = &g.nodes[w];
@@ -777,39 +877,23 @@ fn dfs(
                 res.budget_exhausted = true;
                 break 'starts;
             }
-            let nv = &g.nodes[v];
-            let set = sets
-                .entry(a)
-                .or_insert_with(|| step_set(ctx, nv, nw.j as usize));
-            let st = match top.state.constrain(ctx, set, true) {
-                Adv::Ok(s) => s,
-                Adv::Empty => continue,
-                Adv::Unknown => {
-                    res.exact_incomplete = true;
-                    continue;
-                }
+            // the step's conditions, and the states inside the fixed point (outer tests:
+            // a pruned prefix provably has no feasible completion)
+            let Some(st) = top.state.constrain(&set.meet(&fp.z[v])) else {
+                continue;
             };
-            // the states must stay inside the fixed point: rho_v = s rho_0 + c
-            if !in_fixed_point(&st, &fp.z[v]) {
+            let moved = st.moved(g.arcs[a].sigma, fp.shift[a]);
+            let Some(moved) = moved_within(&moved, &fp.z[w]) else {
                 continue;
-            }
-            let moved = st.moved(g.arcs[a].sigma, &shift_form(ctx, nv, nw));
-            if !in_fixed_point(&moved, &fp.z[w]) {
-                continue;
-            }
+            };
             let theta_sum = theta_after;
-            if close_ok {
+            if close_ok && moved.may_close() && canonical_and_primitive(&path) {
+                // a candidate: decide it exactly (and build its certificate)
                 res.stats.walks_closed += 1;
-                match moved.close(ctx) {
-                    Closure::Feasible { .. } if canonical_and_primitive(&path) => {
-                        match check(ctx, &path) {
-                            Ok(f) => found.push(f),
-                            Err(super::walk::WalkFailure::Unknown) => res.exact_incomplete = true,
-                            Err(_) => {}
-                        }
-                    }
-                    Closure::Unknown => res.exact_incomplete = true,
-                    _ => {}
+                match check(ctx, &path) {
+                    Ok(f) => found.push(f),
+                    Err(super::walk::WalkFailure::Unknown) => res.exact_incomplete = true,
+                    Err(_) => {}
                 }
             }
             if can_continue {
@@ -829,25 +913,13 @@ fn dfs(
     found
 }
 
-/// Does the range of `rho_t = s rho_0 + c` over the current `J` meet `z` (f64, outer)?
-fn in_fixed_point(st: &WalkState, z: &Z) -> bool {
-    let c = st.c.iv();
-    let lo = st.lo.as_ref().map(|b| b.form.iv());
-    let hi = st.hi.as_ref().map(|b| b.form.iv());
-    let (rlo, rhi) = if st.s > 0 {
-        (
-            lo.map_or(f64::NEG_INFINITY, |l| (l + c).lo),
-            hi.map_or(f64::INFINITY, |h| (h + c).hi),
-        )
-    } else {
-        (
-            hi.map_or(f64::NEG_INFINITY, |h| (c - h).lo),
-            lo.map_or(f64::INFINITY, |l| (c - l).hi),
-        )
-    };
-    let rlo = if rlo.is_nan() { f64::NEG_INFINITY } else { rlo };
-    let rhi = if rhi.is_nan() { f64::INFINITY } else { rhi };
-    !(rhi < z.lo || rlo > z.hi)
+/// Restricts the next state to `rho_w in z` (outer); `None` when provably empty.
+fn moved_within(st: &OuterState, z: &Z) -> Option<OuterState> {
+    let r = st.range();
+    if r.hi < z.lo || r.lo > z.hi {
+        return None;
+    }
+    st.constrain(z)
 }
 
 /// Every feasible closed walk of length at most `max_length` (SPEC 6), each once per edge

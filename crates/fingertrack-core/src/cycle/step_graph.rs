@@ -5,10 +5,11 @@
 //! positions; every decision (sense, compatibility) is exact: interval filter first, then the
 //! radical forms of [`super::quantity`].
 
-use super::quantity::{det_sign, dot_sgn, prim_iv, tau, touches_line, Ctx, Form, Prim};
+use super::quantity::{det, det_sign, dot, dot_sgn, dvec, tau, touches_line, vtx, Ctx, Form, Prim};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::grip::Direction;
+use crate::numeric::radical::Field;
 use crate::numeric::{Interval, Rational, Scalar};
 use crate::polygon::Polygon;
 
@@ -74,6 +75,8 @@ pub(crate) struct NodeData {
     pub(crate) pos_i: Interval,
     /// Enclosure of `Pos(j, i)`.
     pub(crate) pos_j: Interval,
+    /// Enclosure of `lambda(i, j)` (the apex is `v_i + lambda d_i`).
+    pub(crate) lam_i: Interval,
     /// `theta_ij` (f64).
     pub(crate) theta: f64,
 }
@@ -82,21 +85,25 @@ impl NodeData {
     pub(crate) fn new(p: &Polygon, i: usize, j: usize) -> Self {
         let sgn = det_sign(p, i, j);
         let (sig_i, sig_j) = (-sgn, sgn);
-        let lo_i = (!touches_line(p, i, j)).then(|| prim_iv(p, Prim::LowCos(i as u32, j as u32)));
-        let lo_j = (!touches_line(p, j, i)).then(|| prim_iv(p, Prim::LowCos(j as u32, i as u32)));
-        let pos_i = prim_iv(p, Prim::Pos(i as u32, j as u32));
-        let pos_j = prim_iv(p, Prim::Pos(j as u32, i as u32));
-        let b = |x: usize, sig: i8, pos: Interval| {
-            if sig > 0 {
-                prim_iv(p, Prim::Len(x as u32)) - pos
-            } else {
-                pos
-            }
-        };
-        let di = p.edge_vector(i);
-        let dj = p.edge_vector(j);
-        let ui = di.normalize() * f64::from(sig_i);
-        let uj = dj.normalize() * f64::from(sig_j);
+        // the formulas of `quantity::coeff`, with the shared subexpressions computed once
+        // (algebraically equal, so still certified enclosures of the same exact values)
+        let (vi, di) = (vtx::<Interval>(p, i), dvec::<Interval>(p, i));
+        let (vj, dj) = (vtx::<Interval>(p, j), dvec::<Interval>(p, j));
+        let dd = det(&di, &dj);
+        let dot_ij = dot(&di, &dj);
+        let lam_i = det(&(vj.0 - vi.0, vj.1 - vi.1), &dj).div(dd);
+        let lam_j = det(&(vi.0 - vj.0, vi.1 - vj.1), &di).div(-dd);
+        let (big_i, big_j) = (dot(&di, &di), dot(&dj, &dj));
+        let (si, sj) = (big_i.sqrt(), big_j.sqrt());
+        let pos_i = lam_i * si;
+        let pos_j = lam_j * sj;
+        let one = Interval::point(1.0);
+        let near = |sig: i8, lam: Interval| if sig > 0 { -lam } else { lam - one };
+        let lo_i = (!touches_line(p, i, j)).then(|| near(sig_i, lam_i) * big_i.div(-dot_ij) * sj);
+        let lo_j = (!touches_line(p, j, i)).then(|| near(sig_j, lam_j) * big_j.div(-dot_ij) * si);
+        let b = |sig: i8, len: Interval, pos: Interval| if sig > 0 { len - pos } else { pos };
+        let ui = p.edge_vector(i).normalize() * f64::from(sig_i);
+        let uj = p.edge_vector(j).normalize() * f64::from(sig_j);
         let theta = crate::geometry::det(&ui, &uj).abs().atan2(ui.dot(&uj));
         NodeData {
             i: i as u32,
@@ -105,9 +112,10 @@ impl NodeData {
             sig_i,
             sig_j,
             lo: [lo_i, lo_j],
-            hi: [b(i, sig_i, pos_i), b(j, sig_j, pos_j)],
+            hi: [b(sig_i, si, pos_i), b(sig_j, sj, pos_j)],
             pos_i,
             pos_j,
+            lam_i,
             theta,
         }
     }
@@ -196,7 +204,12 @@ impl Graph {
 
 /// Transfer constant `c = sigma(j;k) (Pos(j,i) - Pos(j,k))` of the arc `(i,j) -> (j,k)`.
 pub(crate) fn shift_iv(a: &NodeData, b: &NodeData) -> Interval {
-    Interval::point(f64::from(b.sig_i)) * (a.pos_j - b.pos_i)
+    let d = a.pos_j - b.pos_i;
+    if b.sig_i > 0 {
+        d
+    } else {
+        -d
+    }
 }
 
 /// The transfer constant as a form.
@@ -616,19 +629,28 @@ pub(crate) enum StepFailure {
     TrackerPerpendicular,
 }
 
-/// Which directions of the arc of `w` from `u_i` to `u_j` must be checked for the tracker
-/// on `e_k`, with the sign of `w . d_k` for each (`w` codes of [`Prim::Track`]).
-fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> ([(u8, i8); 4], usize) {
+/// The exact signs of step `nd` with the tracker on `e_k`: the normals' span and, for each
+/// direction of the arc of `w` from `u_i` to `u_j` that must be checked, the sign of
+/// `w . d_k` (`w` codes of [`Prim::Track`]). `None` when the normals do not span.
+fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> Option<([(u8, i8); 4], usize)> {
     let (i, j) = (nd.i as usize, nd.j as usize);
     let s = nd.sense;
+    let det_ij = -s;
+    let det_ik = det_sign(p, i, k);
+    let det_jk = det_sign(p, j, k);
+    // normals positively span: det(d_i,d_j), det(d_j,d_k), det(d_k,d_i) one strict sign
+    if det_ij == 0 || det_jk != det_ij || -det_ik != det_ij {
+        return None;
+    }
     let mut v = [(0u8, 0i8); 4];
     let mut n = 0;
     v[n] = (0, nd.sig_i * dot_sgn(p, i, k));
     n += 1;
     v[n] = (1, nd.sig_j * dot_sgn(p, j, k));
     n += 1;
-    let a = nd.sig_i * det_sign(p, i, k);
-    let b = nd.sig_j * det_sign(p, k, j);
+    // +t_k strictly inside the arc: det(u_i, t_k) and det(t_k, u_j) have the arc's sense
+    let a = nd.sig_i * det_ik;
+    let b = -nd.sig_j * det_jk;
     if a == s && b == s {
         v[n] = (2, 1);
         n += 1;
@@ -637,15 +659,7 @@ fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> ([(u8, i8); 4], usize) 
         v[n] = (3, -1);
         n += 1;
     }
-    (v, n)
-}
-
-/// Do the inward normals of `e_i, e_j, e_k` positively span the plane? Exact.
-pub(crate) fn normals_span(p: &Polygon, i: usize, j: usize, k: usize) -> bool {
-    let a = det_sign(p, i, j);
-    let b = det_sign(p, j, k);
-    let c = det_sign(p, k, i);
-    a != 0 && a == b && b == c
+    Some((v, n))
 }
 
 /// `0 <= tau <= 1` exactly (the foot of the apex on the tracker's line is on the edge).
@@ -671,11 +685,11 @@ pub(crate) fn step_set(ctx: &Ctx, nd: &NodeData, k: usize) -> StepSet {
         empty: false,
         empty_reason: None,
     };
-    if !normals_span(p, i, j, k) {
+    let Some((dirs, nd_count)) = tracker_dirs(p, nd, k) else {
         set.empty = true;
         set.empty_reason = Some(StepFailure::Normals);
         return set;
-    }
+    };
     let lf = nd.lo_forms(ctx);
     if lf.is_empty() {
         set.lows.push((
@@ -704,7 +718,6 @@ pub(crate) fn step_set(ctx: &Ctx, nd: &NodeData, k: usize) -> StepSet {
             false,
         ));
     }
-    let (dirs, nd_count) = tracker_dirs(p, nd, k);
     for &(w, m) in &dirs[..nd_count] {
         if m == 0 {
             if !tau_on_edge(ctx, i, j, k) {
@@ -754,30 +767,41 @@ pub(crate) fn step_set(ctx: &Ctx, nd: &NodeData, k: usize) -> StepSet {
 pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f64)> {
     let p = ctx.p;
     let (i, j) = (nd.i as usize, nd.j as usize);
-    if !normals_span(p, i, j, k) {
-        return None;
-    }
+    let (dirs, count) = tracker_dirs(p, nd, k)?;
     let mut lo = nd.lo_enc();
     let mut hi = nd.hi_enc();
-    let (dirs, count) = tracker_dirs(p, nd, k);
-    for &(w, m) in &dirs[..count] {
+    // the Track formulas of `quantity::coeff` with shared subexpressions
+    let (vi, di) = (vtx::<Interval>(p, i), dvec::<Interval>(p, i));
+    let (vk, dk) = (vtx::<Interval>(p, k), dvec::<Interval>(p, k));
+    let big_k = dot(&dk, &dk);
+    let w = (vi.0 + nd.lam_i * di.0 - vk.0, vi.1 + nd.lam_i * di.1 - vk.1);
+    let t = dot(&w, &dk).div(big_k);
+    for &(wd, m) in &dirs[..count] {
         if m == 0 {
             if !tau_on_edge(ctx, i, j, k) {
                 return None;
             }
             continue;
         }
+        // rho = (b - tau) * factor
+        let factor = match wd {
+            0 | 1 => {
+                let (x, sig) = if wd == 0 {
+                    (i, nd.sig_i)
+                } else {
+                    (j, nd.sig_j)
+                };
+                let dx = dvec::<Interval>(p, x);
+                let mu = dot(&dx, &dk) * Interval::point(f64::from(sig));
+                big_k.div(mu) * dot(&dx, &dx).sqrt()
+            }
+            2 => big_k.sqrt(),
+            _ => -big_k.sqrt(),
+        };
         for b in [0u8, 1] {
-            let prim = Prim::Track {
-                i: nd.i,
-                j: nd.j,
-                k: k as u32,
-                w,
-                b,
-            };
-            let v = prim_iv(p, prim);
+            let v = (Interval::point(f64::from(b)) - t) * factor;
             if (m > 0) == (b == 0) {
-                if v.lo.is_finite() || v.lo == f64::INFINITY {
+                if !v.lo.is_nan() {
                     lo = lo.max(v.lo);
                 }
             } else if !v.hi.is_nan() {
@@ -786,4 +810,101 @@ pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f
         }
     }
     Some((lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::quantity::{coeff, sq_len};
+    use crate::numeric::radical::RadicalSum;
+    use crate::numeric::rational_from_f64;
+
+    /// Is the exact value `q sqrt(D_e)` inside the f64 enclosure `iv` (decided exactly)?
+    fn contains(p: &Polygon, iv: Interval, q: Rational, e: usize) -> bool {
+        let r = sq_len::<Rational>(p, e);
+        let side = |end: f64, sign: i64| {
+            let mut s = RadicalSum::new();
+            s.push(q.clone() * Rational::from_i64(sign), r.clone())
+                .unwrap();
+            s.push_rational(-rational_from_f64(end) * Rational::from_i64(sign));
+            s.sign()
+        };
+        side(iv.lo, 1).is_some_and(|x| x >= 0) && side(iv.hi, -1).is_some_and(|x| x >= 0)
+    }
+
+    #[test]
+    fn fast_enclosures_contain_the_exact_values() {
+        let mut seed = 3u64;
+        let mut next = |m: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % m
+        };
+        let mut checked = 0;
+        while checked < 300 {
+            let n = 3 + next(6) as usize;
+            let v: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    [
+                        next(2001) as f64 * 0.37 - 300.0,
+                        next(2001) as f64 * 0.11 - 90.0,
+                    ]
+                })
+                .collect();
+            let Ok(p) = Polygon::new(&v) else { continue };
+            for (i, j) in strict_pairs_of(&p).unwrap() {
+                for (a, b) in [(i, j), (j, i)] {
+                    let nd = NodeData::new(&p, a, b);
+                    let (au, bu) = (a as u32, b as u32);
+                    assert!(contains(&p, nd.pos_i, coeff(&p, Prim::Pos(au, bu)), a));
+                    assert!(contains(&p, nd.pos_j, coeff(&p, Prim::Pos(bu, au)), b));
+                    if let Some(iv) = nd.lo[0] {
+                        assert!(contains(&p, iv, coeff(&p, Prim::LowCos(au, bu)), b));
+                    }
+                    if let Some(iv) = nd.lo[1] {
+                        assert!(contains(&p, iv, coeff(&p, Prim::LowCos(bu, au)), a));
+                    }
+                    let lam = crate::cycle::quantity::lambda::<Rational>(&p, a, b);
+                    assert!(
+                        rational_from_f64(nd.lam_i.lo) <= lam
+                            && lam <= rational_from_f64(nd.lam_i.hi)
+                    );
+                    // tracker bounds of every continuation
+                    let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+                    for k in 0..p.n() {
+                        if k == a || k == b {
+                            continue;
+                        }
+                        let set = step_set(&ctx, &nd, k);
+                        let enc = step_set_enc(&ctx, &nd, k);
+                        assert_eq!(set.empty, enc.is_none());
+                        let Some((lo, hi)) = enc else { continue };
+                        // the outer enclosure: at most the largest exact lower bound, at
+                        // least the smallest exact upper bound
+                        let max_low = set
+                            .lows
+                            .iter()
+                            .map(|(bd, _)| {
+                                crate::cycle::quantity::precise_value(&ctx.radical_sum(&bd.form))
+                            })
+                            .fold(0.0f64, f64::max);
+                        let min_up = set
+                            .ups
+                            .iter()
+                            .map(|(bd, _)| {
+                                crate::cycle::quantity::precise_value(&ctx.radical_sum(&bd.form))
+                            })
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(
+                            lo <= max_low + 1e-12 * (1.0 + max_low.abs()),
+                            "{lo} {max_low}"
+                        );
+                        assert!(hi >= min_up - 1e-12 * (1.0 + min_up.abs()), "{hi} {min_up}");
+                    }
+                }
+            }
+            checked += 1;
+        }
+    }
 }
