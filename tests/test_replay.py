@@ -15,10 +15,11 @@ from typing import Any
 import numpy as np
 import pytest
 from hypothesis import given
+from hypothesis import strategies as st
 
 import fingertrack as ft
 from fingertrack.errors import InternalError, InvalidInputError
-from fingertrack.testing import acute_triangles, convex_polygons
+from fingertrack.testing import acute_triangles, convex_polygons, obtuse_triangles
 
 
 @dataclass(frozen=True)
@@ -262,3 +263,18 @@ def test_trajectory_to_dict() -> None:
     tr = ft.replay(T, ft.protocols.robust_triangle(T), samples_per_step=3)
     d = json.loads(json.dumps(tr.to_dict()))
     assert len(d["phi"]) == 9 and len(d["contacts"][0]) == 3
+
+
+@given(st.one_of(acute_triangles(300), obtuse_triangles(300), convex_polygons(3, 8)))
+def test_every_certified_cycle_replays(coords: Any) -> None:
+    find = getattr(ft, "find_robust_cycles", None)
+    if find is None:
+        pytest.skip("the cycle search (ft.find_robust_cycles) is not available yet")
+    P = ft.Polygon(coords)
+    cycles = find(P, max_length=6)
+    if P.n == 3 and ft.protocols.robust_start_interval(P) is None:
+        assert cycles == []  # obtuse and right triangles have no robust cycle
+    for cyc in cycles:
+        check_cycle_replay(P, cyc, laps=2, k=5)
+        if P.n == 3:
+            assert cyc.rotation_per_lap == pytest.approx(math.pi, abs=1e-12)

@@ -41,6 +41,7 @@ from fingertrack.errors import InvalidInputError
 from fingertrack.geometry import Polygon, as_polygon
 
 __all__ = [
+    "DEFAULT_ANGLE_TOL",
     "DEFAULT_ON_EDGE_TOL",
     "BlockEvent",
     "Grip",
@@ -51,6 +52,9 @@ __all__ = [
 #: Default relative tolerance (a multiple of the edge length) within which a contact that is
 #: not exactly on its edge is projected onto it (SPEC 7).
 DEFAULT_ON_EDGE_TOL = 1e-12
+#: Default relative tolerance within which a blocking event and a one-step limit count as
+#: simultaneous (the block is then reached, the limiting contact at the end of its edge).
+DEFAULT_ANGLE_TOL = 1e-12
 
 _ROLES = ("fixed0", "fixed1", "tracker")
 
@@ -136,7 +140,11 @@ class Grip:
         The tracking finger's edge; it sits at the foot of the grip centre.
     on_edge_tol : float
         A contact within ``on_edge_tol * |edge|`` of its edge is projected onto it; farther
-        is an error.
+        is an error. The same tolerance decides whether the grip centre sits on a contact.
+    angle_tol : float
+        A blocking event later than the one-step limit by at most ``angle_tol`` (relative)
+        is still reached (events that f64 cannot order, as in a cycle whose tracker runs
+        exactly from vertex to vertex).
 
     Raises
     ------
@@ -168,6 +176,7 @@ class Grip:
         fixed: Any,
         tracker: int,
         on_edge_tol: float = DEFAULT_ON_EDGE_TOL,
+        angle_tol: float = DEFAULT_ANGLE_TOL,
     ) -> None:
         P = as_polygon(polygon)
         try:
@@ -189,7 +198,55 @@ class Grip:
             spec.append((_edge_index(e, P.n, f"fixed[{m}] edge"), _point(p, f"fixed[{m}] point")))
         k = _edge_index(tracker, P.n, "tracker edge")
         self._polygon = P
-        self._core = _fingertrack.Grip(P._core, spec, k, float(on_edge_tol))
+        self._core = _fingertrack.Grip(P._core, spec, k, float(on_edge_tol), float(angle_tol))
+
+    @classmethod
+    def from_centre(
+        cls,
+        polygon: Polygon | ArrayLike,
+        centre: ArrayLike,
+        fixed_edges: tuple[int, int],
+        tracker: int,
+        on_edge_tol: float = DEFAULT_ON_EDGE_TOL,
+        angle_tol: float = DEFAULT_ANGLE_TOL,
+    ) -> Grip:
+        """The grip with grip centre ``centre`` (pose 0) on the given edges: the fixed
+        contacts are the centre's feet on ``fixed_edges`` and the tracker sits at its foot
+        on ``tracker``. This is how a protocol carries a grip from one step to the next (the
+        reduced model's state is the grip centre); unlike two given contacts, it stays
+        well-conditioned when the fixed edges are nearly parallel.
+
+        Raises
+        ------
+        InvalidGripError
+            As the constructor; a foot off its edge by more than ``on_edge_tol``.
+
+        Examples
+        --------
+        >>> import fingertrack as ft
+        >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+        >>> g = ft.Grip.from_centre(T, (2.491020284850828, 0.0), (0, 2), 1)
+        >>> round(g.block_angle("ccw"), 12)   # the apex angle A (TV3)
+        1.190289949683
+        """
+        P = as_polygon(polygon)
+        try:
+            i, j = fixed_edges
+        except (TypeError, ValueError):
+            raise InvalidInputError(
+                f"fixed_edges must be two edge indices, got {fixed_edges!r}"
+            ) from None
+        self = cls.__new__(cls)
+        self._polygon = P
+        self._core = _fingertrack.Grip.from_centre(
+            P._core,
+            _point(centre, "centre"),
+            (_edge_index(i, P.n, "first fixed edge"), _edge_index(j, P.n, "second fixed edge")),
+            _edge_index(tracker, P.n, "tracker edge"),
+            float(on_edge_tol),
+            float(angle_tol),
+        )
+        return self
 
     # -- the grip ---------------------------------------------------------------------------
     @property
@@ -338,6 +395,12 @@ class Grip:
     def block_event(self, direction: str) -> BlockEvent | None:
         """The robust termination event in ``direction`` (see :meth:`block_angle`)."""
         ev = self._core.block_angle(_direction(direction))
+        return None if ev is None else BlockEvent(float(ev[0]), ev[1], int(ev[2]))
+
+    def block_candidate(self, direction: str) -> BlockEvent | None:
+        """The first event of :meth:`block_event` ignoring the ends of the edges (when the
+        grip centre would reach a fixed contact if the edges were whole lines)."""
+        ev = self._core.block_candidate(_direction(direction))
         return None if ev is None else BlockEvent(float(ev[0]), ev[1], int(ev[2]))
 
     def block_angle(self, direction: str) -> float | None:

@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fingertrack.errors import InvalidGripError, InvalidInputError, NotConvexError
 from fingertrack.geometry import Polygon, as_polygon
-from fingertrack.grip import Grip, LimitReason
+from fingertrack.grip import DEFAULT_ANGLE_TOL, Grip, LimitReason
 
 __all__ = [
     "Failure",
@@ -116,10 +116,9 @@ class Step:
     start_pose, end_pose : (phi, t)
         World pose of the object at the start and at the end of the step.
     start_contacts, end_contacts : (3, 2) arrays
-        Object-frame contacts (rows fixed, fixed, tracker); the fixed rows of
-        ``start_contacts`` are the points the step's grip is built from.
+        Object-frame contacts (rows fixed, fixed, tracker).
     grip_centre_start, grip_centre_end : (2,) arrays
-        Object-frame grip centre.
+        Object-frame grip centre (the step's grip is ``Grip.from_centre`` of the start one).
     blocked_by : str or None
         For a blocked step, the role ("fixed0"/"fixed1") of the contact the centre reached.
     handoff : dict or None
@@ -330,9 +329,7 @@ class _Runner:
 
     def grip(self, e0: int, e1: int, k: int, at: NDArray[np.float64] | None = None) -> Grip:
         g = self.g if at is None else at
-        p0 = _foot(self.P, e0, g)
-        p1 = _foot(self.P, e1, g)
-        return Grip(self.P, fixed=[(e0, p0), (e1, p1)], tracker=k, on_edge_tol=self.tol)
+        return Grip.from_centre(self.P, g, (e0, e1), k, on_edge_tol=self.tol)
 
     def step(
         self,
@@ -352,12 +349,15 @@ class _Runner:
             return Failure(index, f"invalid grip at the start of step {index}: {exc}")
         sign = 1.0 if direction == "ccw" else -1.0
         lim = grip.limit(direction)
+        grip_angle_tol = DEFAULT_ANGLE_TOL
         blocked_by = None
         if termination == "block":
             ev = grip.block_event(direction)
             if ev is None:
-                cand = grip._core.block_candidate(direction)
-                when = "" if cand is None else f" (the centre would reach it after {cand[0]:.12g})"
+                cand = grip.block_candidate(direction)
+                when = (
+                    "" if cand is None else f" (the centre would reach it after {cand.angle:.12g})"
+                )
                 return Failure(
                     index,
                     f"step {index}: a finger leaves its edge after a rotation of "
@@ -379,7 +379,7 @@ class _Runner:
             blocked_by = blocked_by if rule == "block" else None
         if mag < 0:
             raise InvalidInputError(f"a step's rotation magnitude must be >= 0, got {mag}")
-        if mag > lim.angle:
+        if termination != "block" and mag > lim.angle * (1 + grip_angle_tol):
             return Failure(
                 index,
                 f"step {index}: a rotation of {mag:.12g} exceeds the one-step limit "
@@ -388,10 +388,6 @@ class _Runner:
             )
         psi = sign * mag
         start = grip.contacts(0.0, frame="object")
-        # the fixed rows are the very points the grip was built from, so that a replay
-        # rebuilds the identical grip (projection onto an edge is not idempotent in floats)
-        start[0] = _foot(self.P, fixed[0][1], self.g)
-        start[1] = _foot(self.P, fixed[1][1], self.g)
         end = grip.contacts(psi, frame="object")
         g_end = grip.grip_centre_object(psi)
         gphi, gt = grip.pose(psi)
@@ -823,12 +819,7 @@ def exact_cycle(
                 + (" (the circles do not meet)" if angs is None else " (a finger leaves its edge)")
             )
         return plan
-    first = Grip(
-        P,
-        fixed=[(e0, _foot(P, e0, g0a)), (e2, _foot(P, e2, g0a))],
-        tracker=e1,
-        on_edge_tol=on_edge_tol,
-    )
+    first = Grip.from_centre(P, g0a, (e0, e2), e1, on_edge_tol=on_edge_tol)
     a = 0.9 * first.limit("ccw").angle
     for _ in range(60):
         plan, _angs = attempt(a)
@@ -1031,23 +1022,24 @@ def robust(
     for _lap in range(int(laps)):
         for k in range(m):
             ek, ek1, ek2 = edges[k], edges[(k + 1) % m], edges[(k + 2) % m]
-            if ek2 not in on_edge:
-                on_edge[ek2] = spare
             failure = run.step(
                 ((on_edge[ek], ek), (on_edge[ek1], ek1)), (on_edge[ek2], ek2), direction, "block"
             )
             if failure is not None:
                 break
-            if m > 3:
+            ek3 = edges[(k + 3) % m]
+            if ek3 != ek:
+                # the next tracker's edge: place the spare finger at the foot of the grip
+                # centre there (while three fingers hold), then release the finger on E_k
                 released = on_edge.pop(ek)
-                ek3 = edges[(k + 3) % m]
+                on_edge[ek3] = spare
                 run.set_handoff(
                     {
+                        "place": {"finger": spare, "edge": ek3, "point": _foot(P, ek3, run.g)},
                         "release": released,
-                        "place": {"finger": released, "edge": ek3, "point": _foot(P, ek3, run.g)},
                     }
                 )
-                on_edge[ek3] = released
+                spare = released
         if failure is not None:
             break
     info = {"cycle_edges": edges, "direction": direction}
@@ -1439,11 +1431,12 @@ def polygon_rotation(
         n = max(1, math.ceil(abs(target) / r - 1e-12)) if target != 0 else 0
         return 2 * hops + (2 if hops else 0) + 3 * n
 
+    # candidates: (triple, runner at the start of its cycles' approach, path, fingers)
+    cands: list[tuple[Any, _Runner, list[Any], dict[int, int]]] = []
     if start is None:
-        best = min(rate, key=lambda v: (estimate(v, 0), -rate[v][0], v))
-        run = _Runner(P, rate[best][1].info["g0"], on_edge_tol)
-        path: list[Any] = [best]
-        finger = {e: m for m, e in enumerate(sorted(best))}
+        for v in sorted(rate, key=lambda v: (estimate(v, 0), -rate[v][0], v)):
+            fv = {e: m for m, e in enumerate(sorted(v))}
+            cands.append((v, _Runner(P, rate[v][1].info["g0"], on_edge_tol), [v], fv))
     else:
         # breadth-first over S, carrying the motion: an arc is usable when two exact steps
         # (or four, via the region's centroid) bring the grip centre to its hand-off point
@@ -1494,61 +1487,105 @@ def polygon_rotation(
             (v for v in rate if v in reached),
             key=lambda v: (estimate(v, len(reached[v][1]) - 1), -rate[v][0], v),
         )
-        for best in order:
-            rb, path, finger, _spare = reached[best]
-            run = rb.clone()
-            if len(path) == 1:
-                run = _Runner(P, rate[best][1].info["g0"], on_edge_tol)
-                break
-            be, bT = _triple_triangle(P, best)
-            if _move_centre(run, P, be, bT, finger, rate[best][1].info["g0"]):
-                break
-        else:
-            raise InvalidGripError(f"no triple reachable from {start} admits an exact cycle")
-    info_best = rate[best][1].info
+        for v in order:
+            rv, pv, fv, _spare = reached[v]
+            g0v = rate[v][1].info["g0"]
+            if len(pv) == 1:
+                cands.append((v, _Runner(P, g0v, on_edge_tol), pv, fv))
+                continue
+            run = rv.clone()
+            ve, vT = _triple_triangle(P, v)
+            if _move_centre(run, P, ve, vT, fv, g0v):
+                cands.append((v, run, pv, fv))
+    last = f"no triple reachable from {start} admits an exact cycle"
+    for best, run, path, finger in cands:
+        plan_or_msg = _finish_rotation(P, target, best, rate[best], run, path, finger, S)
+        if isinstance(plan_or_msg, Plan):
+            return plan_or_msg
+        last = plan_or_msg
+    raise InvalidGripError(last)
+
+
+def _finish_rotation(
+    P: Polygon,
+    target: float,
+    best: Any,
+    rated: tuple[float, Plan],
+    run: _Runner,
+    path: list[Any],
+    finger: dict[int, int],
+    S: Any,
+) -> Plan | str:
+    """Appends the exact cycles on ``best`` that complete the rotation to ``target``; a
+    message instead of a plan when no tuning of the cycles works."""
+    r, cyc = rated
+    info_best = cyc.info
     edges = info_best["edges"]
     T = info_best["triangle"]
     g_best = info_best["g0"]
+    alpha_hi = info_best["alpha"]
     moved = sum(s.rotation for s in run.steps)
     remaining = target - moved
+    fingers = 4 if len(path) > 1 else 3
     info: dict[str, Any] = {
         "target": target,
         "path": path,
         "V": list(S.nodes),
-        "rate_per_cycle": rate[best][0],
+        "rate_per_cycle": r,
         **{k: info_best[k] for k in ("edges", "triangle", "g0")},
     }
     if remaining == 0:
         info["cycles"] = 0
-        return Plan("polygon_rotation", P, tuple(run.steps), 4 if len(path) > 1 else 3, None, info)
-    r = rate[best][0]
-    N = max(1, math.ceil(abs(remaining) / r - 1e-12))
-    want = remaining / N
-    alpha_hi = info_best["alpha"]
+        return Plan("polygon_rotation", P, tuple(run.steps), fingers, None, info)
 
     def net(a: float) -> float:
         angs = _cycle_angles(T, g_best, a)
         return math.nan if angs is None else float(sum(angs))
 
-    # net(alpha) is increasing through 0 on [-alpha_hi, alpha_hi]: bisection for net = want
-    lo, hi = (0.0, alpha_hi) if want > 0 else (-alpha_hi, 0.0)
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        if net(mid) < want:
-            lo = mid
-        else:
-            hi = mid
-    alpha = 0.5 * (lo + hi)
-    angs = _cycle_angles(T, g_best, alpha)
-    if angs is None:
-        raise InvalidGripError("the exact cycle for the target rotation does not exist")
-    for _ in range(N):
-        for ((fa, fb), k), psi in zip(_apex_roles(edges), angs, strict=True):
-            d = "ccw" if psi >= 0 else "cw"
-            fail = run.step(
-                ((finger[fa], fa), (finger[fb], fb)), (finger[k], k), d, "angle", abs(psi)
-            )
+    def tuned(want: float) -> float | None:
+        # the first alpha (from 0 towards +-alpha_hi) where the net rotation crosses want
+        side = alpha_hi if want > 0 else -alpha_hi
+        grid = [side * k / 64 for k in range(65)]
+        vals = [net(a) for a in grid]
+        for k in range(64):
+            lo_v, hi_v = vals[k] - want, vals[k + 1] - want
+            if math.isnan(lo_v) or math.isnan(hi_v) or (lo_v > 0) == (hi_v > 0):
+                continue
+            lo, hi = grid[k], grid[k + 1]
+            for _ in range(100):
+                mid = 0.5 * (lo + hi)
+                if (net(mid) - want > 0) == (hi_v > 0):
+                    hi = mid
+                else:
+                    lo = mid
+            return 0.5 * (lo + hi)
+        return None
+
+    # the validity of a cycle is not monotone in alpha: if the tuned cycle leaves an edge,
+    # use one cycle more (a smaller alpha)
+    n0 = max(1, math.ceil(abs(remaining) / r - 1e-12))
+    last = f"the exact cycles on {best} cannot complete the target rotation"
+    for N in range(n0, n0 + 40):
+        alpha = tuned(remaining / N)
+        if alpha is None:
+            continue
+        angs = _cycle_angles(T, g_best, alpha)
+        if angs is None:
+            continue
+        trial = run.clone()
+        fail = None
+        for _ in range(N):
+            for ((fa, fb), k), psi in zip(_apex_roles(edges), angs, strict=True):
+                d = "ccw" if psi >= 0 else "cw"
+                fail = trial.step(
+                    ((finger[fa], fa), (finger[fb], fb)), (finger[k], k), d, "angle", abs(psi)
+                )
+                if fail is not None:
+                    break
             if fail is not None:
-                raise InvalidGripError(f"the exact cycle for the target fails: {fail.message}")
-    info.update({"cycles": N, "alpha": angs[0], "beta": angs[1], "gamma": angs[2]})
-    return Plan("polygon_rotation", P, tuple(run.steps), 4 if len(path) > 1 else 3, None, info)
+                break
+        if fail is None:
+            info.update({"cycles": N, "alpha": angs[0], "beta": angs[1], "gamma": angs[2]})
+            return Plan("polygon_rotation", P, tuple(trial.steps), fingers, None, info)
+        last = f"the exact cycles on {best} fail: {fail.message}"
+    return last

@@ -166,12 +166,7 @@ def replay(
     for _ in range(repeats):
         for s in plan.steps:
             e0, e1, e2 = s.edges
-            grip = Grip(
-                P,
-                fixed=[(e0, s.start_contacts[0]), (e1, s.start_contacts[1])],
-                tracker=e2,
-                on_edge_tol=on_edge_tol,
-            )
+            grip = Grip.from_centre(P, s.grip_centre_start, (e0, e1), e2, on_edge_tol=on_edge_tol)
             psi = np.linspace(0.0, s.rotation, k)
             _, tg = grip.pose(psi)
             start = _compose(lap_pose, s.start_pose)

@@ -8,7 +8,8 @@ use pyo3::prelude::*;
 
 use fingertrack_core::geometry::Point;
 use fingertrack_core::grip::{
-    BlockEvent, Direction, Grip, GripOptions, OneStepLimit, Role, DEFAULT_ON_EDGE_TOL,
+    BlockEvent, Direction, Grip, GripOptions, OneStepLimit, Role, DEFAULT_ANGLE_TOL,
+    DEFAULT_ON_EDGE_TOL,
 };
 
 use crate::errors::{core, guard, invalid_input};
@@ -84,12 +85,13 @@ impl PyGrip {
     /// Validates a grip (SPEC 3, 7): `fixed` is `[(i, (x, y)), (j, (x, y))]`, world points
     /// at pose 0; `tracker` the tracker's edge.
     #[new]
-    #[pyo3(signature = (polygon, fixed, tracker, on_edge_tol = DEFAULT_ON_EDGE_TOL))]
+    #[pyo3(signature = (polygon, fixed, tracker, on_edge_tol = DEFAULT_ON_EDGE_TOL, angle_tol = DEFAULT_ANGLE_TOL))]
     fn new(
         polygon: PyRef<'_, PyPolygon>,
         fixed: Vec<(usize, (f64, f64))>,
         tracker: usize,
         on_edge_tol: f64,
+        angle_tol: f64,
     ) -> PyResult<Self> {
         guard(|| {
             if fixed.len() != 2 {
@@ -106,7 +108,37 @@ impl PyGrip {
                 polygon.inner.clone(),
                 f,
                 tracker,
-                GripOptions { on_edge_tol },
+                GripOptions {
+                    on_edge_tol,
+                    angle_tol,
+                },
+            ))?;
+            Ok(PyGrip { inner })
+        })
+    }
+
+    /// A grip given by its grip centre (pose 0) and its edges: the fixed contacts are the
+    /// centre's feet on `fixed_edges`, the tracker sits at its foot on `tracker`.
+    #[staticmethod]
+    #[pyo3(signature = (polygon, centre, fixed_edges, tracker, on_edge_tol = DEFAULT_ON_EDGE_TOL, angle_tol = DEFAULT_ANGLE_TOL))]
+    fn from_centre(
+        polygon: PyRef<'_, PyPolygon>,
+        centre: (f64, f64),
+        fixed_edges: (usize, usize),
+        tracker: usize,
+        on_edge_tol: f64,
+        angle_tol: f64,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let inner = core(Grip::with_centre(
+                polygon.inner.clone(),
+                Point::new(centre.0, centre.1),
+                [fixed_edges.0, fixed_edges.1],
+                tracker,
+                GripOptions {
+                    on_edge_tol,
+                    angle_tol,
+                },
             ))?;
             Ok(PyGrip { inner })
         })

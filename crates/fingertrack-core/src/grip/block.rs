@@ -6,7 +6,6 @@
 
 use super::exact::Query;
 use super::{Direction, Grip, Role};
-use std::f64::consts::PI;
 
 /// The blocking event of a step: the rotation magnitude at which the grip centre reaches
 /// the fixed contact of `role` (on `edge`).
@@ -49,11 +48,15 @@ impl Grip {
             let s = self.sign_of(Query::Rate(role.which()));
             let e = self.edge_of(role);
             let d = self.dir(e);
-            let delta_abs = crate::geometry::det(&w0, &d).abs().atan2(w0.dot(&d));
-            // signed angle from w0 to d is s * delta_abs
+            // det(G - V, d) = det(G - F, d): small and accurate even for a far apex
+            let rate = crate::geometry::det(&(self.centre() - self.contact0(role)), &d);
+            // the unsigned angle from G - V to the line of d, towards +d or towards -d; each
+            // is an atan2 of its own (pi - atan2(y, x) = atan2(y, -x): no cancellation for
+            // the tiny turns about the far apex of nearly parallel edges)
+            let (y, x) = (rate.abs(), w0.dot(&d));
             let u = match (dir, s > 0) {
-                (Direction::Ccw, true) | (Direction::Cw, false) => delta_abs,
-                _ => PI - delta_abs,
+                (Direction::Ccw, true) | (Direction::Cw, false) => y.atan2(x),
+                _ => y.atan2(-x),
             };
             if best.is_none_or(|b| u < b.angle) {
                 best = Some(BlockEvent {
@@ -69,7 +72,8 @@ impl Grip {
     /// **Robust termination angle** (SPEC 3, 9 `block_angle`): the first rotation magnitude
     /// in direction `dir` at which the grip centre reaches a fixed contact other than one it
     /// sits on at pose 0, or None if a contact leaves its edge first
-    /// ([`Grip::limit`] smaller than the event).
+    /// ([`Grip::limit`] smaller than the event by more than
+    /// [`super::GripOptions::angle_tol`] relative).
     ///
     /// # Examples
     /// ```
@@ -82,7 +86,10 @@ impl Grip {
     /// ```
     pub fn block_angle(&self, dir: Direction) -> Option<BlockEvent> {
         let ev = self.block_candidate(dir)?;
-        if ev.angle <= self.limit(dir).angle {
+        let lim = self.limit(dir).angle;
+        // events within angle_tol (relative) of each other are simultaneous: the contact is
+        // then at the end of its edge, still on it
+        if ev.angle <= lim || ev.angle - lim <= self.options().angle_tol * ev.angle {
             Some(ev)
         } else {
             None

@@ -13,7 +13,7 @@ use crate::geometry::Point;
 use crate::numeric::{filtered_sign, Interval, Rational, Scalar};
 
 /// Number of float inputs of a grip query.
-pub(crate) const N_INPUTS: usize = 25;
+pub(crate) const N_INPUTS: usize = 27;
 
 /// An exact contact: `base + s (b - a)` on the edge `(a, b)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,9 +25,15 @@ pub(crate) struct ExactPoint {
 /// The float inputs of every grip query, in a fixed layout:
 /// `0..4` edge i (a, b), `4..6` base of F_i, `6` s_i, `7..11` edge j, `11..13` base of F_j,
 /// `13` s_j, `14..18` edge k, `18..22` edge of a probe point X, `22..24` base of X, `24`
-/// its parameter.
+/// its parameter, `25..27` the grip centre when it is given (centre mode).
+///
+/// In *contact mode* the grip centre is the meet of the normals at the two exact contacts;
+/// in *centre mode* it is the given point and the contacts are its feet.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Inputs(pub [f64; N_INPUTS]);
+pub(crate) struct Inputs {
+    pub x: [f64; N_INPUTS],
+    pub centre_mode: bool,
+}
 
 impl Inputs {
     pub(crate) fn new(
@@ -43,21 +49,63 @@ impl Inputs {
         x[7..11].copy_from_slice(&[ej.0.x, ej.0.y, ej.1.x, ej.1.y]);
         x[11..14].copy_from_slice(&[fj.base.x, fj.base.y, fj.s]);
         x[14..18].copy_from_slice(&[ek.0.x, ek.0.y, ek.1.x, ek.1.y]);
-        Inputs(x)
+        Inputs {
+            x,
+            centre_mode: false,
+        }
+    }
+
+    /// Inputs of a grip given by its centre `g` (centre mode).
+    pub(crate) fn with_centre(
+        ei: (&Point, &Point),
+        ej: (&Point, &Point),
+        ek: (&Point, &Point),
+        g: &Point,
+    ) -> Self {
+        let zero = ExactPoint {
+            base: Point::new(0.0, 0.0),
+            s: 0.0,
+        };
+        let mut inp = Inputs::new(ei, zero, ej, zero, ek);
+        inp.x[25] = g.x;
+        inp.x[26] = g.y;
+        inp.centre_mode = true;
+        inp
+    }
+
+    /// The grip centre and the apex, computed exactly and rounded to f64 (None if either is
+    /// not finite in f64).
+    pub(crate) fn centre_and_apex(&self) -> Option<(Point, Point)> {
+        use num_traits::ToPrimitive;
+        let x: Vec<Rational> = self
+            .x
+            .iter()
+            .map(|&v| crate::numeric::rational_from_f64(v))
+            .collect();
+        let (ng, nv, d) = homogeneous::<Rational>(&x, self.centre_mode);
+        if num_traits::Zero::is_zero(&d) {
+            return None;
+        }
+        let f = |v: &Rational| (v / &d).to_f64().filter(|y| y.is_finite());
+        Some((
+            Point::new(f(&ng.0)?, f(&ng.1)?),
+            Point::new(f(&nv.0)?, f(&nv.1)?),
+        ))
     }
 
     /// The same inputs with a probe edge and an exact probe point (for [`Query::Sense`]).
     pub(crate) fn with_probe(mut self, e: (&Point, &Point), x: ExactPoint) -> Self {
-        self.0[18..25].copy_from_slice(&[e.0.x, e.0.y, e.1.x, e.1.y, x.base.x, x.base.y, x.s]);
+        self.x[18..25].copy_from_slice(&[e.0.x, e.0.y, e.1.x, e.1.y, x.base.x, x.base.y, x.s]);
         self
     }
 
     /// The exact sign of `q`.
     pub(crate) fn sign(&self, q: Query) -> i8 {
+        let m = self.centre_mode;
         filtered_sign(
-            &self.0,
-            |x: &[Interval]| eval::<Interval>(x, q),
-            |x: &[Rational]| eval::<Rational>(x, q),
+            &self.x,
+            |x: &[Interval]| eval::<Interval>(x, q, m),
+            |x: &[Rational]| eval::<Rational>(x, q, m),
         )
     }
 }
@@ -113,31 +161,45 @@ fn add<T: Scalar>(a: &(T, T), b: &(T, T)) -> (T, T) {
     (a.0.clone() + b.0.clone(), a.1.clone() + b.1.clone())
 }
 
-/// Evaluates the query polynomial, already multiplied by `sign(D)` where needed
-/// (multiplication by `D` itself, a polynomial, keeps the value polynomial).
-fn eval<T: Scalar>(x: &[T], q: Query) -> T {
+/// The grip centre `NG / D` and the apex `NV / D` in homogeneous form (`D = det(d_i, d_j)`).
+#[allow(clippy::type_complexity)]
+fn homogeneous<T: Scalar>(x: &[T], centre_mode: bool) -> ((T, T), (T, T), T) {
     let ai = p(x, 0);
     let bi = p(x, 2);
     let di = sub(&bi, &ai);
-    let fi = add(&p(x, 4), &scale(&di, &x[6]));
     let aj = p(x, 7);
     let bj = p(x, 9);
     let dj = sub(&bj, &aj);
-    let fj = add(&p(x, 11), &scale(&dj, &x[13]));
-    let ak = p(x, 14);
-    let bk = p(x, 16);
-    let dk = sub(&bk, &ak);
     let d = det(&di, &dj);
-    // G = NG / D from (G - F_i).d_i = 0, (G - F_j).d_j = 0
-    let r1 = dot(&fi, &di);
-    let r2 = dot(&fj, &dj);
-    let ng = (
-        r1.clone() * dj.1.clone() - r2.clone() * di.1.clone(),
-        r2 * di.0.clone() - r1 * dj.0.clone(),
-    );
-    // V = NV / D, V = a_i + lambda d_i, lambda = det(a_j - a_i, d_j) / D
+    let ng = if centre_mode {
+        scale(&p(x, 25), &d)
+    } else {
+        // G from (G - F_i).d_i = 0, (G - F_j).d_j = 0
+        let fi = add(&p(x, 4), &scale(&di, &x[6]));
+        let fj = add(&p(x, 11), &scale(&dj, &x[13]));
+        let r1 = dot(&fi, &di);
+        let r2 = dot(&fj, &dj);
+        (
+            r1.clone() * dj.1.clone() - r2.clone() * di.1.clone(),
+            r2 * di.0.clone() - r1 * dj.0.clone(),
+        )
+    };
+    // V = a_i + lambda d_i, lambda = det(a_j - a_i, d_j) / D
     let lam = det(&sub(&aj, &ai), &dj);
     let nv = add(&scale(&ai, &d), &scale(&di, &lam));
+    (ng, nv, d)
+}
+
+/// Evaluates the query polynomial, scaled by `D^2 > 0` where it involves the grip centre
+/// or the apex (so its sign is the geometric quantity's sign).
+fn eval<T: Scalar>(x: &[T], q: Query, centre_mode: bool) -> T {
+    let ai = p(x, 0);
+    let di = sub(&p(x, 2), &ai);
+    let aj = p(x, 7);
+    let dj = sub(&p(x, 9), &aj);
+    let ak = p(x, 14);
+    let dk = sub(&p(x, 16), &ak);
+    let (ng, nv, d) = homogeneous(x, centre_mode);
     let w = sub(&ng, &nv);
     // multiply a value of degree one in 1/D by D^2 (= D times D): sign(value) = sign(result)
     let times_d = |v: T| v * d.clone();
@@ -168,30 +230,4 @@ fn eval<T: Scalar>(x: &[T], q: Query) -> T {
             times_d(dot(&sub(&scale(&xp, &d), &ng), &dx))
         }
     }
-}
-
-/// Exact sign of `(x - a) . (b - a)` style tests for a contact: is the exact contact at the
-/// start (`at_end = false`) or the end of its edge? Returns the sign of
-/// `(F - a).d` or `(F - b).d`.
-pub(crate) fn contact_side(a: &Point, b: &Point, f: ExactPoint, at_end: bool) -> i8 {
-    let x = [
-        a.x,
-        a.y,
-        b.x,
-        b.y,
-        f.base.x,
-        f.base.y,
-        f.s,
-        if at_end { 1.0 } else { 0.0 },
-    ];
-    fn side<T: Scalar>(x: &[T]) -> T {
-        let a = (x[0].clone(), x[1].clone());
-        let b = (x[2].clone(), x[3].clone());
-        let d = sub(&b, &a);
-        let f = add(&(x[4].clone(), x[5].clone()), &scale(&d, &x[6]));
-        // reference point a + t d with t = 0 or 1
-        let r = add(&a, &scale(&d, &x[7]));
-        dot(&sub(&f, &r), &d)
-    }
-    crate::exact_sign!(side, &x)
 }

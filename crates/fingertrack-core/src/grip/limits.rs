@@ -3,7 +3,7 @@
 //! reason it stops (which finger leaves which edge at which end).
 //!
 //! With `g(u) = V + rot(±u)(G - V)`, the parameter of the foot on edge `e = (a, b)` is
-//! `s(u) = A + B cos u ± C sin u` (`A = (V-a).d/|d|^2`, `B = (G-V).d/|d|^2`,
+//! `s(u) = s0 + B (cos u - 1) ± C sin u` (`s0` its value at pose 0, `B = (G-V).d/|d|^2`,
 //! `C = det(G-V, d)/|d|^2`): the six conditions `s = 0`, `s = 1` are linear in `cos` and
 //! `sin`. Each is solved with the half-angle substitution `tau = tan(u/2)` (a quadratic,
 //! solved in its numerically stable form); the limit is the first exiting root. Whether a
@@ -119,21 +119,26 @@ impl Grip {
         };
         for role in Role::ALL {
             let e = self.edge_of(role);
-            let (a, _) = self.polygon().edge(e);
             let d = self.dir(e);
             let l2 = d.norm_squared();
             let w0 = self.w0();
-            let big_a = (self.apex() - a).dot(&d) / l2;
+            // s(u) = s0 + B (cos u - 1) + C sin u (C signed by the direction)
+            let s0 = self.foot_parameter(role, 0.0);
             let big_b = w0.dot(&d) / l2;
-            let big_c = sigma * crate::geometry::det(&w0, &d) / l2;
+            let rate_vec = match role {
+                // det(G - V, d) = det(G - F, d) for a fixed contact (V and F on its line)
+                Role::Fixed0 | Role::Fixed1 => self.centre() - self.contact0(role),
+                Role::Tracker => w0,
+            };
+            let big_c = sigma * crate::geometry::det(&rate_vec, &d) / l2;
             let rate = dir.sign_i8() * self.sign_of(Query::Rate(role.which()));
             let curv = self.sign_of(Query::Curvature(role.which()));
             for (end, level) in [(EdgeEnd::Start, 0.0), (EdgeEnd::End, 1.0)] {
                 // +1 when "outward" at this end means increasing s
                 let out: i8 = if level == 0.0 { -1 } else { 1 };
                 let side = self.side_at_zero(role, level == 1.0);
-                let c0 = big_a + big_b - level;
-                let a2 = big_a - big_b - level;
+                let c0 = s0 - level;
+                let a2 = s0 - 2.0 * big_b - level;
                 let inside_f64 = if level == 0.0 { c0 > 0.0 } else { c0 < 0.0 };
                 let exit = if side == 0 || !inside_f64 {
                     // at the vertex (exactly, or within rounding of it)

@@ -38,28 +38,38 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::geometry::{line_intersection, Point, Vector};
+use crate::geometry::{Point, Vector};
 use crate::polygon::Polygon;
 use crate::predicates::{cross_sign, on_segment};
-use exact::{contact_side, ExactPoint, Inputs, Query, Which};
+use exact::{ExactPoint, Inputs, Query, Which};
 
 /// Default of [`GripOptions::on_edge_tol`]: a contact within `1e-12` of the edge length
 /// from its edge is projected onto it.
 pub const DEFAULT_ON_EDGE_TOL: f64 = 1e-12;
 
-/// Options of [`Grip::with_options`].
+/// Default of [`GripOptions::angle_tol`].
+pub const DEFAULT_ANGLE_TOL: f64 = 1e-12;
+
+/// Options of [`Grip::with_options`] and [`Grip::with_centre`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripOptions {
     /// Relative tolerance (a multiple of the edge length) within which a contact point that
     /// is not exactly on its closed edge is projected onto it; farther is
     /// [`Error::InvalidGrip`]. SPEC 7: TV1's `Q = (0.9, 2.25)` is `1e-16` off `AC` in binary.
+    /// The same tolerance decides whether the grip centre sits on a fixed contact.
     pub on_edge_tol: f64,
+    /// Relative tolerance within which two event angles of a step (the blocking event and
+    /// the one-step limit) count as simultaneous, so that the block is reached with the
+    /// limiting contact at the end of its edge. It matters only for certified cycles whose
+    /// tracker runs exactly from vertex to vertex (f64 cannot order such events).
+    pub angle_tol: f64,
 }
 
 impl Default for GripOptions {
     fn default() -> Self {
         GripOptions {
             on_edge_tol: DEFAULT_ON_EDGE_TOL,
+            angle_tol: DEFAULT_ANGLE_TOL,
         }
     }
 }
@@ -248,7 +258,7 @@ impl Grip {
     /// let off = [(0, Point::new(2.5, 1e-3)), (2, Point::new(0.9, 2.25))];
     /// let err = Grip::with_options(tri.clone(), off, 1, GripOptions::default()).unwrap_err();
     /// assert!(matches!(err, Error::InvalidGrip(_)));
-    /// let loose = GripOptions { on_edge_tol: 1e-3 };
+    /// let loose = GripOptions { on_edge_tol: 1e-3, ..GripOptions::default() };
     /// assert!(Grip::with_options(tri, off, 1, loose).is_ok());
     /// ```
     pub fn with_options(
@@ -257,92 +267,131 @@ impl Grip {
         tracker: usize,
         opts: GripOptions,
     ) -> Result<Self> {
-        if !(opts.on_edge_tol >= 0.0 && opts.on_edge_tol.is_finite()) {
-            return Err(Error::InvalidInput(format!(
-                "on_edge_tol must be a finite non-negative number, got {}",
-                opts.on_edge_tol
-            )));
-        }
-        let n = polygon.n();
-        for (e, what) in [
-            (fixed[0].0, "first fixed"),
-            (fixed[1].0, "second fixed"),
-            (tracker, "tracker"),
-        ] {
-            if e >= n {
-                return Err(Error::InvalidGrip(format!(
-                    "{what} edge index {e} is out of range (the polygon has {n} edges)"
-                )));
-            }
-        }
-        let (i, j, k) = (fixed[0].0, fixed[1].0, tracker);
-        if i == j {
-            return Err(Error::InvalidGrip(format!(
-                "the two fixed contacts are on the same edge {i}"
-            )));
-        }
-        if k == i || k == j {
-            return Err(Error::InvalidGrip(format!(
-                "tracker edge {k} is also a fixed edge"
-            )));
-        }
+        let (i, j, k) = check_indices(&polygon, [fixed[0].0, fixed[1].0], tracker, &opts)?;
         let c0 = make_contact(&polygon, i, fixed[0].1, opts.on_edge_tol, "first fixed")?;
         let c1 = make_contact(&polygon, j, fixed[1].1, opts.on_edge_tol, "second fixed")?;
-        let (ai, bi) = polygon.edge(i);
-        let (aj, bj) = polygon.edge(j);
-        let (ak, bk) = polygon.edge(k);
-        if cross_sign(ai, bi, aj, bj) == 0 {
+        check_edges(&polygon, i, j, k)?;
+        let inputs = Inputs::new(
+            polygon.edge(i),
+            c0.exact,
+            polygon.edge(j),
+            c1.exact,
+            polygon.edge(k),
+        );
+        Self::build(polygon, [c0, c1], k, inputs, opts, false)
+    }
+
+    /// A grip given by its **grip centre** `g` (pose 0) and its edges: the fixed contacts are
+    /// the feet of `g` on the fixed edges and the tracker sits at its foot on `tracker`.
+    ///
+    /// This is the form a protocol uses from one step to the next (the reduced model's state
+    /// is the grip centre). It is also the well-conditioned one: with nearly parallel fixed
+    /// edges the centre of two given contacts moves far under a rounding of the contacts,
+    /// while the contacts of a given centre do not.
+    ///
+    /// # Errors
+    /// As [`Grip::new`]; a foot off its edge by more than `on_edge_tol` times the edge
+    /// length (feet within it are clamped onto the edge).
+    ///
+    /// # Examples
+    /// ```
+    /// use std::sync::Arc;
+    /// use fingertrack_core::{Polygon, geometry::Point, grip::{Grip, GripOptions, Direction}};
+    /// let tri = Arc::new(Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap());
+    /// // TV3: the grip centre at the incircle touch point of AB, fixed on AB and CA
+    /// let x0 = Point::new(2.491020284850828, 0.0);
+    /// let g = Grip::with_centre(tri, x0, [0, 2], 1, GripOptions::default()).unwrap();
+    /// let b = g.block_angle(Direction::Ccw).unwrap(); // the apex angle A
+    /// assert!((b.angle - 1.1902899496825317).abs() < 1e-12);
+    /// ```
+    pub fn with_centre(
+        polygon: Arc<Polygon>,
+        centre: Point,
+        fixed_edges: [usize; 2],
+        tracker: usize,
+        opts: GripOptions,
+    ) -> Result<Self> {
+        if !(centre.x.is_finite() && centre.y.is_finite()) {
             return Err(Error::InvalidGrip(format!(
-                "fixed edges {i} and {j} are parallel: no grip centre and no apex"
+                "the grip centre ({}, {}) is not finite",
+                centre.x, centre.y
             )));
         }
-        // inward normals perp(d) positively span iff det(d_i,d_j), det(d_j,d_k), det(d_k,d_i)
-        // have one strict sign (det(perp a, perp b) = det(a, b))
-        let s1 = cross_sign(ai, bi, aj, bj);
-        let s2 = cross_sign(aj, bj, ak, bk);
-        let s3 = cross_sign(ak, bk, ai, bi);
-        if !(s1 == s2 && s2 == s3) {
-            return Err(Error::InvalidGrip(format!(
-                "the inward normals of edges {i}, {j}, {k} do not positively span the plane \
-                 (no equilibrium of three frictionless fingers)"
-            )));
+        let (i, j, k) = check_indices(&polygon, fixed_edges, tracker, &opts)?;
+        check_edges(&polygon, i, j, k)?;
+        let inputs =
+            Inputs::with_centre(polygon.edge(i), polygon.edge(j), polygon.edge(k), &centre);
+        let mut feet = [None, None];
+        for (m, (e, which, what)) in [(i, Which::I, "first fixed"), (j, Which::J, "second fixed")]
+            .into_iter()
+            .enumerate()
+        {
+            let s = clamped_foot(&polygon, &inputs, e, which, &centre, opts.on_edge_tol, what)?;
+            let (a, b) = polygon.edge(e);
+            let (base, s) = if s == 0.0 {
+                (*a, 0.0)
+            } else if s == 1.0 {
+                (*b, 0.0)
+            } else {
+                (*a, s)
+            };
+            let point = if s == 0.0 { base } else { a + (b - a) * s };
+            feet[m] = Some(Contact {
+                edge: e,
+                point,
+                exact: ExactPoint { base, s },
+            });
         }
-        let inputs = Inputs::new((ai, bi), c0.exact, (aj, bj), c1.exact, (ak, bk));
+        clamped_foot(
+            &polygon,
+            &inputs,
+            k,
+            Which::K,
+            &centre,
+            opts.on_edge_tol,
+            "tracker",
+        )?;
+        let fixed = [feet[0].take(), feet[1].take()];
+        match fixed {
+            [Some(c0), Some(c1)] => Self::build(polygon, [c0, c1], k, inputs, opts, true),
+            _ => Err(Error::InvalidGrip(
+                "the fixed contacts could not be placed".into(),
+            )),
+        }
+    }
+
+    fn build(
+        polygon: Arc<Polygon>,
+        fixed: [Contact; 2],
+        k: usize,
+        inputs: Inputs,
+        opts: GripOptions,
+        centre_given: bool,
+    ) -> Result<Self> {
+        let (i, j) = (fixed[0].edge, fixed[1].edge);
         if inputs.sign(Query::WX) == 0 && inputs.sign(Query::WY) == 0 {
             return Err(Error::InvalidGrip(format!(
                 "the grip centre coincides with the apex of edges {i} and {j} (rho = 0)"
             )));
         }
-        // f64 geometry
-        let di = bi - ai;
-        let dj = bj - aj;
-        let apex = line_intersection(ai, &di, aj, &dj).ok_or_else(|| {
+        // exact centre and apex, rounded once (far apexes of nearly parallel edges stay
+        // accurate; an f64 intersection would cancel catastrophically)
+        let (centre, apex) = inputs.centre_and_apex().ok_or_else(|| {
             Error::InvalidGrip(format!(
-                "fixed edges {i} and {j} are too close to parallel for f64: their apex overflows"
-            ))
-        })?;
-        let centre = line_intersection(
-            &c0.point,
-            &Vector::new(-di.y, di.x),
-            &c1.point,
-            &Vector::new(-dj.y, dj.x),
-        )
-        .ok_or_else(|| {
-            Error::InvalidGrip(format!(
-                "the normal lines at the fixed contacts on edges {i} and {j} do not meet in f64"
+                "the apex of fixed edges {i} and {j} (or the grip centre) overflows f64"
             ))
         })?;
         let w0 = centre - apex;
         let rho = w0.norm();
-        if !(rho.is_finite() && apex.x.is_finite() && apex.y.is_finite()) {
+        if !rho.is_finite() {
             return Err(Error::InvalidGrip(format!(
-                "the apex of edges {i} and {j} is not finite in f64 ({}, {})",
+                "the apex of edges {i} and {j} is too far for f64 ({}, {})",
                 apex.x, apex.y
             )));
         }
         let g = Grip {
             polygon,
-            fixed: [c0, c1],
+            fixed,
             tracker: k,
             centre,
             apex,
@@ -351,15 +400,17 @@ impl Grip {
             inputs,
             opts,
         };
-        // the tracker's foot must lie on its closed edge at pose 0
-        let from_start = g.sign_of(Query::FootFromStart(Which::K));
-        let from_end = g.sign_of(Query::FootFromEnd(Which::K));
-        if from_start < 0 || from_end > 0 {
-            let m = g.foot(k, &centre);
-            return Err(Error::InvalidGrip(format!(
-                "the tracker's foot ({}, {}) of the grip centre ({}, {}) lies off tracker edge {k}",
-                m.x, m.y, centre.x, centre.y
-            )));
+        if !centre_given {
+            // the tracker's foot must lie on its closed edge at pose 0 (exact)
+            let from_start = g.sign_of(Query::FootFromStart(Which::K));
+            let from_end = g.sign_of(Query::FootFromEnd(Which::K));
+            if from_start < 0 || from_end > 0 {
+                let m = g.foot(k, &centre);
+                return Err(Error::InvalidGrip(format!(
+                    "the tracker's foot ({}, {}) of the grip centre ({}, {}) lies off tracker edge {k}",
+                    m.x, m.y, centre.x, centre.y
+                )));
+            }
         }
         Ok(g)
     }
@@ -476,21 +527,107 @@ impl Grip {
     /// Exact: is the contact of `role` at pose 0 at the start (`false`) / end (`true`) vertex
     /// of its edge? Returns the sign of `(x - a).d` (start) or `(x - b).d` (end).
     pub(crate) fn side_at_zero(&self, role: Role, at_end: bool) -> i8 {
-        match role {
-            Role::Fixed0 | Role::Fixed1 => {
-                let c = &self.fixed[role.index()];
-                let (a, b) = self.polygon.edge(c.edge);
-                contact_side(a, b, c.exact, at_end)
-            }
-            Role::Tracker => {
-                if at_end {
-                    self.sign_of(Query::FootFromEnd(Which::K))
-                } else {
-                    self.sign_of(Query::FootFromStart(Which::K))
-                }
-            }
+        // for a fixed contact (the foot of G on its line, in both modes) and for the tracker
+        if at_end {
+            self.sign_of(Query::FootFromEnd(role.which()))
+        } else {
+            self.sign_of(Query::FootFromStart(role.which()))
         }
     }
+}
+
+fn check_indices(
+    polygon: &Polygon,
+    fixed: [usize; 2],
+    tracker: usize,
+    opts: &GripOptions,
+) -> Result<(usize, usize, usize)> {
+    for (name, v) in [
+        ("on_edge_tol", opts.on_edge_tol),
+        ("angle_tol", opts.angle_tol),
+    ] {
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(Error::InvalidInput(format!(
+                "{name} must be a finite non-negative number, got {v}"
+            )));
+        }
+    }
+    let n = polygon.n();
+    for (e, what) in [
+        (fixed[0], "first fixed"),
+        (fixed[1], "second fixed"),
+        (tracker, "tracker"),
+    ] {
+        if e >= n {
+            return Err(Error::InvalidGrip(format!(
+                "{what} edge index {e} is out of range (the polygon has {n} edges)"
+            )));
+        }
+    }
+    let (i, j, k) = (fixed[0], fixed[1], tracker);
+    if i == j {
+        return Err(Error::InvalidGrip(format!(
+            "the two fixed contacts are on the same edge {i}"
+        )));
+    }
+    if k == i || k == j {
+        return Err(Error::InvalidGrip(format!(
+            "tracker edge {k} is also a fixed edge"
+        )));
+    }
+    Ok((i, j, k))
+}
+
+/// Parallel fixed edges and the positive span of the three inward normals (exact).
+fn check_edges(polygon: &Polygon, i: usize, j: usize, k: usize) -> Result<()> {
+    let (ai, bi) = polygon.edge(i);
+    let (aj, bj) = polygon.edge(j);
+    let (ak, bk) = polygon.edge(k);
+    if cross_sign(ai, bi, aj, bj) == 0 {
+        return Err(Error::InvalidGrip(format!(
+            "fixed edges {i} and {j} are parallel: no grip centre and no apex"
+        )));
+    }
+    // inward normals perp(d) positively span iff det(d_i,d_j), det(d_j,d_k), det(d_k,d_i)
+    // have one strict sign (det(perp a, perp b) = det(a, b))
+    let s1 = cross_sign(ai, bi, aj, bj);
+    let s2 = cross_sign(aj, bj, ak, bk);
+    let s3 = cross_sign(ak, bk, ai, bi);
+    if !(s1 == s2 && s2 == s3) {
+        return Err(Error::InvalidGrip(format!(
+            "the inward normals of edges {i}, {j}, {k} do not positively span the plane \
+             (no equilibrium of three frictionless fingers)"
+        )));
+    }
+    Ok(())
+}
+
+/// The edge parameter of the foot of the given centre on edge `e`: exactly in `[0, 1]`, or
+/// within `tol` of it (then clamped); farther is an error.
+fn clamped_foot(
+    polygon: &Polygon,
+    inputs: &Inputs,
+    e: usize,
+    which: Which,
+    centre: &Point,
+    tol: f64,
+    what: &str,
+) -> Result<f64> {
+    let (a, b) = polygon.edge(e);
+    let d = b - a;
+    let s = (centre - a).dot(&d) / d.norm_squared();
+    let before = inputs.sign(Query::FootFromStart(which)) < 0;
+    let after = inputs.sign(Query::FootFromEnd(which)) > 0;
+    if !before && !after {
+        return Ok(s.clamp(0.0, 1.0));
+    }
+    if (before && s >= -tol) || (after && s <= 1.0 + tol) {
+        return Ok(if before { 0.0 } else { 1.0 });
+    }
+    Err(Error::InvalidGrip(format!(
+        "the {what} foot of the grip centre ({}, {}) lies off edge {e} (edge parameter {s})",
+        centre.x, centre.y
+    )))
 }
 
 /// Validates a contact point on edge `e` and returns it with its exact representation.

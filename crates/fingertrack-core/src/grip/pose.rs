@@ -63,7 +63,26 @@ impl Grip {
         if phi == 0.0 {
             return self.centre;
         }
-        self.apex + rot(phi, &self.w0)
+        self.centre + self.centre_shift(phi)
+    }
+
+    /// `g(phi) - G = (rot(phi) - I)(G - V)`, evaluated with the versine so that a tiny
+    /// rotation about a far apex (nearly parallel fixed edges) keeps full relative accuracy.
+    pub(crate) fn centre_shift(&self, phi: f64) -> Vector {
+        let (s, c) = phi.sin_cos();
+        let h = (0.5 * phi).sin();
+        let vers = if c > 0.0 { 2.0 * h * h } else { 1.0 - c };
+        let w = self.w0;
+        Vector::new(-vers * w.x - s * w.y, s * w.x - vers * w.y)
+    }
+
+    /// The contact of `role` at pose 0 (object frame): the fixed point, or the tracker's foot.
+    pub(crate) fn contact0(&self, role: Role) -> Point {
+        match role {
+            Role::Fixed0 => self.fixed[0].point,
+            Role::Fixed1 => self.fixed[1].point,
+            Role::Tracker => self.foot(self.tracker, &self.centre),
+        }
     }
 
     /// The parameter `s` (0 at `v_e`, 1 at `v_{e+1}`) of the foot of `g(phi)` on the line of
@@ -73,28 +92,26 @@ impl Grip {
         let (a, _) = self.polygon.edge(e);
         let d = self.dir(e);
         let l2 = d.norm_squared();
-        let w = rot(phi, &self.w0);
-        ((self.apex - a).dot(&d) + w.dot(&d)) / l2
+        let s0 = (self.contact0(role) - a).dot(&d) / l2;
+        if phi == 0.0 {
+            return s0;
+        }
+        s0 + self.centre_shift(phi).dot(&d) / l2
     }
 
     /// The three contacts in the object frame at rotation `phi`: the feet of `g(phi)` on the
     /// fixed edges' lines and on the tracker's line (rows: fixed, fixed, tracker).
     pub fn contacts_object(&self, phi: f64) -> [Point; 3] {
+        let c = Role::ALL.map(|r| self.contact0(r));
         if phi == 0.0 {
-            let m = self.foot(self.tracker, &self.centre);
-            return [self.fixed[0].point, self.fixed[1].point, m];
+            return c;
         }
-        let w = rot(phi, &self.w0);
-        let foot_from_apex = |e: usize| {
-            let d = self.dir(e);
-            self.apex + d * (w.dot(&d) / d.norm_squared())
+        let dg = self.centre_shift(phi);
+        let mv = |r: Role| {
+            let d = self.dir(self.edge_of(r));
+            c[r.index()] + d * (dg.dot(&d) / d.norm_squared())
         };
-        let g = self.apex + w;
-        [
-            foot_from_apex(self.fixed[0].edge),
-            foot_from_apex(self.fixed[1].edge),
-            self.foot(self.tracker, &g),
-        ]
+        [mv(Role::Fixed0), mv(Role::Fixed1), mv(Role::Tracker)]
     }
 
     /// The object pose at rotation `phi` (signed, counter-clockwise positive) from the

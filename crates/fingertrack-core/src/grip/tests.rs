@@ -332,7 +332,10 @@ fn exact_sitting_start_with_zero_tolerance() {
     // A(0,0), B(8,0), C(4,8) is acute; X0 = (5,0), its foot (1,2) on CA is exact in binary,
     // so G = X0 exactly: the start of a robust step, decided with no tolerance at all
     let tri = Polygon::new(&[[0.0, 0.0], [8.0, 0.0], [4.0, 8.0]]).unwrap();
-    let strict = GripOptions { on_edge_tol: 0.0 };
+    let strict = GripOptions {
+        on_edge_tol: 0.0,
+        ..GripOptions::default()
+    };
     let g = Grip::with_options(
         std::sync::Arc::new(tri.clone()),
         [(0, Point::new(5.0, 0.0)), (2, Point::new(1.0, 2.0))],
@@ -399,7 +402,10 @@ fn tracker_foot_exactly_at_a_vertex() {
     // direction of rotation moves it off at once
     let tri = Polygon::new(&[[0.0, 0.0], [40.0, 0.0], [20.0, 40.0]]).unwrap();
     let fixed = [(0, Point::new(30.0, 0.0)), (2, Point::new(4.0, 8.0))];
-    let strict = GripOptions { on_edge_tol: 0.0 };
+    let strict = GripOptions {
+        on_edge_tol: 0.0,
+        ..GripOptions::default()
+    };
     let g = Grip::with_options(std::sync::Arc::new(tri.clone()), fixed, 1, strict).unwrap();
     assert_eq!(g.centre(), Point::new(30.0, -5.0));
     assert_eq!(g.side_at_zero(Role::Tracker, false), 0);
@@ -433,4 +439,86 @@ fn tracker_foot_exactly_at_a_vertex() {
         Err(Error::InvalidGrip(m)) => assert!(m.contains("foot"), "{m}"),
         other => panic!("expected the tracker's foot off its edge, got {other:?}"),
     }
+}
+
+#[test]
+fn with_centre_agrees_with_the_contact_form() {
+    let (tri, g) = tv1();
+    let h = Grip::with_centre(
+        std::sync::Arc::new(tri),
+        g.centre(),
+        [0, 2],
+        1,
+        GripOptions::default(),
+    )
+    .unwrap();
+    for phi in [-0.9, -0.2, 0.0, 0.4, 0.95] {
+        assert!((g.pose(phi).t - h.pose(phi).t).norm() < 1e-12);
+        for (a, b) in g.contacts(phi).iter().zip(h.contacts(phi).iter()) {
+            assert!((a - b).norm() < 1e-12);
+        }
+    }
+    assert_eq!(
+        g.block_angle(Direction::Cw).map(|b| b.role),
+        h.block_angle(Direction::Cw).map(|b| b.role)
+    );
+    for (poly, fixed, k) in random_grips(5, 100) {
+        let g = Grip::new(&poly, fixed, k).unwrap();
+        let h = Grip::with_centre(
+            std::sync::Arc::new(poly.clone()),
+            g.centre(),
+            [fixed[0].0, fixed[1].0],
+            k,
+            GripOptions {
+                on_edge_tol: 1e-9,
+                ..GripOptions::default()
+            },
+        )
+        .unwrap();
+        let scale = poly.diameter().max(g.rho());
+        for phi in [-0.7, 0.3, 1.2] {
+            assert!((g.pose(phi).t - h.pose(phi).t).norm() < 1e-9 * scale);
+        }
+    }
+    // a centre whose foot is off a fixed edge is an error naming it
+    let tri = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+    let e = Grip::with_centre(
+        std::sync::Arc::new(tri),
+        Point::new(7.0, 1.0),
+        [0, 2],
+        1,
+        GripOptions::default(),
+    );
+    assert!(matches!(e, Err(Error::InvalidGrip(m)) if m.contains("off edge 0")));
+}
+
+#[test]
+fn far_apex_of_nearly_parallel_edges_stays_accurate() {
+    // the unit square through cos/sin of multiples of pi/2: opposite edges are only nearly
+    // parallel in binary, their apex is ~1e16 away. A robust step on (E2, E0) turns by
+    // 2.2e-16 and carries the grip centre from (-0.5,-0.5) on E2 to (0.5, 0.5) on E0
+    let h = std::f64::consts::FRAC_PI_2;
+    let pts: Vec<[f64; 2]> = (0..4)
+        .map(|k| [(k as f64 * h).cos(), (k as f64 * h).sin()])
+        .collect();
+    let sq = std::sync::Arc::new(Polygon::new(&pts).unwrap());
+    let g = Grip::with_centre(
+        sq.clone(),
+        Point::new(-0.5000000000000002, -0.5),
+        [2, 0],
+        3,
+        GripOptions::default(),
+    )
+    .unwrap();
+    assert!(g.apex().coords.norm() > 1e15);
+    let b = g.block_angle(Direction::Ccw).unwrap();
+    assert!(b.angle > 0.0 && b.angle < 1e-15 && b.role == Role::Fixed1);
+    let land = g.g_object(b.angle);
+    assert!((land - Point::new(0.5, 0.5)).norm() < 1e-9, "{land:?}");
+    // the fixed contacts stay on their edge lines and the motion is a near translation
+    let x = g.contacts_object(b.angle);
+    assert!((x[1] - land).norm() < 1e-9);
+    let p = g.pose(b.angle);
+    assert!((p.apply(&x[0]) - g.fixed()[0].point).norm() < 1e-9);
+    assert!((p.apply(&x[1]) - g.fixed()[1].point).norm() < 1e-9);
 }
