@@ -454,3 +454,40 @@ def test_vectorised_shapes() -> None:
         g.pose(np.array([0.0, np.nan]))
     with pytest.raises(InvalidInputError, match="1-d"):
         g.pose(np.zeros((2, 2)))
+
+
+def test_from_centre_is_the_grip_of_its_feet(tv1: Any) -> None:
+    _v, P, g = tv1
+    h = ft.Grip.from_centre(P, g.centre, (0, 2), 1)
+    phis = np.linspace(-0.9, 0.9, 7)
+    np.testing.assert_allclose(h.pose(phis)[1], g.pose(phis)[1], atol=1e-12)
+    np.testing.assert_allclose(h.contacts(phis), g.contacts(phis), atol=1e-12)
+    assert h.block_angle("cw") == pytest.approx(g.block_angle("cw"), abs=1e-12)
+    with pytest.raises(InvalidGripError, match=r"foot of the grip centre .* off edge 0"):
+        ft.Grip.from_centre(P, (7.0, 1.0), (0, 2), 1)
+    with pytest.raises(InvalidInputError, match="fixed_edges"):
+        ft.Grip.from_centre(P, (2.5, 1.61), 0, 1)  # type: ignore[arg-type]
+
+
+def test_far_apex_of_nearly_parallel_edges() -> None:
+    """The unit square through cos/sin of multiples of pi/2: opposite edges are only nearly
+    parallel in binary (apex ~1e16 away). A robust step on (E2, E0) turns by 1.2e-16: the
+    part hardly moves, but the grip centre (on the common normal of the two facing edges)
+    runs from (-0.5, -0.5) to (0.5, 0.5)."""
+    sq = ft.Polygon([[math.cos(k * math.pi / 2), math.sin(k * math.pi / 2)] for k in range(4)])
+    g = ft.Grip.from_centre(sq, (-0.5000000000000002, -0.5), (2, 0), 3)
+    assert np.linalg.norm(g.apex) > 1e15
+    b = g.block_event("ccw")
+    assert b is not None and b.role == "fixed1" and 0 < b.angle < 1e-15
+    np.testing.assert_allclose(g.grip_centre_object(b.angle), (0.5, 0.5), atol=1e-9)
+    _, t = g.pose(b.angle)
+    np.testing.assert_allclose(t, (0.0, 0.0), atol=1e-9)
+    np.testing.assert_allclose(
+        g.contacts(b.angle, frame="object")[:2], g.contacts(0.0)[:2], atol=1e-9
+    )
+    # the same event a hair beyond the one-step limit is still reached (angle_tol)
+    lim = g.limit("ccw")
+    assert abs(b.angle - lim.angle) <= 1e-12 * b.angle or b.angle <= lim.angle
+    strict = ft.Grip.from_centre(sq, (-0.5000000000000002, -0.5), (2, 0), 3, angle_tol=0.0)
+    if b.angle > lim.angle:
+        assert strict.block_angle("ccw") is None
