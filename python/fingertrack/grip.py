@@ -58,6 +58,10 @@ DEFAULT_ANGLE_TOL = 1e-12
 
 _ROLES = ("fixed0", "fixed1", "tracker")
 
+# the extension class; typed loosely here so that this module does not depend on the exact
+# signature in the stubs (_fingertrack.pyi) of its optional arguments
+_CoreGrip: Any = _fingertrack.Grip
+
 
 @dataclass(frozen=True)
 class LimitReason:
@@ -198,7 +202,7 @@ class Grip:
             spec.append((_edge_index(e, P.n, f"fixed[{m}] edge"), _point(p, f"fixed[{m}] point")))
         k = _edge_index(tracker, P.n, "tracker edge")
         self._polygon = P
-        self._core = _fingertrack.Grip(P._core, spec, k, float(on_edge_tol), float(angle_tol))
+        self._core = _CoreGrip(P._core, spec, k, float(on_edge_tol), float(angle_tol))
 
     @classmethod
     def from_centre(
@@ -238,7 +242,7 @@ class Grip:
             ) from None
         self = cls.__new__(cls)
         self._polygon = P
-        self._core = _fingertrack.Grip.from_centre(
+        self._core = _CoreGrip.from_centre(
             P._core,
             _point(centre, "centre"),
             (_edge_index(i, P.n, "first fixed edge"), _edge_index(j, P.n, "second fixed edge")),
