@@ -372,3 +372,44 @@ fn schedule_of_a_three_cycle() {
         assert_eq!(next.fixed[1].finger, st.tracker.finger);
     }
 }
+
+#[test]
+fn compatible_cycle_with_positive_landings_is_not_a_cycle() {
+    // docs/errata.md item 12: a corner-cut triangle whose 3-cycle is in the step graph
+    // (strict pairs, one sense, compatible) with every Theorem 3.7 x_j > 0, yet the incircle
+    // touch point on edge 0 lies outside its interval
+    let h = Polygon::new(&[
+        [17.0, 0.0],
+        [53.0, 0.0],
+        [62.0, 16.0],
+        [44.0, 47.0],
+        [28.0, 47.0],
+        [8.0, 14.0],
+    ])
+    .unwrap();
+    let g = step_graph(&h).unwrap();
+    let idx = |e: (usize, usize)| g.nodes.iter().position(|n| n.edges == e).unwrap();
+    for (a, b) in [((0, 4), (4, 2)), ((4, 2), (2, 0)), ((2, 0), (0, 4))] {
+        assert!(g.arcs.iter().any(|r| r.from == idx(a) && r.to == idx(b)));
+    }
+    // Theorem 3.7's landing distances from the apexes of lines 0, 4, 2
+    let apex = |a: usize, b: usize| {
+        let (p0, p1) = (h.vertex(a), h.vertex(a + 1));
+        let (q0, q1) = (h.vertex(b), h.vertex(b + 1));
+        let (u, w) = (p1 - p0, q1 - q0);
+        let s = ((q0 - p0).x * w.y - (q0 - p0).y * w.x) / (u.x * w.y - u.y * w.x);
+        p0 + u * s
+    };
+    let e = [0usize, 4, 2];
+    let v: Vec<_> = (0..3).map(|k| apex(e[k], e[(k + 1) % 3])).collect();
+    let l: Vec<f64> = (0..3).map(|k| (v[k] - v[(k + 2) % 3]).norm()).collect();
+    let LandingSolution::Unique(x) = landing_solution(&l).unwrap() else {
+        panic!()
+    };
+    assert!(x.iter().all(|&t| t > 0.0));
+    assert_eq!(
+        check_walk(&h, &e).unwrap(),
+        WalkCheck::Infeasible(WalkFailure::Intervals)
+    );
+    assert!(find_robust_cycles(&h, 9).unwrap().is_empty());
+}
