@@ -21,8 +21,10 @@ from fingertrack import errors, protocols
 from fingertrack._fingertrack import __version__ as _core_version
 from fingertrack.analysis import (
     Analysis,
+    BatchResult,
     RobustCycle,
     analyze,
+    analyze_batch,
     find_robust_cycle,
     find_robust_cycles,
     step_graph,
@@ -58,6 +60,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "Analysis",
+    "BatchResult",
     "ExtendedShadowPolygon",
     "FingertrackError",
     "Grip",
@@ -75,6 +78,7 @@ __all__ = [
     "Trajectory",
     "__version__",
     "analyze",
+    "analyze_batch",
     "arc_over_long_edge",
     "edge_shadows",
     "errors",

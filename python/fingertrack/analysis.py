@@ -25,15 +25,18 @@ from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
 from fingertrack.errors import InvalidInputError, InvalidInputTypeError
-from fingertrack.geometry import Polygon, as_polygon
+from fingertrack.geometry import Polygon, as_coordinates, as_polygon
 
 __all__ = [
     "REASONS",
+    "VERDICT_CODES",
     "Analysis",
+    "BatchResult",
     "Contact",
     "RobustCycle",
     "ScheduleStep",
     "analyze",
+    "analyze_batch",
     "find_robust_cycle",
     "find_robust_cycles",
     "step_graph",
@@ -517,3 +520,132 @@ def step_graph(polygon: Polygon | ArrayLike) -> nx.DiGraph:
         )
     )
     return G
+
+
+#: Verdict codes of :attr:`BatchResult.verdict` (SPEC 9); 255 marks an error row.
+VERDICT_CODES: dict[int, str] = {0: "not_rotatable", 1: "rotatable", 2: "unknown", 255: "error"}
+
+
+@dataclass(frozen=True, eq=False)
+class BatchResult:
+    """The result of :func:`analyze_batch`: numpy columns, one row per ring.
+
+    Attributes
+    ----------
+    verdict : numpy.ndarray of uint8
+        0 not_rotatable, 1 rotatable, 2 unknown, 255 error (:data:`VERDICT_CODES`).
+    cycle_offsets, cycle_edges : numpy.ndarray of int64
+        The certified cycles in CSR layout: row ``r``'s cycle is
+        ``cycle_edges[cycle_offsets[r]:cycle_offsets[r + 1]]`` (empty without one).
+    rotation_per_lap, slack : numpy.ndarray of float64
+        Of each row's certificate (NaN without one).
+    n_pairs : numpy.ndarray of int64
+        Strict pairs (-1 for an error row).
+    error_code : numpy.ndarray of uint8
+        0, or the ``code`` of the row's error class (:mod:`fingertrack.errors`).
+    errors : list of (int, str, str)
+        ``(row, class name, message)`` of every error row.
+    """
+
+    verdict: NDArray[np.uint8]
+    cycle_offsets: NDArray[np.int64]
+    cycle_edges: NDArray[np.int64]
+    rotation_per_lap: NDArray[np.float64]
+    slack: NDArray[np.float64]
+    n_pairs: NDArray[np.int64]
+    error_code: NDArray[np.uint8]
+    errors: list[tuple[int, str, str]]
+
+    def __len__(self) -> int:
+        return int(self.verdict.shape[0])
+
+    def cycle(self, row: int) -> tuple[int, ...]:
+        """The certified cycle's edges of `row` (empty without one)."""
+        lo, hi = int(self.cycle_offsets[row]), int(self.cycle_offsets[row + 1])
+        return tuple(self.cycle_edges[lo:hi].tolist())
+
+    def verdicts(self) -> list[str]:
+        """The verdicts as strings (``"error"`` for error rows)."""
+        return [VERDICT_CODES[v] for v in self.verdict.tolist()]
+
+    def to_list(self) -> list[dict[str, Any]]:
+        """One JSON-friendly dict per row."""
+        messages = {row: (cls, msg) for row, cls, msg in self.errors}
+        out = []
+        for r, verdict in enumerate(self.verdicts()):
+            rot, slack = float(self.rotation_per_lap[r]), float(self.slack[r])
+            err = messages.get(r)
+            out.append(
+                {
+                    "verdict": verdict,
+                    "cycle": list(self.cycle(r)) or None,
+                    "rotation_per_lap": None if np.isnan(rot) else rot,
+                    "slack": None if np.isnan(slack) else slack,
+                    "n_pairs": None if err else int(self.n_pairs[r]),
+                    "error_code": int(self.error_code[r]),
+                    "error": None if err is None else f"{err[0]}: {err[1]}",
+                }
+            )
+        return out
+
+
+def analyze_batch(
+    coords: ArrayLike,
+    offsets: ArrayLike | None = None,
+    workers: int | None = None,
+    *,
+    max_length: int = 9,
+    budget: int | None = None,
+) -> BatchResult:
+    """Analyse many rings at once, in parallel, without a Python object per ring (SPEC 9).
+
+    Row ``r`` is the ring ``coords[offsets[r]:offsets[r + 1]]``; its verdict equals
+    ``analyze(ring)``. A bad ring gives an error row (its class and message in
+    :attr:`BatchResult.errors`), never a failed batch.
+
+    Parameters
+    ----------
+    coords : array_like, shape (N, 2)
+        All rings' vertices, one after the other. Without `offsets`, a sequence of rings.
+    offsets : array_like of int, shape (M + 1,), optional
+        Ring boundaries, non-decreasing, ``offsets[-1] <= N``.
+    workers : int, optional
+        Threads (all cores when None; 1 runs in the calling thread).
+    max_length, budget
+        As for :func:`analyze`.
+
+    Returns
+    -------
+    BatchResult
+
+    Raises
+    ------
+    InvalidInputError
+        For malformed `coords` or `offsets`, or bad options.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> rings = [[[0, 0], [6, 0], [2, 5]], [[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 1]]]
+    >>> b = ft.analyze_batch(rings)
+    >>> b.verdicts(), b.cycle(0), b.error_code.tolist()
+    (['rotatable', 'not_rotatable', 'error'], (0, 2, 1), [0, 0, 1])
+    >>> b.errors
+    [(2, 'TooFewVerticesError', 'polygon needs at least 3 vertices, got 2')]
+    """
+    max_length, budget = _check_search(max_length, budget)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
+        raise InvalidInputTypeError(f"workers must be an int, got {type(workers).__name__}")
+    if offsets is None:
+        if isinstance(coords, np.ndarray):
+            raise InvalidInputError("offsets are needed with a flat (N, 2) coords array")
+        rings = [as_coordinates(r, "ring") for r in coords]  # type: ignore[union-attr]
+        sizes = [len(r) if r.ndim == 2 else 0 for r in rings]
+        flat = np.concatenate([r.reshape(-1, 2) for r in rings]) if rings else np.zeros((0, 2))
+        off = np.concatenate(([0], np.cumsum(sizes))).astype(np.int64)
+    else:
+        flat = as_coordinates(coords, "coords")
+        off = np.asarray(offsets)
+    d = _fingertrack.analyze_batch(flat, off, max_length, budget, workers)
+    errs = [(int(r), str(c), str(m)) for r, c, m in d.pop("errors")]
+    return BatchResult(**{k: _readonly(v) for k, v in d.items()}, errors=errs)

@@ -7,13 +7,15 @@ result.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import json
 import math
 import re
 import secrets
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -623,8 +625,7 @@ def pizza_slice(n: int) -> Polygon:
 ExitMethod = Literal["auto", "binary_search", "sweep", "bvh", "scan"]
 
 
-@dataclass(frozen=True)
-class NormalExit:
+class NormalExit(NamedTuple):
     """Where the inward normal ray at an end of an edge first leaves the polygon (Def 3.1).
 
     Attributes
@@ -646,9 +647,11 @@ class NormalExit:
     distance: float
 
 
-@dataclass(frozen=True, eq=False)
-class Shadow:
+class Shadow(NamedTuple):
     """The shadow of one edge (Def 3.2; SPEC 4).
+
+    A named tuple (cheap to build for a million edges); compare `vertices` with
+    ``numpy.array_equal``, not ``==``.
 
     Attributes
     ----------
@@ -697,15 +700,24 @@ class ExtendedShadowPolygon:
     flagged: NDArray[np.bool_]
 
 
+@contextlib.contextmanager
+def _gc_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector while building many small objects (they hold no
+    cycles; the collector's repeated passes would double the cost)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def _exits(c: dict[str, Any], side: str) -> list[NormalExit]:
-    points = c[f"{side}_point"].tolist()
-    edges = c[f"{side}_edge"].tolist()
-    vertices = c[f"{side}_vertex"].tolist()
-    distances = c[f"{side}_distance"].tolist()
-    return [
-        NormalExit((p[0], p[1]), e, None if v < 0 else v, d)
-        for p, e, v, d in zip(points, edges, vertices, distances, strict=True)
-    ]
+    points = map(tuple, c[f"{side}_point"].tolist())
+    vertices = [None if v < 0 else v for v in c[f"{side}_vertex"].tolist()]
+    edges, distances = c[f"{side}_edge"].tolist(), c[f"{side}_distance"].tolist()
+    return list(map(NormalExit, points, edges, vertices, distances))
 
 
 def edge_shadows(polygon: Polygon | ArrayLike, method: ExitMethod = "auto") -> list[Shadow]:

@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
 from fingertrack.errors import InvalidInputError
-from fingertrack.geometry import Polygon, as_polygon
+from fingertrack.geometry import Polygon, _gc_paused, as_polygon
 
 __all__ = ["PairTable", "pairing_graph", "pairing_table"]
 
@@ -144,8 +144,8 @@ def pairing_table(
     return PairTable(**cols, rule=rule, method=method, restricted=bool(restricted))
 
 
-def _pair(row: NDArray[np.float64]) -> tuple[float, float] | None:
-    lo, hi = float(row[0]), float(row[1])
+def _pair(row: list[float]) -> tuple[float, float] | None:
+    lo, hi = row
     return None if math.isnan(lo) else (lo, hi)
 
 
@@ -200,23 +200,28 @@ def pairing_graph(
         restricted=bool(restricted),
         min_theta=float(min_theta),
     )
-    G.add_nodes_from((k, {"length": length}) for k, length in enumerate(P.edge_lengths.tolist()))
-    i_list, j_list = t.i.tolist(), t.j.tolist()
-    adjacent, parallel, strict = t.adjacent.tolist(), t.parallel.tolist(), t.strict.tolist()
-    theta = t.theta.tolist()
-    edges: list[tuple[int, int, dict[str, Any]]] = []
-    for k, (i, j) in enumerate(zip(i_list, j_list, strict=True)):
-        par = parallel[k]
-        attrs: dict[str, Any] = {
-            "apex": None if par else (float(t.apex[k, 0]), float(t.apex[k, 1])),
-            "theta": None if par else theta[k],
-            "rho_interval": _pair(t.rho_interval[k]),
-            "length_interval": _pair(t.length_interval[k]),
-            "ranges": None if par else {i: _pair(t.range_i[k]), j: _pair(t.range_j[k])},
-            "adjacent": adjacent[k],
-            "parallel": par,
-            "strict": strict[k],
-        }
-        edges.append((i, j, attrs))
-    G.add_edges_from(edges)
+    with _gc_paused():
+        G.add_nodes_from(
+            (k, {"length": length}) for k, length in enumerate(P.edge_lengths.tolist())
+        )
+        i_list, j_list = t.i.tolist(), t.j.tolist()
+        adjacent, parallel, strict = t.adjacent.tolist(), t.parallel.tolist(), t.strict.tolist()
+        theta, apex = t.theta.tolist(), t.apex.tolist()
+        rho, length = t.rho_interval.tolist(), t.length_interval.tolist()
+        range_i, range_j = t.range_i.tolist(), t.range_j.tolist()
+        edges: list[tuple[int, int, dict[str, Any]]] = []
+        for k, (i, j) in enumerate(zip(i_list, j_list, strict=True)):
+            par = parallel[k]
+            attrs: dict[str, Any] = {
+                "apex": None if par else tuple(apex[k]),
+                "theta": None if par else theta[k],
+                "rho_interval": _pair(rho[k]),
+                "length_interval": _pair(length[k]),
+                "ranges": None if par else {i: _pair(range_i[k]), j: _pair(range_j[k])},
+                "adjacent": adjacent[k],
+                "parallel": par,
+                "strict": strict[k],
+            }
+            edges.append((i, j, attrs))
+        G.add_edges_from(edges)
     return G

@@ -7,8 +7,8 @@
 
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyReadonlyArray2, PyUntypedArray,
-    PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyReadonlyArray1, PyReadonlyArray2,
+    PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 
@@ -82,6 +82,40 @@ pub fn coords(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 2]>> {
     let typed: PyReadonlyArray2<'_, f64> = arr.extract()?;
     let view = typed.as_array();
     Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+/// Reads a one-dimensional array of non-negative integers (e.g. ring offsets).
+///
+/// # Errors
+/// `InvalidInputTypeError` for a non-array or a non-integer dtype; `InvalidInputError` for
+/// another shape or a negative entry.
+pub fn indices(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<usize>> {
+    let arr = obj
+        .downcast::<PyUntypedArray>()
+        .map_err(|_| invalid_input_type(format!("{what} must be a numpy array of integers")))?;
+    if !matches!(arr.dtype().kind(), b'i' | b'u') {
+        return Err(invalid_input_type(format!(
+            "{what} must hold integers, got dtype {}",
+            arr.dtype().str().map(|s| s.to_string()).unwrap_or_default()
+        )));
+    }
+    if arr.ndim() != 1 {
+        return Err(invalid_input(format!(
+            "{what} must be one-dimensional, got shape {}",
+            shape_text(arr.shape())
+        )));
+    }
+    let as_i64 = arr.call_method1("astype", ("int64",))?;
+    let typed: PyReadonlyArray1<'_, i64> = as_i64.extract()?;
+    typed
+        .as_array()
+        .iter()
+        .enumerate()
+        .map(|(k, &v)| {
+            usize::try_from(v)
+                .map_err(|_| invalid_input(format!("{what}[{k}] must be non-negative, got {v}")))
+        })
+        .collect()
 }
 
 /// Points as a new `(n, 2)` float64 array.

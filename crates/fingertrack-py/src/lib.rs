@@ -5,6 +5,7 @@
 //! every binding body inside [`errors::guard`] (no panic reaches Python), the GIL released
 //! around real work (`py.detach`).
 
+mod batch;
 mod convert;
 mod cycle;
 mod errors;
@@ -32,6 +33,7 @@ fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     shadow::register(m)?;
     pairing::register(m)?;
     cycle::register(m)?;
+    batch::register(m)?;
     grip::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())

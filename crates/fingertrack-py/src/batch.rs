@@ -1,0 +1,174 @@
+//! `analyze_batch` (SPEC 9): many rings in flat numpy arrays, analysed in parallel (rayon),
+//! one row per ring; a bad ring (or even a panic) gives an error row, never a failed batch.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use fingertrack_core::analysis::{analyze, AnalysisOptions};
+use fingertrack_core::Polygon;
+
+use crate::convert;
+use crate::errors::{guard, invalid_input};
+
+/// The batch error code of `fingertrack.errors.InternalError` (after the core's codes).
+const INTERNAL_ERROR_CODE: u8 = 10;
+
+/// One analysed ring.
+struct Row {
+    verdict: u8,
+    cycle: Vec<usize>,
+    rotation_per_lap: f64,
+    slack: f64,
+    n_pairs: i64,
+    error: Option<(u8, &'static str, String)>,
+}
+
+fn error_row(code: u8, class: &'static str, message: String) -> Row {
+    Row {
+        verdict: 255,
+        cycle: Vec::new(),
+        rotation_per_lap: f64::NAN,
+        slack: f64::NAN,
+        n_pairs: -1,
+        error: Some((code, class, message)),
+    }
+}
+
+fn analyse_ring(ring: &[[f64; 2]], opts: &AnalysisOptions) -> Row {
+    let run = || -> fingertrack_core::Result<Row> {
+        let p = Polygon::new(ring)?;
+        let a = analyze(&p, opts)?;
+        let (cycle, rotation, slack) = match &a.cycle {
+            Some(c) => (c.edges.clone(), c.rotation_per_lap, c.slack.value),
+            None => (Vec::new(), f64::NAN, f64::NAN),
+        };
+        Ok(Row {
+            verdict: a.verdict.code(),
+            cycle,
+            rotation_per_lap: rotation,
+            slack,
+            n_pairs: a.n_pairs as i64,
+            error: None,
+        })
+    };
+    match catch_unwind(AssertUnwindSafe(run)) {
+        Ok(Ok(row)) => row,
+        Ok(Err(e)) => error_row(e.code(), e.class_name(), e.to_string()),
+        Err(_) => error_row(
+            INTERNAL_ERROR_CODE,
+            "InternalError",
+            "internal error in fingertrack (this is a bug; please report it together with the \
+             ring that triggered it): Rust panic"
+                .to_string(),
+        ),
+    }
+}
+
+/// Analyses rings `coords[offsets[r]:offsets[r+1]]`; returns numpy columns (see
+/// `fingertrack.BatchResult`).
+#[pyfunction]
+#[pyo3(signature = (coords, offsets, max_length = 9, budget = None, workers = None))]
+fn analyze_batch<'py>(
+    py: Python<'py>,
+    coords: &Bound<'py, PyAny>,
+    offsets: &Bound<'py, PyAny>,
+    max_length: usize,
+    budget: Option<u64>,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(|| {
+        let xy = convert::coords(coords, "coords")?;
+        let off = convert::indices(offsets, "offsets")?;
+        if off.is_empty() {
+            return Err(invalid_input(
+                "offsets must have at least one entry (M + 1 entries for M rings)",
+            ));
+        }
+        if let Some(k) = (1..off.len()).find(|&k| off[k] < off[k - 1]) {
+            return Err(invalid_input(format!(
+                "offsets must be non-decreasing, but offsets[{k}] = {} < offsets[{}] = {}",
+                off[k],
+                k - 1,
+                off[k - 1]
+            )));
+        }
+        if off[off.len() - 1] > xy.len() {
+            return Err(invalid_input(format!(
+                "offsets[-1] = {} exceeds the {} coordinate rows",
+                off[off.len() - 1],
+                xy.len()
+            )));
+        }
+        if max_length > 64 {
+            return Err(invalid_input(format!(
+                "max_length must be at most 64, got {max_length}"
+            )));
+        }
+        if workers == Some(0) {
+            return Err(invalid_input("workers must be at least 1"));
+        }
+        let opts = AnalysisOptions { max_length, budget };
+        let rings = off.len() - 1;
+        let rows: Vec<Row> = py.detach(|| -> PyResult<Vec<Row>> {
+            let work = || -> Vec<Row> {
+                (0..rings)
+                    .into_par_iter()
+                    .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts))
+                    .collect()
+            };
+            match workers {
+                Some(1) => Ok((0..rings)
+                    .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts))
+                    .collect()),
+                Some(w) => {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(w)
+                        .build()
+                        .map_err(|e| invalid_input(format!("cannot start {w} workers: {e}")))?;
+                    Ok(pool.install(work))
+                }
+                None => Ok(work()),
+            }
+        })?;
+        let d = PyDict::new(py);
+        let mut cycle_offsets: Vec<i64> = Vec::with_capacity(rings + 1);
+        let mut cycle_edges: Vec<i64> = Vec::new();
+        cycle_offsets.push(0);
+        for row in &rows {
+            cycle_edges.extend(row.cycle.iter().map(|&e| e as i64));
+            cycle_offsets.push(cycle_edges.len() as i64);
+        }
+        let verdict: Vec<u8> = rows.iter().map(|r| r.verdict).collect();
+        let rotation: Vec<f64> = rows.iter().map(|r| r.rotation_per_lap).collect();
+        let slack: Vec<f64> = rows.iter().map(|r| r.slack).collect();
+        let n_pairs: Vec<i64> = rows.iter().map(|r| r.n_pairs).collect();
+        let code: Vec<u8> = rows
+            .iter()
+            .map(|r| r.error.as_ref().map_or(0, |e| e.0))
+            .collect();
+        let errors: Vec<(usize, &'static str, String)> = rows
+            .into_iter()
+            .enumerate()
+            .filter_map(|(k, r)| r.error.map(|(_, class, msg)| (k, class, msg)))
+            .collect();
+        d.set_item("verdict", PyArray1::from_vec(py, verdict))?;
+        d.set_item("cycle_offsets", PyArray1::from_vec(py, cycle_offsets))?;
+        d.set_item("cycle_edges", PyArray1::from_vec(py, cycle_edges))?;
+        d.set_item("rotation_per_lap", PyArray1::from_vec(py, rotation))?;
+        d.set_item("slack", PyArray1::from_vec(py, slack))?;
+        d.set_item("n_pairs", PyArray1::from_vec(py, n_pairs))?;
+        d.set_item("error_code", PyArray1::from_vec(py, code))?;
+        d.set_item("errors", errors)?;
+        Ok(d)
+    })
+}
+
+/// Registers the batch function in the extension module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(analyze_batch, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,85 @@
+"""analyze_batch (SPEC 9): its rows equal analyze on each ring; bad rings are error rows."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import fingertrack as ft
+from fingertrack import errors
+from fingertrack.testing import lattice_convex_polygons, triangles
+
+BAD = {
+    "TooFewVerticesError": [[0, 0], [1, 1]],
+    "DuplicateVertexError": [[0, 0], [1, 0], [1, 1], [1, 0]],
+    "ZeroAreaError": [[0, 0], [1, 1], [2, 2]],
+    "SelfIntersectionError": [[0, 0], [1, 1], [1, 0], [0, 1]],
+    "NonFiniteCoordinateError": [[0, 0], [1, math.nan], [0, 1]],
+}
+
+
+@given(st.lists(st.one_of(triangles(), lattice_convex_polygons(3, 12)), max_size=8))
+def test_rows_equal_analyze(rings: list[np.ndarray]) -> None:
+    b = ft.analyze_batch(rings)
+    assert len(b) == len(rings)
+    for r, ring in enumerate(rings):
+        a = ft.analyze(ring)
+        assert b.verdicts()[r] == a.verdict
+        assert b.n_pairs[r] == a.n_pairs
+        if a.cycle is None:
+            assert b.cycle(r) == () and math.isnan(b.rotation_per_lap[r])
+        else:
+            assert b.cycle(r) == a.cycle.edges
+            assert b.rotation_per_lap[r] == a.cycle.rotation_per_lap
+            assert b.slack[r] == a.cycle.slack
+    assert b.error_code.tolist() == [0] * len(rings)
+
+
+def test_error_rows_and_codes() -> None:
+    good = [[0, 0], [6, 0], [2, 5]]
+    rings = [good, *BAD.values(), good]
+    b = ft.analyze_batch(rings, workers=2)
+    assert b.verdicts() == ["rotatable", *["error"] * len(BAD), "rotatable"]
+    assert [cls for _, cls, _ in b.errors] == list(BAD)
+    assert [row for row, _, _ in b.errors] == list(range(1, len(BAD) + 1))
+    for (_, cls, msg), code in zip(b.errors, b.error_code[1:-1].tolist(), strict=True):
+        assert errors.error_class(cls).code == code
+        with pytest.raises(errors.error_class(cls), match=msg.split(":")[0][:20]):
+            ft.Polygon(BAD[cls])
+    rows = b.to_list()
+    assert rows[0]["cycle"] == [0, 2, 1] and rows[1]["error"].startswith("TooFewVerticesError")
+
+
+def test_flat_layout_and_workers() -> None:
+    parts = [ft.random_convex_polygon(8, seed=s).vertices for s in range(40)]
+    coords = np.concatenate(parts)
+    offsets = np.arange(0, 8 * 41, 8)
+    one = ft.analyze_batch(coords, offsets, workers=1)
+    two = ft.analyze_batch(coords, offsets, workers=2)
+    auto = ft.analyze_batch(coords, offsets)
+    for name in ("verdict", "cycle_offsets", "cycle_edges", "n_pairs", "error_code"):
+        assert np.array_equal(getattr(one, name), getattr(two, name)), name
+        assert np.array_equal(getattr(one, name), getattr(auto, name)), name
+    assert not one.verdict.flags.writeable
+    empty = ft.analyze_batch(np.zeros((0, 2)), [0])
+    assert len(empty) == 0 and empty.cycle_offsets.tolist() == [0]
+
+
+def test_offsets_errors() -> None:
+    c = np.zeros((6, 2))
+    with pytest.raises(errors.InvalidInputError, match="non-decreasing"):
+        ft.analyze_batch(c, [0, 4, 2])
+    with pytest.raises(errors.InvalidInputError, match="exceeds the 6 coordinate rows"):
+        ft.analyze_batch(c, [0, 7])
+    with pytest.raises(errors.InvalidInputError, match=r"offsets\[1\] must be non-negative"):
+        ft.analyze_batch(c, [0, -1])
+    with pytest.raises(errors.InvalidInputTypeError, match="offsets must hold integers"):
+        ft.analyze_batch(c, [0.0, 3.0])
+    with pytest.raises(errors.InvalidInputError, match="offsets are needed"):
+        ft.analyze_batch(c)
+    with pytest.raises(errors.InvalidInputError, match="workers must be at least 1"):
+        ft.analyze_batch(c, [0, 3], workers=0)
