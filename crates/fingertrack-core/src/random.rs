@@ -391,8 +391,10 @@ fn tip_vectors(k: usize) -> Vec<(i64, i64)> {
 /// directions still increase strictly, and large enough that the bounding box of the tip lies
 /// inside every crust edge's band (checked exactly; `A` is doubled until it does). Two long
 /// sides `(w, h)` and `(w, -h)`, `h = floor(sqrt(3) w)`, close the polygon from the tip to
-/// the ends of the crust. Normally `m = (n - 2) / 2` and `k = n - 2 - m`; for large `n`, `k`
-/// is lowered (never below 1) until every coordinate is below 2^51.
+/// the ends of the crust. Normally `m = (n - 2) / 2` and `k = n - 2 - m`; for large `n`
+/// (above about 10^6) `k` is lowered, and if that is not enough, `m`, until every coordinate
+/// fits below 2^52 (checked exactly). Building takes about 0.3 s at 10^6 and 3 s at 10^7
+/// vertices (release build), up to a minute near `MAX_VERTICES`.
 ///
 /// Scanning each crust edge's whole range of band edges costs `m k`, about `n^2 / 4`, while
 /// the pairs stay O(n): a tip edge's band is a thin radial strip meeting one or two crust
@@ -411,25 +413,41 @@ fn tip_vectors(k: usize) -> Vec<(i64, i64)> {
 pub fn pizza_slice(n: usize) -> Result<Vec<[f64; 2]>> {
     check_n(n, 4, "pizza_slice")?;
     let phi = std::f64::consts::FRAC_PI_3;
-    let mut k = (n - 2) - (n - 2) / 2;
-    loop {
-        let m = n - 2 - k;
-        match pizza_with(m, k, phi) {
-            Some(vs) => return polygon_from_vectors(&vs, "pizza_slice"),
-            None if k > 1 => k = (k * 3 / 4).max(1),
-            None => {
-                return Err(Error::InvalidInput(format!(
-                    "pizza_slice({n}): coordinates would exceed 2^51"
-                )))
-            }
+    let half = (n - 2) / 2;
+    // splits (m crust, k tip edges) to try: balanced, then fewer tip edges, then fewer crust
+    // edges (a long crust needs long chords, a big tip needs longer ones still)
+    let mut splits = vec![];
+    let mut k = (n - 2) - half;
+    while k > 1 {
+        splits.push((n - 2 - k, k));
+        k = k * 3 / 4;
+    }
+    splits.push((n - 3, 1));
+    let mut m = half * 3 / 4;
+    while m >= 1 {
+        splits.push((m, n - 2 - m));
+        m = m * 3 / 4;
+    }
+    for (m, k) in splits {
+        if let Some(vs) = pizza_with(m, k, phi) {
+            return polygon_from_vectors(&vs, "pizza_slice");
         }
     }
+    Err(Error::InvalidInput(format!(
+        "pizza_slice({n}): coordinates would exceed 2^52"
+    )))
 }
 
 /// The pizza slice with `m` crust and `k` tip edges, or None when the coordinates would exceed
-/// 2^51.
+/// 2^52.
 fn pizza_with(m: usize, k: usize, phi: f64) -> Option<Vec<(i64, i64)>> {
     const LIMIT: f64 = 2_251_799_813_685_248.0; // 2^51
+    let (mf, kf) = (m as f64, k as f64);
+    // skip hopeless splits before building anything: the tip's diameter is about k^1.5
+    let tip_estimate = 0.4 * kf * kf.sqrt();
+    if (8.0 * tip_estimate + 6.0 * mf / phi + 2.0 * mf) * mf / phi > 2.0 * LIMIT {
+        return None;
+    }
     let tip = tip_vectors(k);
     // tip vertices relative to its first vertex, and their bounding box
     let (mut x, mut y) = (0i64, 0i64);
@@ -444,10 +462,9 @@ fn pizza_with(m: usize, k: usize, phi: f64) -> Option<Vec<(i64, i64)>> {
     }
     let tip_sum_x = x;
     let diam = ((bx1 - bx0) + (by1 - by0)) as f64;
-    let mf = m as f64;
     let mut amp = (8.0 * diam + 6.0 * mf / phi + 2.0 * mf + 16.0).ceil();
     loop {
-        // crust radius about amp * m / phi; stay well below 2^51
+        // a quick estimate first (crust radius about amp m / phi); `fits` checks exactly
         if amp * mf / phi * 1.5 + diam > LIMIT {
             return None;
         }
@@ -474,10 +491,23 @@ fn pizza_with(m: usize, k: usize, phi: f64) -> Option<Vec<(i64, i64)>> {
         vs.extend(crust.iter().map(|&v| sc(v)));
         vs.push((w, -h));
         if tip_in_every_crust_band(&vs, k, m, scale, (bx0, bx1, by0, by1)) {
-            return Some(vs);
+            return fits(&vs).then_some(vs);
         }
         amp *= 2.0;
     }
+}
+
+/// Do the vertices of the vectors placed end to end span at most 2^52 in x and in y?
+fn fits(vs: &[(i64, i64)]) -> bool {
+    let (mut x, mut y) = (0i128, 0i128);
+    let (mut x0, mut x1, mut y0, mut y1) = (0i128, 0i128, 0i128, 0i128);
+    for &(a, b) in vs {
+        x += i128::from(a);
+        y += i128::from(b);
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let limit = i128::from(MAX_COORDINATE);
+    x1 - x0 <= limit && y1 - y0 <= limit
 }
 
 /// Does the bounding box of the tip (vertices 0..=k, relative offsets given unscaled) lie in
