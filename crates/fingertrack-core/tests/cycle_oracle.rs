@@ -727,3 +727,59 @@ fn convex_three_cycles_are_exactly_the_acute_including_triangles() {
     }
     assert!(checked > 800 && found > 100, "{checked} {found}");
 }
+
+#[test]
+fn identity_laps_of_a_tangential_quadrilateral_are_one_parameter_families() {
+    // Every edge touches the unit circle (vertices are exact rational tangent-line
+    // intersections, scaled to integers): every 3-cycle has that incircle, so two 3-cycles
+    // sharing a step have the same fixed point there and their composition is an
+    // identity lap (alternating sum exactly 0), feasible on a whole range of starts.
+    let v = [
+        [157728.0, -2681376.0],
+        [2168760.0, 0.0],
+        [279840.0, 2518560.0],
+        [-2520672.0, 130944.0],
+    ];
+    let p = Polygon::new(&v).unwrap();
+    let o = Oracle::new(&p);
+    let tol = 1e-9 * o.diam;
+    let cycles = find_robust_cycles(&p, 9).unwrap();
+    let families: Vec<_> = cycles
+        .iter()
+        .filter(|c| c.lap == LapMap::Identity)
+        .collect();
+    assert!(!families.is_empty());
+    for c in &families {
+        assert_eq!(c.len() % 2, 0);
+        assert_eq!(c.fingers, 4);
+        verify_certificate(&p, c);
+        let (lo, hi) = c.free_range.unwrap();
+        assert!(lo < hi);
+        assert!((c.landing_distances[0] - 0.5 * (lo + hi)).abs() <= tol);
+        // the free lap map is the identity
+        let (slope, offset) = o.lap_map(&c.edges).unwrap();
+        assert!(
+            (slope - 1.0).abs() < 1e-6 && offset.abs() <= tol,
+            "{slope} {offset}"
+        );
+        // x_0 -> rho_0 = l_0 - x_0 (convex: opposite sides of the apexes)
+        let m = c.len();
+        let (e0, e1, el) = (c.edges[0], c.edges[1], c.edges[m - 1]);
+        let l0 = norm(sub(o.apex(el, e0).unwrap(), o.apex(e0, e1).unwrap()));
+        for (x, inside) in [
+            (lo, true),
+            (hi, true),
+            (0.5 * (lo + hi), true),
+            (lo - 1e-6 * o.diam, false),
+            (hi + 1e-6 * o.diam, false),
+        ] {
+            let sim = o.simulate(&c.edges, l0 - x).unwrap();
+            assert!(sim.closure <= tol);
+            if inside {
+                assert!(sim.margin >= -tol, "{x}: {}", sim.margin);
+            } else {
+                assert!(sim.margin < 0.0, "{x}: {}", sim.margin);
+            }
+        }
+    }
+}
