@@ -182,3 +182,47 @@ def test_every_format_parses_nan_free(tmp_path: Path, fmt: str) -> None:
     assert code == 0 and out.strip()
     if fmt == "json":
         json.loads(out)
+
+
+@pytest.mark.parametrize("suffix", [".jsonl", ".csv"])
+def test_batch_streams_rows_and_never_stops(tmp_path: Path, suffix: str) -> None:
+    f = tmp_path / "many.json"
+    rings = [TRI, [[0, 0], [1, 1]], [[0, 0, 1], [1, 0, 1], [0, 1, 1]], [[0, 0], [1, 0], [1, 1]]]
+    f.write_text(json.dumps(rings))
+    broken = tmp_path / "broken.json"
+    broken.write_text("{")
+    out = tmp_path / f"out{suffix}"
+    code, _, err = run("batch", str(f), str(broken), "-o", str(out), "--workers", "2")
+    assert code == 1
+    assert "2 of 5 polygon(s) analysed" in err
+    if suffix == ".jsonl":
+        rows = [json.loads(line) for line in out.read_text().splitlines()]
+    else:
+        rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    assert len(rows) == 5 and [r["id"] for r in rows][:4] == [f"{f}:{k}" for k in range(4)]
+    first = rows[0]
+    assert set(first) == set(FIELDS)
+    if suffix == ".jsonl":
+        assert first["verdict"] == "rotatable" and first["cycle"] == [0, 2, 1]
+        assert first["n"] == 3 and first["convex"] is True and first["error"] is None
+        assert rows[1]["error"].startswith("TooFewVerticesError")
+        assert rows[2]["error"].startswith("InvalidInputError: vertices must have shape (n, 2)")
+        assert rows[3]["verdict"] == "not_rotatable"  # a right triangle
+        assert rows[4]["error"].startswith("InvalidInputError: invalid JSON")
+    else:
+        assert first["verdict"] == "rotatable" and first["cycle"] == "0 2 1"
+        assert rows[1]["verdict"] == "" and rows[1]["error"].startswith("TooFewVerticesError")
+    # the batch agrees with analyze, row by row
+    code, out_a, _ = run("analyze", str(f), "--format", "jsonl")
+    analysed = [json.loads(line) for line in out_a.splitlines()]
+    if suffix == ".jsonl":
+        for a, b in zip(analysed, rows[:4], strict=True):
+            for key in ("n", "convex", "verdict", "cycle", "rotation_per_lap", "n_pairs"):
+                assert a[key] == b[key], key
+
+
+def test_batch_output_suffix_is_a_usage_error(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps(TRI))
+    assert run("batch", str(f), "-o", str(tmp_path / "out.txt"))[0] == 2
+    assert run("batch", str(f))[0] == 2

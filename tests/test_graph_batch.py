@@ -83,3 +83,17 @@ def test_offsets_errors() -> None:
         ft.analyze_batch(c)
     with pytest.raises(errors.InvalidInputError, match="workers must be at least 1"):
         ft.analyze_batch(c, [0, 3], workers=0)
+
+
+def test_ring_list_shape_error() -> None:
+    with pytest.raises(errors.InvalidInputError, match=r"ring 1 must have shape \(n, 2\)"):
+        ft.analyze_batch([[[0, 0], [1, 0], [0, 1]], [[0, 0, 0], [1, 0, 0], [0, 1, 0]]])
+
+
+def test_batch_columns_n_convex_seconds() -> None:
+    rings = [[[0, 0], [6, 0], [2, 5], [0, 0]], [[0, 0], [4, 0], [4, 4], [2, 1], [0, 4]], [[0, 0]]]
+    b = ft.analyze_batch(rings)
+    assert b.n.tolist() == [3, 5, -1]  # the closing vertex is dropped
+    assert b.convex.tolist() == [True, False, False]
+    assert (b.seconds >= 0).all()
+    assert b.to_list()[2]["n"] is None

@@ -532,6 +532,12 @@ class BatchResult:
 
     Attributes
     ----------
+    n : numpy.ndarray of int64
+        Vertices of each validated polygon (-1 for an error row).
+    convex : numpy.ndarray of bool
+        Exact convexity (False for an error row).
+    seconds : numpy.ndarray of float64
+        Time spent on each ring (validation and analysis).
     verdict : numpy.ndarray of uint8
         0 not_rotatable, 1 rotatable, 2 unknown, 255 error (:data:`VERDICT_CODES`).
     cycle_offsets, cycle_edges : numpy.ndarray of int64
@@ -547,6 +553,9 @@ class BatchResult:
         ``(row, class name, message)`` of every error row.
     """
 
+    n: NDArray[np.int64]
+    convex: NDArray[np.bool_]
+    seconds: NDArray[np.float64]
     verdict: NDArray[np.uint8]
     cycle_offsets: NDArray[np.int64]
     cycle_edges: NDArray[np.int64]
@@ -577,11 +586,14 @@ class BatchResult:
             err = messages.get(r)
             out.append(
                 {
+                    "n": None if err else int(self.n[r]),
+                    "convex": None if err else bool(self.convex[r]),
                     "verdict": verdict,
                     "cycle": list(self.cycle(r)) or None,
                     "rotation_per_lap": None if np.isnan(rot) else rot,
                     "slack": None if np.isnan(slack) else slack,
                     "n_pairs": None if err else int(self.n_pairs[r]),
+                    "seconds": float(self.seconds[r]),
                     "error_code": int(self.error_code[r]),
                     "error": None if err is None else f"{err[0]}: {err[1]}",
                 }
@@ -640,8 +652,12 @@ def analyze_batch(
         if isinstance(coords, np.ndarray):
             raise InvalidInputError("offsets are needed with a flat (N, 2) coords array")
         rings = [as_coordinates(r, "ring") for r in coords]  # type: ignore[union-attr]
-        sizes = [len(r) if r.ndim == 2 else 0 for r in rings]
-        flat = np.concatenate([r.reshape(-1, 2) for r in rings]) if rings else np.zeros((0, 2))
+        for k, r in enumerate(rings):
+            if r.size and (r.ndim != 2 or r.shape[1] != 2):
+                raise InvalidInputError(f"ring {k} must have shape (n, 2), got shape {r.shape}")
+        rings = [r.reshape(-1, 2) for r in rings]
+        sizes = [len(r) for r in rings]
+        flat = np.concatenate(rings) if rings else np.zeros((0, 2))
         off = np.concatenate(([0], np.cumsum(sizes))).astype(np.int64)
     else:
         flat = as_coordinates(coords, "coords")

@@ -2,6 +2,7 @@
 //! one row per ring; a bad ring (or even a panic) gives an error row, never a failed batch.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::Instant;
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -19,6 +20,9 @@ const INTERNAL_ERROR_CODE: u8 = 10;
 
 /// One analysed ring.
 struct Row {
+    n: i64,
+    convex: bool,
+    seconds: f64,
     verdict: u8,
     cycle: Vec<usize>,
     rotation_per_lap: f64,
@@ -29,6 +33,9 @@ struct Row {
 
 fn error_row(code: u8, class: &'static str, message: String) -> Row {
     Row {
+        n: -1,
+        convex: false,
+        seconds: 0.0,
         verdict: 255,
         cycle: Vec::new(),
         rotation_per_lap: f64::NAN,
@@ -39,6 +46,13 @@ fn error_row(code: u8, class: &'static str, message: String) -> Row {
 }
 
 fn analyse_ring(ring: &[[f64; 2]], opts: &AnalysisOptions) -> Row {
+    let start = Instant::now();
+    let mut row = analyse_ring_untimed(ring, opts);
+    row.seconds = start.elapsed().as_secs_f64();
+    row
+}
+
+fn analyse_ring_untimed(ring: &[[f64; 2]], opts: &AnalysisOptions) -> Row {
     let run = || -> fingertrack_core::Result<Row> {
         let p = Polygon::new(ring)?;
         let a = analyze(&p, opts)?;
@@ -47,6 +61,9 @@ fn analyse_ring(ring: &[[f64; 2]], opts: &AnalysisOptions) -> Row {
             None => (Vec::new(), f64::NAN, f64::NAN),
         };
         Ok(Row {
+            n: p.n() as i64,
+            convex: p.is_convex(),
+            seconds: 0.0,
             verdict: a.verdict.code(),
             cycle,
             rotation_per_lap: rotation,
@@ -142,6 +159,9 @@ fn analyze_batch<'py>(
             cycle_edges.extend(row.cycle.iter().map(|&e| e as i64));
             cycle_offsets.push(cycle_edges.len() as i64);
         }
+        let n: Vec<i64> = rows.iter().map(|r| r.n).collect();
+        let convex: Vec<bool> = rows.iter().map(|r| r.convex).collect();
+        let seconds: Vec<f64> = rows.iter().map(|r| r.seconds).collect();
         let verdict: Vec<u8> = rows.iter().map(|r| r.verdict).collect();
         let rotation: Vec<f64> = rows.iter().map(|r| r.rotation_per_lap).collect();
         let slack: Vec<f64> = rows.iter().map(|r| r.slack).collect();
@@ -155,6 +175,9 @@ fn analyze_batch<'py>(
             .enumerate()
             .filter_map(|(k, r)| r.error.map(|(_, class, msg)| (k, class, msg)))
             .collect();
+        d.set_item("n", PyArray1::from_vec(py, n))?;
+        d.set_item("convex", PyArray1::from_vec(py, convex))?;
+        d.set_item("seconds", PyArray1::from_vec(py, seconds))?;
         d.set_item("verdict", PyArray1::from_vec(py, verdict))?;
         d.set_item("cycle_offsets", PyArray1::from_vec(py, cycle_offsets))?;
         d.set_item("cycle_edges", PyArray1::from_vec(py, cycle_edges))?;
