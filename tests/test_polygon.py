@@ -379,6 +379,12 @@ def test_random_convex_polygon() -> None:
     with pytest.raises(errors.InvalidInputTypeError, match="seed must be an int"):
         ft.random_convex_polygon(10, seed=1.5)  # type: ignore[arg-type]
     assert ft.random_convex_polygon(5).n == 5  # a fresh seed
+    with pytest.raises(errors.InvalidInputError, match=r"n must be .* got n=100000000000000000000"):
+        ft.random_convex_polygon(10**20)
+    with pytest.raises(errors.InvalidInputError, match="at most 16777216 vertices"):
+        ft.random_convex_polygon(2**30)
+    with pytest.raises(errors.InvalidInputTypeError, match="n must be an int"):
+        ft.random_convex_polygon(5.0)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("make", [ft.arc_over_long_edge, ft.pizza_slice])

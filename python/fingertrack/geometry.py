@@ -543,8 +543,8 @@ def _check_seed(seed: int | None) -> int:
 def _check_n(n: int) -> int:
     if isinstance(n, (bool, float)) or not isinstance(n, (int, np.integer)):
         raise InvalidInputTypeError(f"n must be an int, got {type(n).__name__}")
-    if n < 0:
-        raise InvalidInputError(f"n must be a non-negative number of vertices, got {n}")
+    if not 0 <= n < 2**63:
+        raise InvalidInputError(f"n must be a number of vertices in [0, 2**63), got n={n}")
     return int(n)
 
 
