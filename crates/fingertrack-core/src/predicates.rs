@@ -20,12 +20,34 @@ use crate::numeric::Scalar;
 /// ```
 #[inline]
 pub fn orient(a: &Point, b: &Point, c: &Point) -> i8 {
-    let o = robust::orient2d(
-        robust::Coord { x: a.x, y: a.y },
-        robust::Coord { x: b.x, y: b.y },
-        robust::Coord { x: c.x, y: c.y },
-    );
-    sign_f64(o)
+    if in_adaptive_range(a) && in_adaptive_range(b) && in_adaptive_range(c) {
+        let o = robust::orient2d(
+            robust::Coord { x: a.x, y: a.y },
+            robust::Coord { x: b.x, y: b.y },
+            robust::Coord { x: c.x, y: c.y },
+        );
+        return sign_f64(o);
+    }
+    // Shewchuk's adaptive predicate assumes no overflow or underflow; outside its range the
+    // sign comes from the interval filter and, if needed, exact rationals.
+    exact_sign!(orient_poly, &[a.x, a.y, b.x, b.y, c.x, c.y])
+}
+
+/// Magnitudes (besides exact zeros) for which `robust::orient2d` cannot overflow or
+/// underflow: its products and error terms stay normal floats.
+const ADAPTIVE_MIN: f64 = 4.909093465297727e-91; // 2^-300
+const ADAPTIVE_MAX: f64 = 2.037035976334486e90; // 2^300
+
+#[inline]
+fn in_adaptive_range(p: &Point) -> bool {
+    let ok = |x: f64| x == 0.0 || (ADAPTIVE_MIN..=ADAPTIVE_MAX).contains(&x.abs());
+    ok(p.x) && ok(p.y)
+}
+
+fn orient_poly<T: Scalar>(x: &[T]) -> T {
+    // det(b - a, c - a) with x = [ax, ay, bx, by, cx, cy]
+    (x[2].clone() - x[0].clone()) * (x[5].clone() - x[1].clone())
+        - (x[3].clone() - x[1].clone()) * (x[4].clone() - x[0].clone())
 }
 
 #[inline]
@@ -160,6 +182,21 @@ mod tests {
             rational_sign(&((bx - ax.clone()) * (cy - ay.clone()) - (by - ay) * (cx - ax)))
         };
         assert_eq!(orient(&a, &b, &c), exact);
+    }
+
+    #[test]
+    fn orientation_is_exact_at_extreme_scales() {
+        for k in [-1074, -1000, -540, -300, 0, 300, 900, 1000] {
+            let s = 2f64.powi(k / 2) * 2f64.powi(k - k / 2); // powi(-1074) alone underflows
+            let p = |x: f64, y: f64| Point::new(x * s, y * s);
+            assert_eq!(orient(&p(0.0, 0.0), &p(6.0, 0.0), &p(2.0, 5.0)), 1, "2^{k}");
+            assert_eq!(orient(&p(0.0, 0.0), &p(2.0, 0.0), &p(1.0, 0.0)), 0, "2^{k}");
+            assert_eq!(
+                orient(&p(0.0, 0.0), &p(0.0, 6.0), &p(5.0, 2.0)),
+                -1,
+                "2^{k}"
+            );
+        }
     }
 
     #[test]
