@@ -33,7 +33,12 @@ pub struct Polygon {
     /// canonical edge -> first input edge it covers
     input_edge: Vec<usize>,
     convex: bool,
+    well_scaled: bool,
 }
+
+/// Nonzero coordinate magnitudes inside which the f64 fast filters of the core cannot
+/// overflow or underflow (2^-300 .. 2^300); outside it decisions take the exact paths.
+pub const WELL_SCALED_RANGE: (f64, f64) = (4.909093465297727e-91, 2.037035976334486e90);
 
 impl Polygon {
     /// Validates `coords` (SPEC 2) with default options.
@@ -114,11 +119,15 @@ impl Polygon {
                 .collect();
             (v, e)
         };
+        let (lo, hi) = WELL_SCALED_RANGE;
+        let ok = |x: f64| x == 0.0 || (lo..=hi).contains(&x.abs());
+        let well_scaled = vertices.iter().all(|v| ok(v.x) && ok(v.y));
         Ok(Polygon {
             vertices,
             input_reversed: !ccw,
             input_edge,
             convex,
+            well_scaled,
         })
     }
 
@@ -176,6 +185,13 @@ impl Polygon {
     #[inline]
     pub fn is_convex(&self) -> bool {
         self.convex
+    }
+
+    /// Are all nonzero coordinates within [`WELL_SCALED_RANGE`]? Fast f64 filters may be
+    /// used only then (they assume no overflow or underflow); otherwise exact paths decide.
+    #[inline]
+    pub fn is_well_scaled(&self) -> bool {
+        self.well_scaled
     }
 
     /// Was the input clockwise (and so reversed)?

@@ -429,3 +429,21 @@ mod tests {
         assert!(strict_pairable(&t, 0, 1) && strict_pairable(&t, 1, 2));
     }
 }
+
+#[cfg(test)]
+mod scale_tests {
+    use super::*;
+
+    #[test]
+    fn strict_rule_is_scale_invariant_by_powers_of_two() {
+        for k in [-1000, -540, -300, 0, 300, 900, 1000] {
+            let s = 2f64.powi(k / 2) * 2f64.powi(k - k / 2);
+            let t = Polygon::new(&[[0.0, 0.0], [6.0 * s, 0.0], [2.0 * s, 5.0 * s]]).unwrap();
+            for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+                assert!(strict_pairable(&t, i, j), "2^{k}: ({i}, {j})");
+                let g = crate::pairing::strict_pairs(&t).unwrap();
+                assert!(g.contains(&(i, j)), "pairing 2^{k}: ({i}, {j})");
+            }
+        }
+    }
+}

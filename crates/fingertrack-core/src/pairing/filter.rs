@@ -235,6 +235,10 @@ pub(crate) fn strict_pairable(p: &Polygon, i: usize, j: usize) -> bool {
     if i == j {
         return false;
     }
+    if !p.is_well_scaled() {
+        // the running error bounds below assume no underflow or overflow
+        return crate::wedge::strict_pairable(p, i, j);
+    }
     let (a, b) = p.edge(i);
     let (c, d) = p.edge(j);
     // theta < pi/2 first: it rejects most pairs of a fine polygon at once
