@@ -136,43 +136,30 @@ def test_power_of_two_scale_keeps_the_answer(coords, k: int) -> None:
     assert _summary(np.array(coords) * s) == _summary(coords)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: tiny coordinates lose the exact answer: Polygon([[0,0],[6,0],[2,5]] * 2**-540) "
-    "raises ZeroAreaError (orientation products underflow and the filter takes 0 as exact); "
-    "expected the scale-1 answer",
+@pytest.mark.parametrize(
+    "s",
+    [2.0**-540, 2.0**-1000, 1e-300, 5e-324, 2.0**900, 2.0**1000, 1e300],
+    ids=["2^-540", "2^-1000", "1e-300", "5e-324", "2^900", "2^1000", "1e300"],
 )
-@pytest.mark.parametrize("s", [2.0**-540, 2.0**-1000, 1e-300], ids=["2^-540", "2^-1000", "1e-300"])
-def test_tiny_scale_keeps_the_answer(s: float) -> None:
-    # 1e-300 is not a power of two, so compare only what rounding cannot change here
-    if s == 1e-300:
-        assert ft.Polygon(np.array(TRIANGLE) * s).is_convex
-    else:
-        assert _summary(np.array(TRIANGLE) * s) == _summary(TRIANGLE)
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: huge coordinates lose the exact answer: Polygon([[0,0],[6,0],[2,5]] * 2**900) "
-    "raises SelfIntersectionError (orientation products overflow to inf/NaN); expected the "
-    "scale-1 answer",
-)
-@pytest.mark.parametrize("s", [2.0**900, 2.0**1000, 1e300], ids=["2^900", "2^1000", "1e300"])
-def test_huge_scale_keeps_the_answer(s: float) -> None:
-    if s == 1e300:
-        assert ft.Polygon(np.array(TRIANGLE) * s).is_convex
-    else:
-        assert _summary(np.array(TRIANGLE) * s) == _summary(TRIANGLE)
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: subnormal coordinates: Polygon([[0,0],[6,0],[2,5]] * 5e-324) raises "
-    "ZeroAreaError though its exact area is 15 * 2**-2148 > 0; expected a valid triangle",
-)
-def test_subnormal_coordinates_are_a_valid_triangle() -> None:
-    P = ft.Polygon(np.array(TRIANGLE) * 5e-324)
+def test_extreme_scale_polygon_is_valid(s: float) -> None:
+    """Validation is exact at every scale (SPEC 8): the triangle stays a valid CCW convex
+    triangle from subnormal to 1e300 coordinates (fixed in 03a0fb4; was ZeroAreaError /
+    SelfIntersectionError)."""
+    P = ft.Polygon(np.array(TRIANGLE) * s)
     assert P.n == 3 and P.is_convex and not P.input_reversed
+
+
+@pytest.mark.xfail(
+    strict=False,
+    reason="BUG (being fixed, hence not strict): at 2**-540, 2**-1000, 2**900 and 2**1000 "
+    "the analysis of [[0,0],[6,0],[2,5]] * s differs from scale 1 (pairs lost, verdict "
+    "'unknown'); expected the scale-1 answer",
+)
+@pytest.mark.parametrize(
+    "s", [2.0**-540, 2.0**-1000, 2.0**900, 2.0**1000], ids=["2^-540", "2^-1000", "2^900", "2^1000"]
+)
+def test_extreme_power_of_two_scale_keeps_the_answer(s: float) -> None:
+    assert _summary(np.array(TRIANGLE) * s) == _summary(TRIANGLE)
 
 
 def test_area_overflow_is_inf_not_nan() -> None:
@@ -375,11 +362,7 @@ def test_grip_non_numeric_point_is_a_type_error() -> None:
         ft.Grip(ft.Polygon(TRIANGLE), fixed=[(0, ("a", 0)), (1, (4, 2.5))], tracker=2)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.random_convex_polygon(10**20) raises OverflowError (int too big to "
-    "convert); expected InvalidInputError naming n",
-)
 def test_random_convex_polygon_huge_n_is_typed() -> None:
+    """Fixed in 527d81f (was OverflowError)."""
     with pytest.raises(fe.InvalidInputError, match="n"):
         ft.random_convex_polygon(10**20)
