@@ -397,7 +397,12 @@ def test_grip_junk(g_args: Any, phi: Any, d: Any, data: st.DataObject) -> None:
     g = call(ft.Grip, P, fixed=fixed, tracker=tracker)
     if isinstance(g, fe.FingertrackError):
         return
-    _no_nan([g.centre, g.apex, g.circle, g.pusher_circle, g.rho, g.apex_angle, g.prop25_c()])
+    c25 = g.prop25_c  # a method in older builds, a property now
+    c25 = c25() if callable(c25) else c25
+    _no_nan([g.centre, g.apex, g.circle, g.pusher_circle, g.rho, g.apex_angle])
+    at_apex = any(np.array_equal(np.asarray(p, dtype=float), g.apex) for _, p in fixed)
+    if not at_apex:  # a contact at the apex: NaN, tests/test_reliability_found.py
+        _no_nan(c25)
     for f in (g.pose, g.contacts, g.icr, g.grip_centre_object, g.foot_parameters):
         call(f, phi)
     call(g.limits)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 import fingertrack as ft
@@ -64,3 +65,16 @@ def test_area_of_a_long_thin_triangle_is_not_nan() -> None:
 def test_diameter_does_not_overflow() -> None:
     P = ft.Polygon([[1e200, 1e200], [1.5e200, 1e200], [1e200, 1.5e200]])
     assert P.diameter == pytest.approx(math.hypot(0.5e200, 0.5e200), rel=1e-15)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: ft.Grip([[-1,0],[0,0],[0,1]], fixed=[(0, (-1, 0)), (1, (0, 0))], tracker=2)"
+    ".prop25_c is [NaN, NaN]: the second contact is the apex (q2 = 0, Prop 2.5's system is "
+    "singular) though the grip is valid; expected c = G - A = (-1, 0) or an InvalidGripError",
+)
+def test_prop25_c_with_a_contact_at_the_apex_is_not_nan() -> None:
+    g = ft.Grip([[-1, 0], [0, 0], [0, 1]], fixed=[(0, (-1, 0)), (1, (0, 0))], tracker=2)
+    c = g.prop25_c
+    c = c() if callable(c) else c
+    assert not np.isnan(np.asarray(c)).any()
