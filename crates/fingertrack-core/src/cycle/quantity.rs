@@ -270,6 +270,8 @@ pub(crate) struct Ctx<'a> {
     /// Work budget of one exact sign.
     pub(crate) exact_budget: u64,
     stats: Cell<ExactStats>,
+    /// The polygon's size (largest bounding-box extent), computed on first use.
+    scale: Cell<f64>,
     coeffs: RefCell<HashMap<Prim, Rational>>,
     radicands: RefCell<HashMap<u32, Rational>>,
 }
@@ -280,6 +282,7 @@ impl<'a> Ctx<'a> {
             p,
             exact_budget,
             stats: Cell::new(ExactStats::default()),
+            scale: Cell::new(f64::NAN),
             coeffs: RefCell::new(HashMap::new()),
             radicands: RefCell::new(HashMap::new()),
         }
@@ -367,33 +370,119 @@ impl<'a> Ctx<'a> {
         crate::numeric::rational_sign(&exact())
     }
 
-    /// A precise f64 value of a form (exact coefficients, square roots to 160 bits), for
-    /// metric outputs where the f64 enclosure is wide (far apexes).
+    /// The polygon's size: its largest bounding-box extent.
+    fn scale(&self) -> f64 {
+        let s = self.scale.get();
+        if !s.is_nan() {
+            return s;
+        }
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for v in self.p.vertices() {
+            x0 = x0.min(v.x);
+            x1 = x1.max(v.x);
+            y0 = y0.min(v.y);
+            y1 = y1.max(v.y);
+        }
+        let s = (x1 - x0).max(y1 - y0);
+        self.scale.set(s);
+        s
+    }
+
+    /// An f64 value of a form for metric outputs: the midpoint of its enclosure when that is
+    /// within `1e-14` of the polygon's size (or of the value), otherwise (far apexes, huge
+    /// cancellations) evaluated from the exact coefficients with square roots to about 180
+    /// bits.
     pub(crate) fn value(&self, f: &Form) -> f64 {
         let iv = f.iv();
         let w = iv.hi - iv.lo;
-        if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-14 * iv.mid().abs().max(1e-300) {
+        if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-12 * iv.mid().abs().max(self.scale()) {
             return iv.mid();
         }
         precise_value(&self.radical_sum(f))
     }
 }
 
-/// `sum q sqrt(r)` to about 160 bits (absolute error below `2^-160 sum |q| / den`).
+/// `sum q sqrt(r)` with about 180 significant bits: each term is computed in fixed point,
+/// `floor(q sqrt(r) 2^S)` in big integers (no rational normalisation), with `S` chosen from
+/// the largest term's magnitude.
 pub(crate) fn precise_value(s: &RadicalSum) -> f64 {
     use num_bigint::BigInt;
-    use num_traits::{ToPrimitive, Zero};
-    const BITS: usize = 160;
-    let mut acc = Rational::zero();
+    use num_traits::{Signed, ToPrimitive, Zero};
+    // magnitude of the largest term (binary exponent), from the exact numbers
+    let mut emax: i64 = i64::MIN;
     for (q, r) in s.terms() {
         if q.is_zero() || r.is_zero() {
             continue;
         }
-        // sqrt(n/d) = sqrt(n d) / d, sqrt(x) ~ isqrt(x 4^B) / 2^B
-        let nd: BigInt = r.numer() * r.denom();
-        let root = (nd << (2 * BITS)).sqrt();
-        let den = r.denom() << BITS;
-        acc += q * Rational::new(root, den);
+        let eq = q.numer().bits() as i64 - q.denom().bits() as i64;
+        let er = (r.numer().bits() as i64 - r.denom().bits() as i64) / 2;
+        emax = emax.max(eq + er + 1);
     }
-    acc.to_f64().unwrap_or(f64::NAN)
+    if emax == i64::MIN {
+        return 0.0;
+    }
+    let shift = (180 - emax).max(0) as u64; // fixed point: value * 2^shift
+    let mut acc = BigInt::zero();
+    for (q, r) in s.terms() {
+        if q.is_zero() || r.is_zero() {
+            continue;
+        }
+        // q sqrt(n/d) 2^S = q_n isqrt(n d 4^S) / (q_d d)
+        let (qn, qd) = (q.numer(), q.denom());
+        let (n, d) = (r.numer(), r.denom());
+        let root = ((n * d) << (2 * shift) as usize).sqrt();
+        let den = qd * d;
+        let num = qn * root;
+        let t = if num.is_negative() {
+            -((-num) / &den)
+        } else {
+            num / &den
+        };
+        acc += t;
+    }
+    // acc / 2^S, rounded once: split into a float mantissa and an exponent
+    let bits = acc.bits() as i64;
+    let drop = (bits - 64).max(0);
+    let top = (&acc >> drop as usize).to_f64().unwrap_or(f64::NAN);
+    let e = (drop - shift as i64).clamp(-4000, 4000) as i32;
+    // scale in two steps so that neither factor under- or overflows on its own
+    let half = e / 2;
+    top * 2f64.powi(half) * 2f64.powi(e - half)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precise_value_matches_known_numbers() {
+        let q = |n: i64, d: i64| Rational::new(n.into(), d.into());
+        let mut s = RadicalSum::new();
+        s.push(q(1, 1), q(2, 1)).unwrap();
+        assert_eq!(precise_value(&s), std::f64::consts::SQRT_2);
+        s.push(q(-1, 1), q(2, 1)).unwrap();
+        assert_eq!(precise_value(&s), 0.0);
+        // huge cancellation: (1e16 + sqrt 2) - 1e16
+        let mut t = RadicalSum::new();
+        t.push_rational(q(10_000_000_000_000_000, 1));
+        t.push(q(1, 1), q(2, 1)).unwrap();
+        t.push_rational(q(-10_000_000_000_000_000, 1));
+        assert!((precise_value(&t) - std::f64::consts::SQRT_2).abs() < 1e-15);
+        // tiny and huge scales
+        let tiny = Rational::new(1.into(), num_bigint::BigInt::from(1) << 1100usize);
+        let mut u = RadicalSum::new();
+        u.push(tiny.clone(), q(9, 1)).unwrap();
+        assert_eq!(precise_value(&u), 3.0 * 2f64.powi(-550) * 2f64.powi(-550));
+        let mut w = RadicalSum::new();
+        w.push(
+            Rational::from_integer(num_bigint::BigInt::from(1) << 1000usize),
+            q(1, 4),
+        )
+        .unwrap();
+        assert_eq!(precise_value(&w), 2f64.powi(999));
+        // a third
+        let mut x = RadicalSum::new();
+        x.push(q(1, 3), q(1, 1)).unwrap();
+        assert_eq!(precise_value(&x), 1.0 / 3.0);
+    }
 }

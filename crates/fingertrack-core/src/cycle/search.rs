@@ -10,17 +10,22 @@
 //!    outward-rounded f64 interval ends: every `Z_v` is at all times a certified
 //!    over-approximation of the set of states from which an endless run starts, so an empty
 //!    result is a proof, and the surviving states bound the search;
-//! 5. a depth-first search over closed walks of the surviving graph, propagating the
-//!    feasible start set `J` exactly (radical forms) and pruning when it is empty, when the
-//!    states leave the fixed point, or when the step angles cannot add up to `pi` (every
-//!    closed walk turns by at least `pi` per lap); convex polygons skip closing at lengths
-//!    4 and 5 (impossible for them).
+//! 5. a depth-first search over closed walks of the surviving graph, propagating an outer
+//!    (certified f64) enclosure of the feasible start set `J` and pruning when it is empty,
+//!    when the states leave the fixed point, or when the step angles cannot add up to `pi`
+//!    (every closed walk turns by at least `pi` per lap); convex polygons skip closing at
+//!    lengths 4 and 5 (impossible for them). A walk that may close is decided exactly
+//!    (radical forms, [`super::check_walk`]'s conditions) and certified;
+//! 6. if no cycle was found, the fixed point again on the residual with exact radical ends
+//!    (every comparison exact, abandoned on an undecided sign or its bounds): empty is a
+//!    proof even where the f64 ends could not separate an exact tie.
 
 use super::certificate::RobustCycle;
 use super::quantity::Ctx;
 use super::step_graph::Bound;
 use super::step_graph::{
-    build_graph, shift_form, shift_iv, step_set, step_set_enc, strict_pairs_of, Graph,
+    build_graph, continuation_graph, ordered_pairs, shift_form, shift_iv, step_set, step_set_enc,
+    strict_pairs_of, Graph,
 };
 use super::walk::{check, insert, Found};
 use crate::error::{Error, Result};
@@ -89,8 +94,12 @@ pub struct SearchStats {
     pub n_pairs: usize,
     /// Step graph nodes (ordered strict pairs).
     pub n_nodes: usize,
-    /// Step graph arcs (compatible same-sense continuations).
+    /// Step graph arcs (compatible same-sense continuations). When even the same-sense
+    /// continuations form no closed walk (`compat_checked` false), compatibility is never
+    /// evaluated and this counts the continuations.
     pub n_arcs: usize,
+    /// Was compatibility evaluated (the step graph built)?
+    pub compat_checked: bool,
     /// Nodes in cyclic strongly connected components.
     pub n_cyclic_nodes: usize,
     /// Nodes whose fixed-point set is not empty (the searched part).
@@ -752,7 +761,21 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         res.stats.fixed_point_converged = true;
         return Ok(res);
     }
+    // the same-sense continuations alone (signs only, no lengths): no closed walk there is
+    // already the proof
+    let ordered = ordered_pairs(&pairs);
+    let (cout, cto) = continuation_graph(p, &ordered);
+    let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
+    if (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1) {
+        res.proof = Proof::AcyclicStepGraph;
+        res.stats.n_nodes = ordered.len();
+        res.stats.n_arcs = cto.len();
+        res.stats.compat_checked = false;
+        res.stats.fixed_point_converged = true;
+        return Ok(res);
+    }
     let g = build_graph(&ctx, &pairs);
+    res.stats.compat_checked = true;
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();
     res.stats.compat_exact = g.exact_compat;
@@ -763,12 +786,20 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     res.stats.fixed_point_converged = fp.converged;
     if fp.n_cyclic == 0 {
         res.proof = Proof::AcyclicStepGraph;
-    } else if fp.n_residual == 0 || exact_fixed_point(&ctx, &g, &fp) == Some(true) {
+    } else if fp.n_residual == 0 {
         res.proof = Proof::EmptyFixedPoint;
     } else {
         let mut found = dfs(&ctx, &g, &fp, opts, budget, &mut res);
-        sort_found(&ctx, &mut found);
-        res.cycles = found.into_iter().map(|f| f.cycle).collect();
+        if found.is_empty() {
+            // no cycle up to the bound: try to prove that there is none at all (exact fixed
+            // point on the f64 one's residual; ties of the f64 bounds are decided there)
+            if exact_fixed_point(&ctx, &g, &fp) == Some(true) {
+                res.proof = Proof::EmptyFixedPoint;
+            }
+        } else {
+            sort_found(&ctx, &mut found);
+            res.cycles = found.into_iter().map(|f| f.cycle).collect();
+        }
     }
     let st = ctx.stats();
     res.stats.exact_fallbacks = st.fallbacks;
@@ -777,31 +808,61 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     Ok(res)
 }
 
-fn sort_found(ctx: &Ctx, found: &mut [Found]) {
+/// Sorts the cycles in the SPEC 6 order: length, decreasing slack (exact comparison of the
+/// smallest margins; the diameter is common), ccw before cw, edges. Should an exact
+/// comparison run out of work the whole list is ordered by the f64 slacks instead (a
+/// consistent total order either way).
+fn sort_found(ctx: &Ctx, found: &mut Vec<Found>) {
     use std::cmp::Ordering;
-    found.sort_by(|a, b| {
-        let (ca, cb) = (&a.cycle, &b.cycle);
-        ca.len()
-            .cmp(&cb.len())
-            .then_with(|| {
-                // decreasing slack: compare margin_b against margin_a (same diameter)
-                match ctx.cmp(&b.margin2, &a.margin2) {
-                    Some(s) if s > 0 => Ordering::Greater,
-                    Some(s) if s < 0 => Ordering::Less,
-                    Some(_) => Ordering::Equal,
-                    None => cb
+    let rest = |ca: &RobustCycle, cb: &RobustCycle| {
+        let d = |c: &RobustCycle| u8::from(c.direction != crate::grip::Direction::Ccw);
+        d(ca).cmp(&d(cb)).then_with(|| ca.edges.cmp(&cb.edges))
+    };
+    let exact = |a: &Found, b: &Found| -> Option<Ordering> {
+        let by_len = a.cycle.len().cmp(&b.cycle.len());
+        if by_len != Ordering::Equal {
+            return Some(by_len);
+        }
+        let by_slack = match ctx.cmp(&b.margin2, &a.margin2)? {
+            s if s > 0 => Ordering::Greater,
+            s if s < 0 => Ordering::Less,
+            _ => Ordering::Equal,
+        };
+        Some(by_slack.then_with(|| rest(&a.cycle, &b.cycle)))
+    };
+    // insertion sort with the fallible exact comparator (the lists are short)
+    let mut sorted: Vec<Found> = Vec::with_capacity(found.len());
+    let mut ok = true;
+    'outer: for f in found.drain(..) {
+        let mut pos = sorted.len();
+        while pos > 0 {
+            match exact(&sorted[pos - 1], &f) {
+                Some(Ordering::Greater) => pos -= 1,
+                Some(_) => break,
+                None => {
+                    ok = false;
+                    sorted.insert(pos, f);
+                    continue 'outer;
+                }
+            }
+        }
+        sorted.insert(pos, f);
+    }
+    if !ok {
+        sorted.sort_by(|a, b| {
+            a.cycle
+                .len()
+                .cmp(&b.cycle.len())
+                .then_with(|| {
+                    b.cycle
                         .slack
                         .min_margin
-                        .partial_cmp(&ca.slack.min_margin)
-                        .unwrap_or(Ordering::Equal),
-                }
-            })
-            .then_with(|| {
-                let d = |c: &RobustCycle| u8::from(c.direction != crate::grip::Direction::Ccw);
-                d(ca).cmp(&d(cb))
-            })
-            .then_with(|| ca.edges.cmp(&cb.edges))
-    });
+                        .total_cmp(&a.cycle.slack.min_margin)
+                })
+                .then_with(|| rest(&a.cycle, &b.cycle))
+        });
+    }
+    *found = sorted;
 }
 
 fn dfs(

@@ -392,34 +392,23 @@ pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 /// Builds the internal step graph from the strict pairs.
 pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
     let p = ctx.p;
-    let n = p.n();
-    let mut ordered: Vec<(u32, u32)> = Vec::with_capacity(2 * pairs.len());
-    for &(i, j) in pairs {
-        ordered.push((i as u32, j as u32));
-        ordered.push((j as u32, i as u32));
-    }
-    ordered.sort_unstable();
-    ordered.dedup();
+    let ordered = ordered_pairs(pairs);
     let nodes: Vec<NodeData> = ordered
         .iter()
         .map(|&(i, j)| NodeData::new(p, i as usize, j as usize))
         .collect();
-    let mut first = vec![0u32; n + 1];
-    for nd in &nodes {
-        first[nd.i as usize + 1] += 1;
-    }
-    for e in 0..n {
-        first[e + 1] += first[e];
-    }
     // arcs: per middle edge j, sweep the landing intervals (in-nodes (i, j)) against the
     // start intervals (out-nodes (j, k)) along line j, per sense; exact check of candidates
     let mut arc_lists: Vec<Vec<ArcData>> = vec![Vec::new(); nodes.len()];
     let mut exact_compat = 0u64;
     let mut events: Vec<(f64, u8, u32)> = Vec::new();
-    for j in 0..n {
-        let (o0, o1) = (first[j] as usize, first[j + 1] as usize);
-        if o0 == o1 {
-            continue;
+    let mut o1 = 0usize;
+    while o1 < nodes.len() {
+        // the out-nodes (j, k) of one edge j: a run of the sorted list
+        let o0 = o1;
+        let j = nodes[o0].i as usize;
+        while o1 < nodes.len() && nodes[o1].i as usize == j {
+            o1 += 1;
         }
         for sense in [-1i8, 1] {
             events.clear();
@@ -432,7 +421,7 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
                 }
                 // in-node (k, j): its landing on line j is Pos(j,k) + sig_j rho
                 let k = nb.j as usize;
-                let Some(a) = node_index_in(&nodes, &first, k, j) else {
+                let Some(a) = find_node(&ordered, k, j) else {
                     continue;
                 };
                 let na = &nodes[a];
@@ -485,12 +474,48 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
     }
 }
 
-fn node_index_in(nodes: &[NodeData], first: &[u32], i: usize, j: usize) -> Option<usize> {
-    let (a, b) = (first[i] as usize, first[i + 1] as usize);
-    nodes[a..b]
-        .binary_search_by_key(&(j as u32), |nd| nd.j)
-        .ok()
-        .map(|k| a + k)
+/// The ordered pairs `(i, j)` and `(j, i)` of the unordered pairs, sorted.
+pub(crate) fn ordered_pairs(pairs: &[(usize, usize)]) -> Vec<(u32, u32)> {
+    let mut ordered: Vec<(u32, u32)> = Vec::with_capacity(2 * pairs.len());
+    for &(i, j) in pairs {
+        ordered.push((i as u32, j as u32));
+        ordered.push((j as u32, i as u32));
+    }
+    ordered.sort_unstable();
+    ordered.dedup();
+    ordered
+}
+
+/// Index of `(i, j)` in the sorted list.
+fn find_node(ordered: &[(u32, u32)], i: usize, j: usize) -> Option<usize> {
+    ordered.binary_search(&(i as u32, j as u32)).ok()
+}
+
+/// The same-sense continuation graph of the pairs, without compatibility: node `(i, j)`
+/// (sorted as [`ordered_pairs`]) -> `(j, k)`, `k != i`, equal senses (exact). It contains the
+/// step graph, so if it has no closed walk neither has the step graph. Returns the CSR offsets
+/// and targets.
+pub(crate) fn continuation_graph(p: &Polygon, ordered: &[(u32, u32)]) -> (Vec<u32>, Vec<u32>) {
+    let sense: Vec<i8> = ordered
+        .iter()
+        .map(|&(i, j)| -det_sign(p, i as usize, j as usize))
+        .collect();
+    let mut out = Vec::with_capacity(ordered.len() + 1);
+    let mut to = Vec::new();
+    out.push(0u32);
+    for (a, &(i, j)) in ordered.iter().enumerate() {
+        let start = ordered.partition_point(|&(x, _)| x < j);
+        for (b, &(x, k)) in ordered.iter().enumerate().skip(start) {
+            if x != j {
+                break;
+            }
+            if k != i && sense[b] == sense[a] {
+                to.push(b as u32);
+            }
+        }
+        out.push(to.len() as u32);
+    }
+    (out, to)
 }
 
 /// Outer f64 range of the coordinates `pos + sig rho`, `rho in [lo, hi]`.

@@ -22,13 +22,16 @@ use crate::polygon::Polygon;
 use num_traits::ToPrimitive;
 
 /// The running state of a walk prefix: `rho_t = s rho_0 + c`, and the set `J` of `rho_0`
-/// satisfying every step so far (`None` ends are unbounded).
+/// satisfying every step so far, as the lists of its lower and upper bounds (empty lists:
+/// unbounded). A bound that the interval filter proves dominated is dropped; bounds it cannot
+/// order (typically exact ties: the tracker reaching an edge end is the same event as the next
+/// step's fixed finger there) are all kept, so that no exact comparison is spent on them.
 #[derive(Debug, Clone)]
 pub(crate) struct WalkState {
     pub(crate) s: i8,
     pub(crate) c: Form,
-    pub(crate) lo: Option<Bound>,
-    pub(crate) hi: Option<Bound>,
+    pub(crate) lows: Vec<Bound>,
+    pub(crate) ups: Vec<Bound>,
 }
 
 /// Result of constraining a walk state.
@@ -74,13 +77,61 @@ pub(crate) fn insert(ctx: &Ctx, cur: &mut Option<Bound>, cand: Bound, lower: boo
     }
 }
 
+/// Adds `cand` to a list of lower (or upper) bounds, dropping what the filter proves
+/// dominated (an equal closed bound is dominated by an equal open one).
+fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
+    let civ = cand.form.iv();
+    let mut keep = true;
+    list.retain(|b| {
+        if !keep {
+            return true;
+        }
+        // d = cand - b, oriented so that d > 0 means cand is the tighter bound
+        let d = if lower {
+            civ - b.form.iv()
+        } else {
+            b.form.iv() - civ
+        };
+        match d.sign() {
+            Some(1) => false, // b dominated
+            Some(-1) => {
+                keep = false; // cand dominated
+                true
+            }
+            sign => {
+                if sign == Some(0) || cand.form == b.form {
+                    // the same value: keep the open one (an intersection)
+                    if b.open || !cand.open {
+                        keep = false;
+                        true
+                    } else {
+                        false
+                    }
+                } else {
+                    true // not separated by the filter: keep both
+                }
+            }
+        }
+    });
+    if keep {
+        list.push(cand);
+    }
+}
+
+/// Is `lo <= up` (strict if either is open)? Exact; `None` when undecided.
+fn ordered(ctx: &Ctx, lo: &Bound, up: &Bound, scale_lo: i64, up_form: &Form) -> Option<bool> {
+    let l = lo.form.scaled(scale_lo);
+    let s = ctx.cmp(up_form, &l)?;
+    Some(s > 0 || (s == 0 && !lo.open && !up.open))
+}
+
 impl WalkState {
     pub(crate) fn start() -> Self {
         WalkState {
             s: 1,
             c: Form::zero(),
-            lo: None,
-            hi: None,
+            lows: Vec::new(),
+            ups: Vec::new(),
         }
     }
 
@@ -91,6 +142,7 @@ impl WalkState {
         }
         let mut st = self.clone();
         let s = i64::from(self.s);
+        let mut added: Vec<(Bound, bool)> = Vec::new();
         for (bounds, is_lower) in [(&set.lows, true), (&set.ups, false)] {
             for (b, tracker) in bounds {
                 if *tracker && !with_tracker {
@@ -100,19 +152,31 @@ impl WalkState {
                 let form = b.form.combine(s, &self.c, -s);
                 let lower = is_lower == (self.s > 0);
                 let cand = Bound { form, open: b.open };
-                let slot = if lower { &mut st.lo } else { &mut st.hi };
-                if !insert(ctx, slot, cand, lower) {
-                    return Adv::Unknown;
+                added.push((cand.clone(), lower));
+                add_bound(if lower { &mut st.lows } else { &mut st.ups }, cand, lower);
+            }
+        }
+        // non-empty iff every lower bound is below every upper bound; only pairs involving
+        // a new bound can fail
+        let mut unknown = false;
+        for (b, lower) in &added {
+            let (ls, us): (Vec<&Bound>, Vec<&Bound>) = if *lower {
+                (vec![b], st.ups.iter().collect())
+            } else {
+                (st.lows.iter().collect(), vec![b])
+            };
+            for l in &ls {
+                for u in &us {
+                    match ordered(ctx, l, u, 1, &u.form) {
+                        Some(true) => {}
+                        Some(false) => return Adv::Empty,
+                        None => unknown = true,
+                    }
                 }
             }
         }
-        if let (Some(lo), Some(hi)) = (&st.lo, &st.hi) {
-            match ctx.cmp(&hi.form, &lo.form) {
-                Some(1) => {}
-                Some(0) if !(lo.open || hi.open) => {}
-                Some(_) => return Adv::Empty,
-                None => return Adv::Unknown,
-            }
+        if unknown {
+            return Adv::Unknown;
         }
         Adv::Ok(st)
     }
@@ -124,41 +188,71 @@ impl WalkState {
         WalkState {
             s: self.s * sigma,
             c,
-            lo: self.lo.clone(),
-            hi: self.hi.clone(),
+            lows: self.lows.clone(),
+            ups: self.ups.clone(),
         }
+    }
+
+    /// The exact `max` of the lower bounds and `min` of the upper bounds (`None` when a
+    /// comparison is undecided or a side is unbounded).
+    pub(crate) fn ends(&self, ctx: &Ctx) -> Option<(Bound, Bound)> {
+        let (mut lo, mut hi) = (None, None);
+        for b in &self.lows {
+            if !insert(ctx, &mut lo, b.clone(), true) {
+                return None;
+            }
+        }
+        for b in &self.ups {
+            if !insert(ctx, &mut hi, b.clone(), false) {
+                return None;
+            }
+        }
+        Some((lo?, hi?))
     }
 
     /// The lap condition once the walk is back at its first node (`self` is the state of
     /// the next lap's step 0).
     pub(crate) fn close(&self, ctx: &Ctx) -> Closure {
-        let (Some(lo), Some(hi)) = (&self.lo, &self.hi) else {
+        if self.lows.is_empty() || self.ups.is_empty() {
             return Closure::NoFixedPoint;
-        };
+        }
         if self.s < 0 {
-            // x* = C / 2 must lie in J: 2 lo <= C <= 2 hi
-            let a = ctx.cmp(&self.c, &lo.form.scaled(2));
-            let b = ctx.cmp(&hi.form.scaled(2), &self.c);
-            match (a, b) {
-                (Some(x), Some(y)) => {
-                    let ok_lo = x > 0 || (x == 0 && !lo.open);
-                    let ok_hi = y > 0 || (y == 0 && !hi.open);
-                    if ok_lo && ok_hi {
-                        Closure::Feasible {
-                            lap: LapMap::Reflection,
-                            rho0x2: self.c.clone(),
-                        }
-                    } else {
-                        Closure::NoFixedPoint
-                    }
+            // x* = C / 2 must lie in J: 2 lo <= C <= 2 hi for every bound
+            let c_bound = Bound {
+                form: self.c.clone(),
+                open: false,
+            };
+            let mut unknown = false;
+            for l in &self.lows {
+                match ordered(ctx, l, &c_bound, 2, &self.c) {
+                    Some(true) => {}
+                    Some(false) => return Closure::NoFixedPoint,
+                    None => unknown = true,
                 }
-                _ => Closure::Unknown,
+            }
+            for u in &self.ups {
+                let u2 = u.form.scaled(2);
+                match ordered(ctx, &c_bound, u, 1, &u2) {
+                    Some(true) => {}
+                    Some(false) => return Closure::NoFixedPoint,
+                    None => unknown = true,
+                }
+            }
+            if unknown {
+                return Closure::Unknown;
+            }
+            Closure::Feasible {
+                lap: LapMap::Reflection,
+                rho0x2: self.c.clone(),
             }
         } else {
             match ctx.sign(&self.c) {
-                Some(0) => Closure::Feasible {
-                    lap: LapMap::Identity,
-                    rho0x2: lo.form.combine(1, &hi.form, 1),
+                Some(0) => match self.ends(ctx) {
+                    Some((lo, hi)) => Closure::Feasible {
+                        lap: LapMap::Identity,
+                        rho0x2: lo.form.combine(1, &hi.form, 1),
+                    },
+                    None => Closure::Unknown,
                 },
                 Some(_) => Closure::Drift,
                 None => Closure::Unknown,
@@ -410,19 +504,23 @@ pub(crate) fn certify(
                     (false, true) => &mut ss.tracker_upper,
                 };
                 *slot = slot.min(v);
+                // the smallest margin: by the filter; margins it cannot separate are equal
+                // to within their enclosures and either one serves (the certificate's
+                // smallest margin is not a feasibility decision: every margin is >= 0)
                 min_form = Some(match min_form {
                     None => margin2,
-                    Some(cur) => match ctx.cmp(&margin2, &cur) {
-                        Some(s) if s < 0 => margin2,
-                        Some(_) => cur,
-                        None => {
-                            if margin2.iv().mid() < cur.iv().mid() {
-                                margin2
-                            } else {
-                                cur
-                            }
+                    Some(cur) => {
+                        let d = margin2.iv() - cur.iv();
+                        let smaller = match d.sign() {
+                            Some(s) => s < 0,
+                            None => margin2.iv().mid() < cur.iv().mid(),
+                        };
+                        if smaller {
+                            margin2
+                        } else {
+                            cur
                         }
-                    },
+                    }
                 });
             }
         }
@@ -430,7 +528,7 @@ pub(crate) fn certify(
     }
     let margin2 = min_form.unwrap_or_default();
     let mut min_margin = 0.5 * ctx.value(&margin2);
-    if ctx.sign(&margin2) == Some(0) {
+    if margin2.iv().sign().is_none() && ctx.sign(&margin2) == Some(0) {
         min_margin = 0.0;
     }
     if min_margin < 0.0 {
@@ -477,8 +575,8 @@ pub(crate) fn certify(
         LapMap::Identity => {
             // x_0 = rho_{m-1} = s rho_0 + C over rho_0 in J
             let st = &steps[m - 1];
-            match (&last.lo, &last.hi) {
-                (Some(lo), Some(hi)) => {
+            match last.ends(ctx) {
+                Some((lo, hi)) => {
                     let s = i64::from(st.s);
                     let a = 0.5 * ctx.value(&lo.form.combine(2 * s, &st.c, 2));
                     let b = 0.5 * ctx.value(&hi.form.combine(2 * s, &st.c, 2));
