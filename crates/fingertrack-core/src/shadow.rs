@@ -102,6 +102,54 @@ pub struct NormalExit {
     pub distance: f64,
 }
 
+/// A normal exit without its coordinates (8 bytes): the edge containing it, in the
+/// half-open convention of [`NormalExit::edge`], and whether it is exactly the vertex
+/// `v_edge`. The combinatorial part of a [`NormalExit`]; [`exit_refs`] computes all of them
+/// without writing coordinates, [`exit_from_ref`] adds the coordinates of one.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, shadow::{exit_refs, normal_exits}};
+/// let p = Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [1.0, 3.0]]).unwrap();
+/// let r = exit_refs(&p);
+/// assert_eq!(r[0][1].at_vertex(), Some(3));
+/// let full = normal_exits(&p);
+/// assert!(r.iter().zip(&full).all(|(r, f)| r[0].edge() == f.0.edge && r[1].edge() == f.1.edge));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ExitRef(u64);
+
+const AT_VERTEX_BIT: u64 = 1 << 63;
+
+impl ExitRef {
+    #[inline]
+    fn vertex(k: usize) -> ExitRef {
+        ExitRef(k as u64 | AT_VERTEX_BIT)
+    }
+    #[inline]
+    fn cross(m: usize) -> ExitRef {
+        ExitRef(m as u64)
+    }
+    /// The edge containing the exit (`k` when the exit is on `[v_k, v_{k+1})`).
+    #[inline]
+    pub fn edge(self) -> usize {
+        (self.0 & !AT_VERTEX_BIT) as usize
+    }
+    /// `Some(k)` when the exit is exactly vertex `v_k`.
+    #[inline]
+    pub fn at_vertex(self) -> Option<usize> {
+        (self.0 & AT_VERTEX_BIT != 0).then(|| self.edge())
+    }
+    /// The compact form of a full exit.
+    #[inline]
+    pub fn of(e: &NormalExit) -> ExitRef {
+        match e.at_vertex {
+            Some(k) => ExitRef::vertex(k),
+            None => ExitRef::cross(e.edge),
+        }
+    }
+}
+
 /// The shadow of one edge (Def 3.2) and the exits of its two end normals (Def 3.1).
 ///
 /// `vertices` is the outline of the shadow region, counter-clockwise, starting `v_i`,
@@ -230,11 +278,7 @@ pub fn normal_exit(p: &Polygon, i: usize, from_end: bool) -> NormalExit {
     let v = p.vertices();
     let i = i % v.len();
     if p.is_convex() {
-        if from_end {
-            convex_right_exit(v, i, None).0
-        } else {
-            convex_left_exit(v, i, None).0
-        }
+        convex_exit(v, i, from_end)
     } else {
         let g = General::new(v, false);
         g.literal_exit(i, from_end)
@@ -275,6 +319,59 @@ pub fn normal_exits_with(p: &Polygon, method: ExitMethod) -> Result<Vec<(NormalE
     Ok(exits_impl(p, method))
 }
 
+/// The compact exits of every edge: element `i` is `[left, right]` of edge `i`, as in
+/// [`normal_exits`] but without coordinates (8 bytes per exit instead of 48): the fast path
+/// for the pairing's exit ranges. [`ExitMethod::Auto`].
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, shadow::exit_refs};
+/// let p = Polygon::new(&[[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]).unwrap();
+/// // right angles everywhere: every exit is the normal's own vertex
+/// assert!(exit_refs(&p).iter().enumerate().all(|(i, r)|
+///     r[0].at_vertex() == Some(i) && r[1].at_vertex() == Some((i + 1) % 4)));
+/// ```
+pub fn exit_refs(p: &Polygon) -> Vec<[ExitRef; 2]> {
+    refs_impl(p, auto_method(p))
+}
+
+/// [`exit_refs`] with a chosen method.
+///
+/// # Errors
+/// [`Error::NotConvex`] for a convex-only method on a non-convex polygon.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, shadow::{exit_refs, exit_refs_with, ExitMethod}};
+/// let p = Polygon::new(&[[0.0, 0.0], [4.0, 0.0], [5.0, 2.0], [1.0, 3.0]]).unwrap();
+/// assert_eq!(exit_refs_with(&p, ExitMethod::BinarySearch).unwrap(), exit_refs(&p));
+/// ```
+pub fn exit_refs_with(p: &Polygon, method: ExitMethod) -> Result<Vec<[ExitRef; 2]>> {
+    let method = resolve(p, method)?;
+    Ok(refs_impl(p, method))
+}
+
+/// The full exit (with coordinates and distance) of the normal of edge `i` at `v_i`
+/// (`from_end = false`) or `v_{i+1}` whose compact form is `r` (from [`exit_refs`]); equal
+/// to the corresponding element of [`normal_exits`].
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, shadow::{exit_refs, exit_from_ref, normal_exits}};
+/// let p = Polygon::new(&[[0.0, 0.0], [4.0, 0.0], [5.0, 2.0], [1.0, 3.0]]).unwrap();
+/// let r = exit_refs(&p);
+/// assert_eq!(exit_from_ref(&p, 2, true, r[2][1]), normal_exits(&p)[2].1);
+/// ```
+pub fn exit_from_ref(p: &Polygon, i: usize, from_end: bool, r: ExitRef) -> NormalExit {
+    let v = p.vertices();
+    let n = v.len();
+    let i = i % n;
+    let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
+    let dir = Dir::of(p0, p1);
+    let r = ExitRef((r.edge() % n) as u64 | (r.0 & AT_VERTEX_BIT));
+    full_exit(v, r, if from_end { p1 } else { p0 }, &dir)
+}
+
 /// The shadow of edge `i` (taken mod n), Def 3.2, with its two end-normal exits.
 ///
 /// Convex polygons: O(log n + k) for an outline of k vertices. Others: O(n) per outline
@@ -295,8 +392,8 @@ pub fn edge_shadow(p: &Polygon, i: usize) -> Shadow {
     let v = p.vertices();
     let i = i % v.len();
     if p.is_convex() {
-        let l = convex_left_exit(v, i, None).0;
-        let r = convex_right_exit(v, i, None).0;
+        let l = convex_exit(v, i, false);
+        let r = convex_exit(v, i, true);
         convex_shadow(v, i, l, r)
     } else {
         let g = General::new(v, false);
@@ -358,8 +455,7 @@ pub fn edge_shadows_with(p: &Polygon, method: ExitMethod) -> Result<Vec<Shadow>>
 /// assert!(x.flagged.iter().all(|&f| !f));
 /// ```
 pub fn extended_shadow_polygon(p: &Polygon) -> ExtendedShadowPolygon {
-    let exits = normal_exits(p);
-    build_extended(p.vertices(), &exits)
+    build_extended(p.vertices(), &exit_refs(p))
 }
 
 /// Does the inward normal of edge `i` at `v_i` (`from_end = false`) or `v_{i+1}` enter
@@ -394,6 +490,23 @@ fn dsign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
         -1
     } else {
         predicates::dot_sign(a, b, c, d)
+    }
+}
+
+/// Exact sign of `(b - o)·d` for the fixed `o` and `d = q - o'` of a search (`d` computed
+/// once, exactly as [`dsign`] would): the same filter as [`dsign`].
+#[inline(always)]
+fn dsign_hoisted(o: &Point, b: &Point, d: (f64, f64), c: &Point, q: &Point) -> i8 {
+    let p = (b.x - o.x) * d.0;
+    let r = (b.y - o.y) * d.1;
+    let s = p + r;
+    let bound = (p.abs() + r.abs()) * FILTER_REL + 1e-300;
+    if s > bound {
+        1
+    } else if s < -bound {
+        -1
+    } else {
+        predicates::dot_sign(o, b, c, q)
     }
 }
 
@@ -465,6 +578,60 @@ fn on_edge_order<T: Scalar>(x: &[T]) -> T {
     a2 * b1 - a1 * b2
 }
 
+/// `n / d` as an enclosure (None when `d` may be zero or anything is not finite).
+#[inline]
+fn iv_div(n: Interval, d: Interval) -> Option<Interval> {
+    let (n, d) = if d.lo > 0.0 {
+        (n, d)
+    } else if d.hi < 0.0 {
+        (-n, -d)
+    } else {
+        return None;
+    };
+    if !(n.lo.is_finite() && n.hi.is_finite() && d.hi.is_finite()) {
+        return None;
+    }
+    let c = [n.lo / d.lo, n.lo / d.hi, n.hi / d.lo, n.hi / d.hi];
+    let lo = c[0].min(c[1]).min(c[2]).min(c[3]);
+    let hi = c[0].max(c[1]).max(c[2]).max(c[3]);
+    Some(Interval {
+        lo: lo.next_down(),
+        hi: hi.next_up(),
+    })
+}
+
+#[inline]
+fn ivp(p: &Point) -> [Interval; 2] {
+    [Interval::point(p.x), Interval::point(p.y)]
+}
+
+/// Enclosure of `det(d, x - p0)` (`d = p1 - p0`) for the crossing `x` of segment `ab` with
+/// the line through `o` perpendicular to `d`; None when undecided (then the exact
+/// polynomials decide).
+#[inline]
+fn cross_position(o: &Point, p0: &Point, p1: &Point, a: &Point, b: &Point) -> Option<Interval> {
+    let [ox, oy] = ivp(o);
+    let [p0x, p0y] = ivp(p0);
+    let [p1x, p1y] = ivp(p1);
+    let [ax, ay] = ivp(a);
+    let [bx, by] = ivp(b);
+    let (dx, dy) = (p1x - p0x, p1y - p0y);
+    let alpha = (ax - ox) * dx + (ay - oy) * dy;
+    let beta = (bx - ox) * dx + (by - oy) * dy;
+    let sa = dx * (ay - p0y) - dy * (ax - p0x);
+    let sb = dx * (by - p0y) - dy * (bx - p0x);
+    iv_div(alpha * sb - beta * sa, alpha - beta)
+}
+
+/// Enclosure of `det(d, z - p0)`.
+#[inline]
+fn vertex_position(p0: &Point, p1: &Point, z: &Point) -> Interval {
+    let [p0x, p0y] = ivp(p0);
+    let [p1x, p1y] = ivp(p1);
+    let [zx, zy] = ivp(z);
+    (p1x - p0x) * (zy - p0y) - (p1y - p0y) * (zx - p0x)
+}
+
 #[inline]
 fn pack<const N: usize>(pts: [&Point; N]) -> Vec<f64> {
     let mut v = Vec::with_capacity(2 * N);
@@ -498,30 +665,53 @@ fn enters(v: &[Point], i: usize, from_end: bool) -> bool {
     predicates::orient(prev, w, next) < 0 || dsign(w, prev, w, next) < 0
 }
 
-/// `d` scaled by a power of two (exactly) so that its largest component is in `[1, 2)`:
-/// products with coordinate differences then neither overflow (coordinates up to 1e300)
-/// nor underflow (down to 1e-300).
-#[inline]
-fn unit_box(d: &Vector) -> Vector {
-    let m = d.x.abs().max(d.y.abs());
-    if !(m > 0.0 && m.is_finite()) {
-        return *d;
-    }
-    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
-    if biased == 0 {
-        // subnormal: scale up exactly first
-        let k = 2f64.powi(600);
-        return unit_box(&Vector::new(d.x * k, d.y * k));
-    }
-    let s = 2f64.powi(1023 - biased);
-    Vector::new(d.x * s, d.y * s)
+/// The direction of an edge in the two forms the metric computations need: scaled by a
+/// power of two (exactly) so that its largest component is in `[1, 2)` (products with
+/// coordinate differences neither overflow for coordinates up to 1e300 nor underflow down
+/// to 1e-300), and the unit inward normal.
+#[derive(Clone, Copy, Debug)]
+struct Dir {
+    ds: Vector,
+    nhat: Vector,
 }
 
-/// The crossing of segment `ab` with the line through `o` perpendicular to `d` (f64). A
+impl Dir {
+    #[inline]
+    fn of(p0: &Point, p1: &Point) -> Dir {
+        let ds = pow2_scaled(&(p1 - p0));
+        let len = ds.x.hypot(ds.y);
+        Dir {
+            ds,
+            nhat: Vector::new(-ds.y / len, ds.x / len),
+        }
+    }
+}
+
+#[inline]
+fn pow2_scaled(d: &Vector) -> Vector {
+    let m = d.x.abs().max(d.y.abs());
+    let biased = (m.to_bits() >> 52) & 0x7ff;
+    if (1..=2045).contains(&biased) {
+        // 2^(1023 - (biased - 1023)): m * s is in [1, 2)
+        let s = f64::from_bits((2046 - biased) << 52);
+        Vector::new(d.x * s, d.y * s)
+    } else if biased == 0 && m > 0.0 {
+        // subnormal: scale up exactly first
+        let k = f64::from_bits((1023 + 600) << 52);
+        pow2_scaled(&Vector::new(d.x * k, d.y * k))
+    } else if biased == 2046 {
+        let h = 0.5;
+        pow2_scaled(&Vector::new(d.x * h, d.y * h))
+    } else {
+        *d
+    }
+}
+
+/// The crossing of segment `ab` with the line through `o` perpendicular to `dir` (f64). A
 /// coordinate fixed by an axis-parallel edge or ray is copied exactly.
 #[inline]
-fn crossing_point(a: &Point, b: &Point, o: &Point, d: &Vector) -> Point {
-    let d = unit_box(d);
+fn crossing_point(a: &Point, b: &Point, o: &Point, dir: &Dir) -> Point {
+    let d = &dir.ds;
     let alpha = (a.x - o.x) * d.x + (a.y - o.y) * d.y;
     let beta = (b.x - o.x) * d.x + (b.y - o.y) * d.y;
     let den = alpha - beta;
@@ -553,33 +743,40 @@ fn crossing_point(a: &Point, b: &Point, o: &Point, d: &Vector) -> Point {
     x
 }
 
-/// Distance along the unit inward normal of direction `d` from `o` to `x` (f64).
+/// Distance along the unit inward normal from `o` to `x` (f64).
 #[inline]
-fn exit_distance(x: &Point, o: &Point, d: &Vector) -> f64 {
-    let d = unit_box(d);
-    let len = d.x.hypot(d.y);
-    ((x.x - o.x) * (-d.y / len) + (x.y - o.y) * (d.x / len)).max(0.0)
+fn exit_distance(x: &Point, o: &Point, dir: &Dir) -> f64 {
+    ((x.x - o.x) * dir.nhat.x + (x.y - o.y) * dir.nhat.y).max(0.0)
 }
 
 #[inline]
-fn vertex_exit(v: &[Point], k: usize, o: &Point, d: &Vector) -> NormalExit {
+fn vertex_exit(v: &[Point], k: usize, o: &Point, dir: &Dir) -> NormalExit {
     NormalExit {
         point: v[k],
         edge: k,
         at_vertex: Some(k),
-        distance: exit_distance(&v[k], o, d),
+        distance: exit_distance(&v[k], o, dir),
     }
 }
 
 #[inline]
-fn cross_exit(v: &[Point], m: usize, o: &Point, d: &Vector) -> NormalExit {
+fn cross_exit(v: &[Point], m: usize, o: &Point, dir: &Dir) -> NormalExit {
     let n = v.len();
-    let x = crossing_point(&v[m], &v[idx(m + 1, n)], o, d);
+    let x = crossing_point(&v[m], &v[idx(m + 1, n)], o, dir);
     NormalExit {
         point: x,
         edge: m,
         at_vertex: None,
-        distance: exit_distance(&x, o, d),
+        distance: exit_distance(&x, o, dir),
+    }
+}
+
+/// The full exit of a compact one (origin `o`, direction of edge `i`).
+#[inline]
+fn full_exit(v: &[Point], r: ExitRef, o: &Point, dir: &Dir) -> NormalExit {
+    match r.at_vertex() {
+        Some(k) => vertex_exit(v, k, o, dir),
+        None => cross_exit(v, r.edge(), o, dir),
     }
 }
 
@@ -672,84 +869,165 @@ fn gallop(
     (lo, lo_sign)
 }
 
-/// Exit of the normal of edge `i` at `v_i` of a convex polygon; `hint` is a vertex index
-/// near the expected exit (the previous edge's). Returns the exit and the new hint.
-fn convex_left_exit(v: &[Point], i: usize, hint: Option<usize>) -> (NormalExit, Option<usize>) {
+/// Is the interior angle at vertex `k` of a convex polygon greater than 90 degrees (so
+/// that the inward normals of both its edges enter the polygon there)? Exact.
+#[inline]
+fn obtuse_at(v: &[Point], k: usize) -> bool {
+    let n = v.len();
+    let prev = &v[idx(k + n - 1, n)];
+    let w = &v[k];
+    let next = &v[idx(k + 1, n)];
+    dsign(w, prev, w, next) < 0
+}
+
+/// Compact exit of the normal of edge `i` at `v_i` of a convex polygon (`enters`: the
+/// angle at `v_i` is obtuse); `hint` is a vertex index near the expected exit (the previous
+/// edge's). Returns the exit and the new hint.
+#[inline]
+fn convex_left_ref(
+    v: &[Point],
+    i: usize,
+    enters: bool,
+    hint: Option<usize>,
+) -> (ExitRef, Option<usize>) {
+    if !enters {
+        return (ExitRef::vertex(i), hint);
+    }
     let n = v.len();
     let p0 = &v[i];
     let p1 = &v[idx(i + 1, n)];
-    let d = p1 - p0;
-    if !enters(v, i, false) {
-        return (vertex_exit(v, i, p0, &d), hint);
-    }
     // val(v_{i+j}) = (v_{i+j} - v_i).d: >= 0 for j <= J, < 0 after (j in 1..n-1)
-    let guess = hint.map(|h| (h + n - i) % n);
-    let (j, s) = gallop(1, 1, n - 1, guess, |j| dsign(p0, &v[idx(i + j, n)], p0, p1));
+    let guess = hint.map(|h| idx(h + n - i, n));
+    let d = (p1.x - p0.x, p1.y - p0.y);
+    let (j, s) = gallop(1, 1, n - 1, guess, |j| {
+        dsign_hoisted(p0, &v[idx(i + j, n)], d, p0, p1)
+    });
     let k = idx(i + j, n);
-    let e = if s == 0 {
-        vertex_exit(v, k, p0, &d)
+    let r = if s == 0 {
+        ExitRef::vertex(k)
     } else {
-        cross_exit(v, k, p0, &d)
+        ExitRef::cross(k)
     };
-    (e, Some(k))
+    (r, Some(k))
 }
 
-/// Exit of the normal of edge `i` at `v_{i+1}` of a convex polygon (see
-/// [`convex_left_exit`]).
-fn convex_right_exit(v: &[Point], i: usize, hint: Option<usize>) -> (NormalExit, Option<usize>) {
+/// Compact exit of the normal of edge `i` at `v_{i+1}` of a convex polygon (see
+/// [`convex_left_ref`]).
+#[inline]
+fn convex_right_ref(
+    v: &[Point],
+    i: usize,
+    enters: bool,
+    hint: Option<usize>,
+) -> (ExitRef, Option<usize>) {
     let n = v.len();
+    if !enters {
+        return (ExitRef::vertex(idx(i + 1, n)), hint);
+    }
     let p0 = &v[i];
     let p1 = &v[idx(i + 1, n)];
-    let d = p1 - p0;
-    if !enters(v, i, true) {
-        return (vertex_exit(v, idx(i + 1, n), p1, &d), hint);
-    }
     // val'(v_{i-j}) = (v_{i-j} - v_{i+1}).(v_i - v_{i+1}): >= 0 for j <= J (j in 0..n-2)
-    let guess = hint.map(|h| (i + n - h) % n);
+    let guess = hint.map(|h| idx(i + n - h, n));
+    let d = (p0.x - p1.x, p0.y - p1.y);
     let (j, s) = gallop(0, 1, n - 2, guess, |j| {
-        dsign(p1, &v[(i + n - j) % n], p1, p0)
+        dsign_hoisted(p1, &v[idx(i + n - j, n)], d, p1, p0)
     });
-    let k = (i + n - j) % n;
-    let e = if s == 0 {
-        vertex_exit(v, k, p1, &d)
+    let k = idx(i + n - j, n);
+    let r = if s == 0 {
+        ExitRef::vertex(k)
     } else {
-        cross_exit(v, (k + n - 1) % n, p1, &d)
+        ExitRef::cross(idx(k + n - 1, n))
     };
-    (e, Some(k))
+    (r, Some(k))
 }
 
-fn convex_exits(v: &[Point], sweep: bool) -> Vec<(NormalExit, NormalExit)> {
+#[derive(Default)]
+struct SweepState {
+    hl: Option<usize>,
+    hr: Option<usize>,
+    /// obtuse_at(k) of the last right exit, reused by the next edge's left exit
+    ob: Option<(usize, bool)>,
+}
+
+/// Both compact exits of edge `i` (with the sweep state carried between edges).
+#[inline]
+fn convex_pair(v: &[Point], i: usize, st: &mut SweepState, sweep: bool) -> [ExitRef; 2] {
     let n = v.len();
-    let one = |i: usize, h: &mut (Option<usize>, Option<usize>)| {
-        let (l, hl) = convex_left_exit(v, i, if sweep { h.0 } else { None });
-        let (r, hr) = convex_right_exit(v, i, if sweep { h.1 } else { None });
-        *h = (hl, hr);
-        (l, r)
+    let i1 = idx(i + 1, n);
+    let ob_l = match st.ob {
+        Some((k, b)) if k == i => b,
+        _ => obtuse_at(v, i),
     };
+    let ob_r = obtuse_at(v, i1);
+    st.ob = Some((i1, ob_r));
+    let (l, hl) = convex_left_ref(v, i, ob_l, if sweep { st.hl } else { None });
+    let (r, hr) = convex_right_ref(v, i, ob_r, if sweep { st.hr } else { None });
+    st.hl = hl;
+    st.hr = hr;
+    [l, r]
+}
+
+/// Runs the convex exit search over all edges (in parallel for large n, each job galloping
+/// from its own start) and maps each edge's pair of exits with `emit`.
+fn convex_map<T: Send>(
+    v: &[Point],
+    sweep: bool,
+    emit: impl Fn(usize, [ExitRef; 2]) -> T + Sync,
+) -> Vec<T> {
+    let n = v.len();
     if n < 2 * PAR_MIN_LEN {
-        let mut h = (None, None);
-        (0..n).map(|i| one(i, &mut h)).collect()
+        let mut st = SweepState::default();
+        (0..n)
+            .map(|i| emit(i, convex_pair(v, i, &mut st, sweep)))
+            .collect()
     } else {
         (0..n)
             .into_par_iter()
             .with_min_len(PAR_MIN_LEN)
-            .map_init(|| (None, None), |h, i| one(i, h))
+            .map_init(SweepState::default, |st, i| {
+                emit(i, convex_pair(v, i, st, sweep))
+            })
             .collect()
+    }
+}
+
+/// The full exits of edge `i` from its compact ones.
+#[inline]
+fn full_pair(v: &[Point], i: usize, r: [ExitRef; 2]) -> (NormalExit, NormalExit) {
+    let n = v.len();
+    let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
+    let dir = Dir::of(p0, p1);
+    (full_exit(v, r[0], p0, &dir), full_exit(v, r[1], p1, &dir))
+}
+
+fn convex_exits(v: &[Point], sweep: bool) -> Vec<(NormalExit, NormalExit)> {
+    convex_map(v, sweep, |i, r| full_pair(v, i, r))
+}
+
+/// Single convex exit by binary search.
+fn convex_exit(v: &[Point], i: usize, from_end: bool) -> NormalExit {
+    let n = v.len();
+    let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
+    let dir = Dir::of(p0, p1);
+    if from_end {
+        let (r, _) = convex_right_ref(v, i, obtuse_at(v, idx(i + 1, n)), None);
+        full_exit(v, r, p1, &dir)
+    } else {
+        let (r, _) = convex_left_ref(v, i, obtuse_at(v, i), None);
+        full_exit(v, r, p0, &dir)
     }
 }
 
 /// Outline of a convex shadow: `v_i, v_{i+1}, exit_right, chain, exit_left`.
 fn convex_shadow(v: &[Point], i: usize, l: NormalExit, r: NormalExit) -> Shadow {
     let n = v.len();
-    let mut out: Vec<Point> = Vec::with_capacity(6);
+    let count = (l.edge + n - r.edge) % n;
+    let mut out: Vec<Point> = Vec::with_capacity(count + 4);
     out.push(v[i]);
     push_dedup(&mut out, v[idx(i + 1, n)]);
     push_dedup(&mut out, r.point);
     // chain: v_{a+1} .. v_b, a = r.edge, b = l.edge
-    let a = r.edge;
-    let b = l.edge;
-    let count = (b + n - a) % n;
-    let mut k = idx(a + 1, n);
+    let mut k = idx(r.edge + 1, n);
     for _ in 0..count {
         push_dedup(&mut out, v[k]);
         k = idx(k + 1, n);
@@ -813,7 +1091,8 @@ struct Line {
     op: Point,
     p0: Point,
     p1: Point,
-    d: Vector,
+    dir: Dir,
+    d_len: f64,
     t: Vector,
     nn: Vector,
     u_o: f64,
@@ -909,7 +1188,8 @@ impl<'a> General<'a> {
             op,
             p0,
             p1,
-            d,
+            dir: Dir::of(&p0, &p1),
+            d_len: len,
             t,
             nn,
             u_o: (op - p0).dot(&t),
@@ -991,66 +1271,122 @@ impl<'a> General<'a> {
             .map(|c| self.s_of(ln, c))
             .fold(f64::NEG_INFINITY, f64::max);
         let base = ln.p0 + ln.t * ln.u_o;
-        let best: std::cell::Cell<Option<(Ev, f64)>> = std::cell::Cell::new(None);
-        let s_lim = std::cell::Cell::new(s_box + m_);
-        self.visit(
-            |mn, mx, _| {
-                let lim = s_lim.get();
-                // world box of the segment base .. base + lim nn
-                let top = base + ln.nn * lim;
-                if mx.x < base.x.min(top.x) - m_
-                    || mn.x > base.x.max(top.x) + m_
-                    || mx.y < base.y.min(top.y) - m_
-                    || mn.y > base.y.max(top.y) + m_
-                {
-                    return false;
+        // the best event so far with an enclosure of its position det(d, x - p0)
+        let best: std::cell::Cell<Option<(Ev, Interval)>> = std::cell::Cell::new(None);
+        let inv_len = 1.0 / ln.d_len;
+        // lower bound of s over the part of the box on the line (None: the box misses the
+        // segment base .. base + lim nn of the line); conservative by the margin
+        let box_s = |mn: &Point, mx: &Point, lim: f64| -> Option<f64> {
+            let top = base + ln.nn * lim;
+            if mx.x < base.x.min(top.x) - m_
+                || mn.x > base.x.max(top.x) + m_
+                || mx.y < base.y.min(top.y) - m_
+                || mn.y > base.y.max(top.y) + m_
+            {
+                return None;
+            }
+            let c = Point::new(0.5 * (mn.x + mx.x), 0.5 * (mn.y + mx.y)) - ln.p0;
+            let h = Vector::new(0.5 * (mx.x - mn.x), 0.5 * (mx.y - mn.y));
+            let cu = c.dot(&ln.t);
+            let ru = h.x * ln.t.x.abs() + h.y * ln.t.y.abs();
+            if (cu - ln.u_o).abs() > ru + m_ {
+                return None;
+            }
+            let cs = c.dot(&ln.nn);
+            let rs = h.x * ln.nn.x.abs() + h.y * ln.nn.y.abs();
+            if cs + rs < -m_ || cs - rs > lim + m_ {
+                return None;
+            }
+            Some(cs - rs - m_)
+        };
+        // exact classification of one edge; updates `best`, returns an upper bound of the
+        // f64 position s of its candidate event
+        let leaf = |m: usize| -> Option<f64> {
+            let a = &v[m];
+            let b = &v[idx(m + 1, n)];
+            let sa = dsign(&ln.op, a, &ln.p0, &ln.p1);
+            let sb = dsign(&ln.op, b, &ln.p0, &ln.p1);
+            let mut cand: Option<(Ev, Interval)> = None;
+            if sa == 0 && predicates::orient(&ln.p0, &ln.p1, a) > 0 && self.vertex_is_exit(ln, m) {
+                cand = Some((Ev::Vertex(m), vertex_position(&ln.p0, &ln.p1, a)));
+            }
+            if sa * sb < 0 {
+                let pos = cross_position(&ln.op, &ln.p0, &ln.p1, a, b);
+                let above = match pos {
+                    Some(iv) if iv.lo > 0.0 => true,
+                    Some(iv) if iv.hi < 0.0 => false,
+                    _ => {
+                        let x = pack([&ln.op, &ln.p0, &ln.p1, a, b, &ln.p0]);
+                        exact_sign!(cross_pos, &x) * sa > 0
+                    }
+                };
+                if above {
+                    let iv = pos.unwrap_or(Interval {
+                        lo: f64::NEG_INFINITY,
+                        hi: f64::INFINITY,
+                    });
+                    cand = Some((Ev::Cross(m), iv));
                 }
-                let c = Point::new(0.5 * (mn.x + mx.x), 0.5 * (mn.y + mx.y)) - ln.p0;
-                let h = Vector::new(0.5 * (mx.x - mn.x), 0.5 * (mx.y - mn.y));
-                let cu = c.dot(&ln.t);
-                let ru = h.x * ln.t.x.abs() + h.y * ln.t.y.abs();
-                if (cu - ln.u_o).abs() > ru + m_ {
-                    return false;
-                }
-                let cs = c.dot(&ln.nn);
-                let rs = h.x * ln.nn.x.abs() + h.y * ln.nn.y.abs();
-                !(cs + rs < -m_ || cs - rs > lim + m_)
-            },
-            |m, g| {
-                let a = &v[m];
-                let b = &v[idx(m + 1, n)];
-                let sa = dsign(&ln.op, a, &ln.p0, &ln.p1);
-                let sb = dsign(&ln.op, b, &ln.p0, &ln.p1);
-                let mut cand: Option<(Ev, f64)> = None;
-                if sa == 0 && predicates::orient(&ln.p0, &ln.p1, a) > 0 && g.vertex_is_exit(ln, m) {
-                    cand = Some((Ev::Vertex(m), g.s_of(ln, a)));
-                }
-                if sa * sb < 0 {
-                    let x = pack([&ln.op, &ln.p0, &ln.p1, a, b, &ln.p0]);
-                    if exact_sign!(cross_pos, &x) * sa > 0 {
-                        let xp = crossing_point(a, b, &ln.op, &ln.d);
-                        cand = Some((Ev::Cross(m), g.s_of(ln, &xp)));
+            }
+            let (e, iv) = cand?;
+            let take = match best.get() {
+                None => true,
+                Some((_, biv)) if iv.hi < biv.lo => true,
+                Some((_, biv)) if iv.lo > biv.hi => false,
+                Some((b_ev, _)) => self.before(ln, e, b_ev),
+            };
+            if take {
+                best.set(Some((e, iv)));
+            }
+            let hi = if iv.hi.is_finite() {
+                iv.hi * inv_len
+            } else {
+                let x = match e {
+                    Ev::Vertex(k) => v[k],
+                    Ev::Cross(m) => crossing_point(&v[m], &v[idx(m + 1, n)], &ln.op, &ln.dir),
+                };
+                self.s_of(ln, &x)
+            };
+            Some(hi)
+        };
+        match &self.bvh {
+            Some(bvh) => {
+                // best-first: nearer boxes first, pruned above the best candidate found
+                let _ = bvh.find_best(
+                    f64::INFINITY,
+                    |node, best_cost| {
+                        let lim = if best_cost.is_finite() {
+                            best_cost
+                        } else {
+                            s_box + m_
+                        };
+                        box_s(&node.mins(), &node.maxs(), lim).unwrap_or(f64::MAX)
+                    },
+                    |m, _| leaf(m as usize).map(|s| s + m_),
+                );
+            }
+            None => {
+                let mut lim = s_box + m_;
+                for m in 0..n {
+                    let a = &v[m];
+                    let b = &v[idx(m + 1, n)];
+                    let mn = Point::new(a.x.min(b.x), a.y.min(b.y));
+                    let mx = Point::new(a.x.max(b.x), a.y.max(b.y));
+                    if box_s(&mn, &mx, lim).is_some() {
+                        if let Some(s) = leaf(m) {
+                            lim = lim.min(s + m_);
+                        }
                     }
                 }
-                if let Some((e, s)) = cand {
-                    let take = match best.get() {
-                        None => true,
-                        Some((b_ev, _)) => g.before(ln, e, b_ev),
-                    };
-                    if take {
-                        best.set(Some((e, s)));
-                        s_lim.set(s + m_);
-                    }
-                }
-            },
-        );
+            }
+        }
         best.get().map(|(e, _)| e)
     }
 
     fn event_exit(&self, ln: &Line, e: Ev) -> NormalExit {
         match e {
-            Ev::Vertex(k) => vertex_exit(self.v, k, &ln.op, &ln.d),
-            Ev::Cross(m) => cross_exit(self.v, m, &ln.op, &ln.d),
+            Ev::Vertex(k) => vertex_exit(self.v, k, &ln.op, &ln.dir),
+            Ev::Cross(m) => cross_exit(self.v, m, &ln.op, &ln.dir),
         }
     }
 
@@ -1059,13 +1395,13 @@ impl<'a> General<'a> {
         let o = if from_end { idx(i + 1, self.n) } else { i };
         let ln = self.line(i, o, VertexRule::Cone);
         if !enters(self.v, i, from_end) {
-            return vertex_exit(self.v, o, &ln.op, &ln.d);
+            return vertex_exit(self.v, o, &ln.op, &ln.dir);
         }
         match self.first_event(&ln) {
             Some(e) => self.event_exit(&ln, e),
             None => {
                 debug_assert!(false, "a normal ray entering the polygon must leave it");
-                vertex_exit(self.v, o, &ln.op, &ln.d)
+                vertex_exit(self.v, o, &ln.op, &ln.dir)
             }
         }
     }
@@ -1157,7 +1493,7 @@ impl<'a> General<'a> {
         let i1 = idx(i + 1, n);
         let p0 = v[i];
         let p1 = v[i1];
-        let d = p1 - p0;
+        let dir = Dir::of(&p0, &p1);
         let mut out = vec![p0, p1];
         // current state: a point on edge k (heading towards v_i's side), the vertex rb whose
         // normal line the point is on
@@ -1207,7 +1543,7 @@ impl<'a> General<'a> {
             let clipped = dsign(&p0, &w, &p0, &p1) <= 0;
             if let Some(z) = self.intruder(i, k, rb, clipped) {
                 // the envelope drops at the normal line through z
-                push_dedup(&mut out, crossing_point(&v[k], &w, &v[z], &d));
+                push_dedup(&mut out, crossing_point(&v[k], &w, &v[z], &dir));
                 match start_line(z) {
                     Some((e, x)) => {
                         push_dedup(&mut out, x);
@@ -1228,7 +1564,7 @@ impl<'a> General<'a> {
                 let q0 = if dsign(&p0, &w, &p0, &p1) == 0 {
                     w
                 } else {
-                    crossing_point(&v[k], &w, &p0, &d)
+                    crossing_point(&v[k], &w, &p0, &dir)
                 };
                 push_dedup(&mut out, q0);
                 break;
@@ -1251,6 +1587,18 @@ impl<'a> General<'a> {
         }
         close_dedup(&mut out);
         out
+    }
+}
+
+fn refs_impl(p: &Polygon, method: ExitMethod) -> Vec<[ExitRef; 2]> {
+    let v = p.vertices();
+    match method {
+        ExitMethod::Sweep | ExitMethod::Auto => convex_map(v, true, |_, r| r),
+        ExitMethod::BinarySearch => convex_map(v, false, |_, r| r),
+        ExitMethod::Bvh | ExitMethod::Scan => exits_impl(p, method)
+            .iter()
+            .map(|(l, r)| [ExitRef::of(l), ExitRef::of(r)])
+            .collect(),
     }
 }
 
@@ -1279,17 +1627,10 @@ fn shadows_impl(p: &Polygon, method: ExitMethod) -> Vec<Shadow> {
     let v = p.vertices();
     match method {
         ExitMethod::Sweep | ExitMethod::BinarySearch | ExitMethod::Auto => {
-            let ex = exits_impl(p, method);
-            let one = |(i, (l, r)): (usize, &(NormalExit, NormalExit))| convex_shadow(v, i, *l, *r);
-            if v.len() < 2 * PAR_MIN_LEN {
-                ex.iter().enumerate().map(one).collect()
-            } else {
-                ex.par_iter()
-                    .enumerate()
-                    .with_min_len(PAR_MIN_LEN)
-                    .map(one)
-                    .collect()
-            }
+            convex_map(v, method != ExitMethod::BinarySearch, |i, r| {
+                let (l, rt) = full_pair(v, i, r);
+                convex_shadow(v, i, l, rt)
+            })
         }
         ExitMethod::Bvh | ExitMethod::Scan => {
             let g = General::new(v, method == ExitMethod::Bvh);
@@ -1315,53 +1656,35 @@ fn shadows_impl(p: &Polygon, method: ExitMethod) -> Vec<Shadow> {
 // ---------------------------------------------------------------------------------------
 // extended shadow polygon
 
+/// An exit inserted on an edge: its source (exit `side` of edge `dir`), its f64 point and
+/// an enclosure of its parameter on the edge.
 #[derive(Clone, Copy)]
 struct Ins {
-    /// edge the point is inserted on
     edge: usize,
-    /// origin vertex of the ray and its direction edge
     origin: usize,
     dir: usize,
-    /// enclosure of the crossing parameter on the edge
-    t_lo: f64,
-    t_hi: f64,
-    /// f64 point
+    t: Interval,
     point: Point,
 }
 
-/// Enclosure of `alpha / (alpha - beta)` (None when undecided).
-fn param_enclosure(a: &Point, b: &Point, o: &Point, p0: &Point, p1: &Point) -> Option<(f64, f64)> {
-    let iv = |x: f64| Interval::point(x);
-    let dx = iv(p1.x) - iv(p0.x);
-    let dy = iv(p1.y) - iv(p0.y);
-    let alpha = (iv(a.x) - iv(o.x)) * dx + (iv(a.y) - iv(o.y)) * dy;
-    let beta = (iv(b.x) - iv(o.x)) * dx + (iv(b.y) - iv(o.y)) * dy;
-    let (num, den) = {
-        let den = alpha - beta;
-        if den.lo > 0.0 {
-            (alpha, den)
-        } else if den.hi < 0.0 {
-            (-alpha, -den)
-        } else {
-            return None;
-        }
-    };
-    if !(num.lo.is_finite() && num.hi.is_finite() && den.hi.is_finite()) {
-        return None;
+/// Enclosure of `alpha / (alpha - beta)`, the crossing parameter on `ab` of the line through
+/// `o` perpendicular to `p1 - p0` (the whole `[0, 1]` when undecided).
+fn param_enclosure(a: &Point, b: &Point, o: &Point, p0: &Point, p1: &Point) -> Interval {
+    let [ox, oy] = ivp(o);
+    let [ax, ay] = ivp(a);
+    let [bx, by] = ivp(b);
+    let [p0x, p0y] = ivp(p0);
+    let [p1x, p1y] = ivp(p1);
+    let (dx, dy) = (p1x - p0x, p1y - p0y);
+    let alpha = (ax - ox) * dx + (ay - oy) * dy;
+    let beta = (bx - ox) * dx + (by - oy) * dy;
+    match iv_div(alpha, alpha - beta) {
+        Some(t) => Interval {
+            lo: t.lo.max(0.0),
+            hi: t.hi.min(1.0),
+        },
+        None => Interval { lo: 0.0, hi: 1.0 },
     }
-    let c = [
-        num.lo / den.lo,
-        num.lo / den.hi,
-        num.hi / den.lo,
-        num.hi / den.hi,
-    ];
-    let lo = c.iter().cloned().fold(f64::INFINITY, f64::min).next_down();
-    let hi = c
-        .iter()
-        .cloned()
-        .fold(f64::NEG_INFINITY, f64::max)
-        .next_up();
-    Some((lo.max(0.0), hi.min(1.0)))
 }
 
 fn exact_param(v: &[Point], r: &Ins) -> Rational {
@@ -1406,141 +1729,159 @@ fn cmp_on_edge(v: &[Point], r1: &Ins, r2: &Ins) -> std::cmp::Ordering {
 fn point_enclosure(v: &[Point], r: &Ins) -> [Interval; 2] {
     let n = v.len();
     let (a, b) = (&v[r.edge], &v[idx(r.edge + 1, n)]);
-    let t = Interval {
-        lo: r.t_lo,
-        hi: r.t_hi,
-    };
     let iv = Interval::point;
     [
-        iv(a.x) + t * (iv(b.x) - iv(a.x)),
-        iv(a.y) + t * (iv(b.y) - iv(a.y)),
+        iv(a.x) + r.t * (iv(b.x) - iv(a.x)),
+        iv(a.y) + r.t * (iv(b.y) - iv(a.y)),
     ]
 }
 
 /// Can the exact values enclosed by `p` and `q` round to the same float?
+#[inline]
 fn may_round_same(p: &Interval, q: &Interval) -> bool {
     !(p.hi.next_up().next_up() < q.lo || q.hi.next_up().next_up() < p.lo)
 }
 
-fn build_extended(v: &[Point], exits: &[(NormalExit, NormalExit)]) -> ExtendedShadowPolygon {
+/// One vertex of the extended polygon while it is assembled: the original vertex or the
+/// inserted exit, with the enclosure of its exact coordinates.
+#[derive(Clone, Copy)]
+struct Slot {
+    ins: Option<Ins>,
+    enc: [Interval; 2],
+}
+
+fn build_extended(v: &[Point], refs: &[[ExitRef; 2]]) -> ExtendedShadowPolygon {
     let n = v.len();
-    let mut ins: Vec<Ins> = Vec::with_capacity(exits.len());
-    for (i, (l, r)) in exits.iter().enumerate() {
-        for (e, origin) in [(l, i), (r, idx(i + 1, n))] {
-            if e.at_vertex.is_some() {
-                continue;
+    // bucket the inserted exits by edge (counting sort): src = 2 i + side
+    let mut start = vec![0usize; n + 1];
+    for r in refs {
+        for e in r {
+            if e.at_vertex().is_none() {
+                start[e.edge() + 1] += 1;
             }
-            let (a, b) = (&v[e.edge], &v[idx(e.edge + 1, n)]);
-            let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
-            let (t_lo, t_hi) = param_enclosure(a, b, &v[origin], p0, p1).unwrap_or((0.0, 1.0));
-            ins.push(Ins {
-                edge: e.edge,
-                origin,
-                dir: i,
-                t_lo,
-                t_hi,
-                point: e.point,
-            });
         }
     }
-    ins.sort_unstable_by(|x, y| x.edge.cmp(&y.edge).then(x.t_lo.total_cmp(&y.t_lo)));
-    // resolve clusters of overlapping enclosures exactly, merge exact duplicates
-    let mut kept: Vec<Ins> = Vec::with_capacity(ins.len());
-    let mut start = 0;
-    while start < ins.len() {
-        let mut end = start + 1;
-        let mut hi = ins[start].t_hi;
-        while end < ins.len() && ins[end].edge == ins[start].edge && ins[end].t_lo <= hi {
-            hi = hi.max(ins[end].t_hi);
-            end += 1;
-        }
-        if end - start > 1 {
-            ins[start..end].sort_by(|x, y| cmp_on_edge(v, x, y));
-        }
-        for r in &ins[start..end] {
-            if let Some(last) = kept.last() {
-                if last.edge == r.edge
-                    && r.t_lo <= last.t_hi
-                    && cmp_on_edge(v, last, r) == std::cmp::Ordering::Equal
-                {
-                    continue;
-                }
-            }
-            kept.push(*r);
-        }
-        start = end;
-    }
-    let total = n + kept.len();
-    let mut vertices = Vec::with_capacity(total);
-    let mut parent_edge = Vec::with_capacity(total);
-    let mut inserted = Vec::with_capacity(total);
-    let mut original = Vec::with_capacity(total);
-    let mut src: Vec<Option<usize>> = Vec::with_capacity(total); // index into kept
-    let mut r = 0;
     for k in 0..n {
-        vertices.push(v[k]);
+        start[k + 1] += start[k];
+    }
+    let total_ins = start[n];
+    let mut fill = start.clone();
+    let mut src = vec![0usize; total_ins];
+    for (i, r) in refs.iter().enumerate() {
+        for (side, e) in r.iter().enumerate() {
+            if e.at_vertex().is_none() {
+                src[fill[e.edge()]] = 2 * i + side;
+                fill[e.edge()] += 1;
+            }
+        }
+    }
+    drop(fill);
+    let cap = n + total_ins;
+    let mut vertices = Vec::with_capacity(cap);
+    let mut parent_edge = Vec::with_capacity(cap);
+    let mut inserted = Vec::with_capacity(cap);
+    let mut original = Vec::with_capacity(cap);
+    let mut flagged = Vec::with_capacity(cap);
+    let mut bucket: Vec<Ins> = Vec::new();
+    // the previous slot (for the neighbour test) and the first one (for the wrap-around)
+    let mut prev: Option<Slot> = None;
+    let mut first: Option<Slot> = None;
+    let mut rounded_fix: Vec<(usize, Point)> = Vec::new();
+    let mut push = |slot: Slot,
+                    edge: usize,
+                    vertices: &mut Vec<Point>,
+                    flagged: &mut Vec<bool>,
+                    prev: &mut Option<Slot>| {
+        let k = vertices.len();
+        let p = match &slot.ins {
+            Some(r) => Point::new(
+                r.point.x.clamp(slot.enc[0].lo, slot.enc[0].hi),
+                r.point.y.clamp(slot.enc[1].lo, slot.enc[1].hi),
+            ),
+            None => v[edge],
+        };
+        vertices.push(p);
+        flagged.push(false);
+        if let Some(q) = prev {
+            if neighbours_round_same(v, q, &slot, k - 1, k, &mut rounded_fix) {
+                flagged[k - 1] = true;
+                flagged[k] = true;
+            }
+        }
+        *prev = Some(slot);
+    };
+    for k in 0..n {
+        let vs = Slot {
+            ins: None,
+            enc: [Interval::point(v[k].x), Interval::point(v[k].y)],
+        };
+        if first.is_none() {
+            first = Some(vs);
+        }
+        push(vs, k, &mut vertices, &mut flagged, &mut prev);
         parent_edge.push(k);
         inserted.push(false);
         original.push(Some(k));
-        src.push(None);
-        while r < kept.len() && kept[r].edge == k {
-            let enc = point_enclosure(v, &kept[r]);
-            let p = kept[r].point;
-            vertices.push(Point::new(
-                p.x.clamp(enc[0].lo, enc[0].hi),
-                p.y.clamp(enc[1].lo, enc[1].hi),
-            ));
+        // this edge's inserted exits, sorted exactly, exact duplicates merged
+        bucket.clear();
+        let (a, b) = (&v[k], &v[idx(k + 1, n)]);
+        for &sc in &src[start[k]..start[k + 1]] {
+            let (i, side) = (sc / 2, sc % 2);
+            let origin = if side == 0 { i } else { idx(i + 1, n) };
+            let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
+            let dir = Dir::of(p0, p1);
+            bucket.push(Ins {
+                edge: k,
+                origin,
+                dir: i,
+                t: param_enclosure(a, b, &v[origin], p0, p1),
+                point: crossing_point(a, b, &v[origin], &dir),
+            });
+        }
+        if bucket.len() > 1 {
+            bucket.sort_unstable_by(|x, y| x.t.lo.total_cmp(&y.t.lo));
+            let mut s0 = 0;
+            while s0 < bucket.len() {
+                let mut e0 = s0 + 1;
+                let mut hi = bucket[s0].t.hi;
+                while e0 < bucket.len() && bucket[e0].t.lo <= hi {
+                    hi = hi.max(bucket[e0].t.hi);
+                    e0 += 1;
+                }
+                if e0 - s0 > 1 {
+                    bucket[s0..e0].sort_by(|x, y| cmp_on_edge(v, x, y));
+                }
+                s0 = e0;
+            }
+        }
+        let mut last: Option<Ins> = None;
+        for r in &bucket {
+            if let Some(l) = &last {
+                if r.t.lo <= l.t.hi && cmp_on_edge(v, l, r) == std::cmp::Ordering::Equal {
+                    continue;
+                }
+            }
+            last = Some(*r);
+            let slot = Slot {
+                ins: Some(*r),
+                enc: point_enclosure(v, r),
+            };
+            push(slot, k, &mut vertices, &mut flagged, &mut prev);
             parent_edge.push(k);
             inserted.push(true);
             original.push(None);
-            src.push(Some(r));
-            r += 1;
         }
     }
+    // the wrap-around neighbours
     let m = vertices.len();
-    let mut flagged = vec![false; m];
-    if kept.is_empty() {
-        return ExtendedShadowPolygon {
-            vertices,
-            parent_edge,
-            inserted,
-            flagged,
-            original,
-        };
-    }
-    let enclosure = |j: usize, vs: &[Point]| -> [Interval; 2] {
-        match src[j] {
-            Some(r) => point_enclosure(v, &kept[r]),
-            None => [Interval::point(vs[j].x), Interval::point(vs[j].y)],
-        }
-    };
-    let mut rounded: Vec<Option<Point>> = vec![None; m];
-    for j in 0..m {
-        let k = if j + 1 == m { 0 } else { j + 1 };
-        if src[j].is_none() && src[k].is_none() {
-            continue;
-        }
-        let (ej, ek) = (enclosure(j, &vertices), enclosure(k, &vertices));
-        if !(may_round_same(&ej[0], &ek[0]) && may_round_same(&ej[1], &ek[1])) {
-            continue;
-        }
-        for &q in &[j, k] {
-            if rounded[q].is_none() {
-                rounded[q] = Some(match src[q] {
-                    Some(r) => exact_point_rounded(v, &kept[r]),
-                    None => vertices[q],
-                });
-            }
-        }
-        if rounded[j] == rounded[k] {
-            flagged[j] = true;
-            flagged[k] = true;
+    if let (Some(q), Some(f)) = (prev, first) {
+        if m > 1 && neighbours_round_same(v, &q, &f, m - 1, 0, &mut rounded_fix) {
+            flagged[m - 1] = true;
+            flagged[0] = true;
         }
     }
-    for (q, rp) in rounded.iter().enumerate() {
-        if let Some(p) = rp {
-            vertices[q] = *p;
-        }
+    for (k, p) in rounded_fix {
+        vertices[k] = p;
     }
     ExtendedShadowPolygon {
         vertices,
@@ -1549,6 +1890,39 @@ fn build_extended(v: &[Point], exits: &[(NormalExit, NormalExit)]) -> ExtendedSh
         flagged,
         original,
     }
+}
+
+/// Do two neighbouring vertices (exactly distinct) have the same correctly rounded f64
+/// coordinates? Decided from the enclosures, exactly when they cannot tell; the correctly
+/// rounded coordinates of inserted points computed on the way are recorded in `fix`.
+fn neighbours_round_same(
+    v: &[Point],
+    a: &Slot,
+    b: &Slot,
+    ka: usize,
+    kb: usize,
+    fix: &mut Vec<(usize, Point)>,
+) -> bool {
+    if a.ins.is_none() && b.ins.is_none() {
+        return false;
+    }
+    if !(may_round_same(&a.enc[0], &b.enc[0]) && may_round_same(&a.enc[1], &b.enc[1])) {
+        return false;
+    }
+    let mut round = |s: &Slot, k: usize| -> Point {
+        match &s.ins {
+            Some(r) => {
+                if let Some((_, p)) = fix.iter().rev().take(2).find(|(j, _)| *j == k) {
+                    return *p;
+                }
+                let p = exact_point_rounded(v, r);
+                fix.push((k, p));
+                p
+            }
+            None => Point::new(s.enc[0].lo, s.enc[1].lo),
+        }
+    };
+    round(a, ka) == round(b, kb)
 }
 
 #[cfg(test)]
