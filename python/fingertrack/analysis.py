@@ -61,17 +61,22 @@ def _readonly(a: NDArray[Any]) -> NDArray[Any]:
     return a
 
 
+def _check_int(name: str, value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InvalidInputTypeError(f"{name} must be an int, got {type(value).__name__}")
+    return int(value)
+
+
 def _check_search(max_length: int, budget: int | None) -> tuple[int, int | None]:
-    for name, value in (("max_length", max_length), ("budget", budget)):
-        if value is None and name == "budget":
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-            raise InvalidInputTypeError(f"{name} must be an int, got {type(value).__name__}")
-    if not 1 <= int(max_length) <= 64:
+    max_length = _check_int("max_length", max_length)
+    if not 1 <= max_length <= 64:
         raise InvalidInputError(f"max_length must lie in [1, 64], got {max_length}")
-    if budget is not None and int(budget) < 0:
+    if budget is None:
+        return max_length, None
+    budget = _check_int("budget", budget)
+    if budget < 0:
         raise InvalidInputError(f"budget must be a non-negative number of expansions, got {budget}")
-    return int(max_length), None if budget is None else int(budget)
+    return max_length, budget
 
 
 @dataclass(frozen=True)
@@ -646,8 +651,8 @@ def analyze_batch(
     [(2, 'TooFewVerticesError', 'polygon needs at least 3 vertices, got 2')]
     """
     max_length, budget = _check_search(max_length, budget)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)):
-        raise InvalidInputTypeError(f"workers must be an int, got {type(workers).__name__}")
+    if workers is not None:
+        workers = _check_int("workers", workers)
     if offsets is None:
         if isinstance(coords, np.ndarray):
             raise InvalidInputError("offsets are needed with a flat (N, 2) coords array")

@@ -4,7 +4,7 @@
 //! columns. Every decision is the core's; the GIL is released while it works.
 
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -18,14 +18,6 @@ use fingertrack_core::geometry::Point;
 use crate::convert;
 use crate::errors::{core, guard};
 use crate::polygon::PyPolygon;
-
-fn rows<'py>(py: Python<'py>, values: Vec<[f64; 2]>) -> Bound<'py, PyArray2<f64>> {
-    let n = values.len();
-    let flat: Vec<f64> = values.into_iter().flatten().collect();
-    Array2::from_shape_vec((n, 2), flat)
-        .unwrap_or_else(|_| Array2::zeros((0, 2)))
-        .into_pyarray(py)
-}
 
 fn xy(p: &Point) -> (f64, f64) {
     (p.x, p.y)
@@ -207,24 +199,16 @@ fn step_graph_columns<'py>(
         d.set_item("i", PyArray1::from_vec(py, ni))?;
         d.set_item("j", PyArray1::from_vec(py, nj))?;
         d.set_item("sense", PyArray1::from_vec(py, sense))?;
-        d.set_item(
-            "apex",
-            rows(py, g.nodes.iter().map(|n| [n.apex.x, n.apex.y]).collect()),
-        )?;
-        d.set_item(
-            "theta",
-            PyArray1::from_vec(py, g.nodes.iter().map(|n| n.theta).collect()),
-        )?;
-        d.set_item(
-            "rho_interval",
-            rows(
-                py,
-                g.nodes
-                    .iter()
-                    .map(|n| [n.rho_interval.0, n.rho_interval.1])
-                    .collect(),
-            ),
-        )?;
+        let apex: Vec<[f64; 2]> = g.nodes.iter().map(|n| [n.apex.x, n.apex.y]).collect();
+        let theta: Vec<f64> = g.nodes.iter().map(|n| n.theta).collect();
+        let rho: Vec<[f64; 2]> = g
+            .nodes
+            .iter()
+            .map(|n| [n.rho_interval.0, n.rho_interval.1])
+            .collect();
+        d.set_item("apex", convert::pairs_to_array(py, &apex))?;
+        d.set_item("theta", PyArray1::from_vec(py, theta))?;
+        d.set_item("rho_interval", convert::pairs_to_array(py, &rho))?;
         d.set_item(
             "rho_lower_open",
             PyArray1::from_vec(py, g.nodes.iter().map(|n| n.rho_lower_open).collect()),
@@ -235,16 +219,12 @@ fn step_graph_columns<'py>(
         d.set_item("arc_from", PyArray1::from_vec(py, from))?;
         d.set_item("arc_to", PyArray1::from_vec(py, to))?;
         d.set_item("arc_tracker", PyArray1::from_vec(py, tracker))?;
-        d.set_item(
-            "arc_landing_range",
-            rows(
-                py,
-                g.arcs
-                    .iter()
-                    .map(|a| [a.landing_range.0, a.landing_range.1])
-                    .collect(),
-            ),
-        )?;
+        let landing: Vec<[f64; 2]> = g
+            .arcs
+            .iter()
+            .map(|a| [a.landing_range.0, a.landing_range.1])
+            .collect();
+        d.set_item("arc_landing_range", convert::pairs_to_array(py, &landing))?;
         Ok(d)
     })
 }

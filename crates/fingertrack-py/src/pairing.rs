@@ -1,8 +1,7 @@
 //! Pairing graphs (SPEC 5) as numpy columns: one row per pair, no per-pair Python object.
 //! `fingertrack.graph` turns them into a `networkx.Graph` when asked.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -10,6 +9,7 @@ use fingertrack_core::pairing::{
     pairing_graph as core_pairing_graph, Method, PairingOptions, Rule,
 };
 
+use crate::convert;
 use crate::errors::{core, guard, invalid_input};
 use crate::polygon::PyPolygon;
 
@@ -32,12 +32,6 @@ fn method_of(name: &str) -> PyResult<Method> {
             "method must be \"auto\", \"binary_search\" or \"all_pairs\", got {other:?}"
         ))),
     }
-}
-
-fn pairs_of(values: Vec<[f64; 2]>) -> Array2<f64> {
-    let n = values.len();
-    let flat: Vec<f64> = values.into_iter().flatten().collect();
-    Array2::from_shape_vec((n, 2), flat).unwrap_or_else(|_| Array2::zeros((0, 2)))
 }
 
 fn or_nan(v: Option<(f64, f64)>) -> [f64; 2] {
@@ -97,12 +91,12 @@ pub fn pairing_columns<'py>(
         d.set_item("adjacent", PyArray1::from_vec(py, adjacent))?;
         d.set_item("parallel", PyArray1::from_vec(py, parallel))?;
         d.set_item("strict", PyArray1::from_vec(py, strict))?;
-        d.set_item("apex", pairs_of(apex).into_pyarray(py))?;
+        d.set_item("apex", convert::pairs_to_array(py, &apex))?;
         d.set_item("theta", PyArray1::from_vec(py, theta))?;
-        d.set_item("range_i", pairs_of(range_i).into_pyarray(py))?;
-        d.set_item("range_j", pairs_of(range_j).into_pyarray(py))?;
-        d.set_item("rho_interval", pairs_of(rho).into_pyarray(py))?;
-        d.set_item("length_interval", pairs_of(length).into_pyarray(py))?;
+        d.set_item("range_i", convert::pairs_to_array(py, &range_i))?;
+        d.set_item("range_j", convert::pairs_to_array(py, &range_j))?;
+        d.set_item("rho_interval", convert::pairs_to_array(py, &rho))?;
+        d.set_item("length_interval", convert::pairs_to_array(py, &length))?;
         Ok(d)
     })
 }
