@@ -763,10 +763,30 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     }
     // the same-sense continuations alone (signs only, no lengths): no closed walk there is
     // already the proof
+    // (only while their number, sum of squared degrees, stays linear: high-degree edges go
+    // straight to the compatibility sweep)
     let ordered = ordered_pairs(&pairs);
-    let (cout, cto) = continuation_graph(p, &ordered);
-    let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
-    if (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1) {
+    let mut sq_deg = 0usize;
+    let mut run = 0usize;
+    for (a, &(i, _)) in ordered.iter().enumerate() {
+        run = if a > 0 && ordered[a - 1].0 == i {
+            run + 1
+        } else {
+            1
+        };
+        sq_deg += 2 * run - 1; // adds up to deg^2 over each run
+    }
+    let cheap = sq_deg <= 16 * ordered.len() + 1024;
+    let (cout, cto) = if cheap {
+        continuation_graph(p, &ordered)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let acyclic = cheap && {
+        let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
+        (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1)
+    };
+    if acyclic {
         res.proof = Proof::AcyclicStepGraph;
         res.stats.n_nodes = ordered.len();
         res.stats.n_arcs = cto.len();
