@@ -314,3 +314,36 @@ fn large_random_convex_polygons_finish_quickly() {
         }
     }
 }
+
+#[test]
+fn verdicts_and_certificates_are_scale_invariant() {
+    // SPEC 8: coordinates from 1e-300 to 1e300 work; powers of two scale exactly, decimal
+    // factors round (then the "parallel" cut edges pair with far apexes, as in decimal TV4)
+    for s in [
+        2f64.powi(-1000),
+        1e-300,
+        1e-160,
+        2f64.powi(-40),
+        1e20,
+        1e160,
+        1e300,
+        2f64.powi(1000),
+    ] {
+        let v: Vec<[f64; 2]> = TV4.iter().map(|q| [q[0] * s, q[1] * s]).collect();
+        let p = Polygon::new(&v).unwrap();
+        let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+        assert_eq!(a.verdict, Verdict::Rotatable, "scale {s:e}");
+        let c = a.cycle.unwrap();
+        assert_eq!(c.edges, vec![0, 4, 2], "scale {s:e}");
+        let want = [70.17959430298345, 49.820405697016554, 57.882890445673524];
+        for k in 0..3 {
+            assert!(
+                (c.landing_distances[k] / s - want[k]).abs() < 1e-9 * want[k],
+                "scale {s:e}: {}",
+                c.landing_distances[k] / s
+            );
+        }
+        assert!((c.rotation_per_lap - PI).abs() < 1e-12);
+        assert!((c.slack.min_margin / s - 17.50941685420953).abs() < 1e-9 * 17.5);
+    }
+}

@@ -34,6 +34,7 @@ pub use certificate::{Contact, LapMap, RobustCycle, ScheduleStep, Slack, StepSla
 pub use search::{
     find_robust_cycle, find_robust_cycles, search_cycles, CycleSearch, Proof, SearchOptions,
     SearchStats, ANGLE_PRUNE_MARGIN, DEFAULT_SEARCH_BUDGET, FIXED_POINT_UPDATES_PER_NODE,
+    SLACK_ORDER_RESOLUTION,
 };
 pub use step_graph::{step_graph, StepArc, StepGraph, StepNode};
 pub use walk::{check_walk, landing_solution, LandingSolution, WalkCheck, WalkFailure};

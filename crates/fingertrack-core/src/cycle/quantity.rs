@@ -81,6 +81,17 @@ pub(crate) fn det<T: Field>(a: &(T, T), b: &(T, T)) -> T {
     a.0.clone() * b.1.clone() - a.1.clone() * b.0.clone()
 }
 
+/// The unit direction of `v` computed without under- or overflow (scaled by its largest
+/// component first); metric only.
+pub(crate) fn unit(v: &crate::geometry::Vector) -> crate::geometry::Vector {
+    let m = v.x.abs().max(v.y.abs());
+    if m == 0.0 || !m.is_finite() {
+        return *v;
+    }
+    let w = v / m;
+    w / w.x.hypot(w.y)
+}
+
 /// `D_e = |d_e|^2`.
 #[inline]
 pub(crate) fn sq_len<T: Field>(p: &Polygon, e: usize) -> T {

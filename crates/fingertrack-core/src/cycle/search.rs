@@ -817,7 +817,7 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
                 res.proof = Proof::EmptyFixedPoint;
             }
         } else {
-            sort_found(&ctx, &mut found);
+            sort_found(&mut found);
             res.cycles = found.into_iter().map(|f| f.cycle).collect();
         }
     }
@@ -828,61 +828,26 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     Ok(res)
 }
 
-/// Sorts the cycles in the SPEC 6 order: length, decreasing slack (exact comparison of the
-/// smallest margins; the diameter is common), ccw before cw, edges. Should an exact
-/// comparison run out of work the whole list is ordered by the f64 slacks instead (a
-/// consistent total order either way).
-fn sort_found(ctx: &Ctx, found: &mut Vec<Found>) {
-    use std::cmp::Ordering;
-    let rest = |ca: &RobustCycle, cb: &RobustCycle| {
-        let d = |c: &RobustCycle| u8::from(c.direction != crate::grip::Direction::Ccw);
-        d(ca).cmp(&d(cb)).then_with(|| ca.edges.cmp(&cb.edges))
+/// Relative resolution of the slack order: slacks (smallest margin / diameter) are compared
+/// on a grid of this step, so that cycles whose slacks agree to it (the two directions of a
+/// symmetric cycle, typically) tie and are ordered ccw first. The order is presentation
+/// only; no feasibility decision depends on it.
+pub const SLACK_ORDER_RESOLUTION: f64 = 1e-12;
+
+/// Sorts the cycles in the SPEC 6 order: length, decreasing slack (on the
+/// [`SLACK_ORDER_RESOLUTION`] grid), ccw before cw, edges.
+fn sort_found(found: &mut [Found]) {
+    let key = |c: &RobustCycle| {
+        let q = (c.slack.value / SLACK_ORDER_RESOLUTION).round();
+        let q = if q.is_finite() { q as i64 } else { i64::MAX };
+        (
+            c.len(),
+            std::cmp::Reverse(q),
+            u8::from(c.direction != crate::grip::Direction::Ccw),
+            c.edges.clone(),
+        )
     };
-    let exact = |a: &Found, b: &Found| -> Option<Ordering> {
-        let by_len = a.cycle.len().cmp(&b.cycle.len());
-        if by_len != Ordering::Equal {
-            return Some(by_len);
-        }
-        let by_slack = match ctx.cmp(&b.margin2, &a.margin2)? {
-            s if s > 0 => Ordering::Greater,
-            s if s < 0 => Ordering::Less,
-            _ => Ordering::Equal,
-        };
-        Some(by_slack.then_with(|| rest(&a.cycle, &b.cycle)))
-    };
-    // insertion sort with the fallible exact comparator (the lists are short)
-    let mut sorted: Vec<Found> = Vec::with_capacity(found.len());
-    let mut ok = true;
-    'outer: for f in found.drain(..) {
-        let mut pos = sorted.len();
-        while pos > 0 {
-            match exact(&sorted[pos - 1], &f) {
-                Some(Ordering::Greater) => pos -= 1,
-                Some(_) => break,
-                None => {
-                    ok = false;
-                    sorted.insert(pos, f);
-                    continue 'outer;
-                }
-            }
-        }
-        sorted.insert(pos, f);
-    }
-    if !ok {
-        sorted.sort_by(|a, b| {
-            a.cycle
-                .len()
-                .cmp(&b.cycle.len())
-                .then_with(|| {
-                    b.cycle
-                        .slack
-                        .min_margin
-                        .total_cmp(&a.cycle.slack.min_margin)
-                })
-                .then_with(|| rest(&a.cycle, &b.cycle))
-        });
-    }
-    *found = sorted;
+    found.sort_by_cached_key(|f| key(&f.cycle));
 }
 
 fn dfs(

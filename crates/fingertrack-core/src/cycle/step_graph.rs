@@ -102,8 +102,8 @@ impl NodeData {
         let lo_i = (!touches_line(p, i, j)).then(|| near(sig_i, lam_i) * big_i.div(-dot_ij) * sj);
         let lo_j = (!touches_line(p, j, i)).then(|| near(sig_j, lam_j) * big_j.div(-dot_ij) * si);
         let b = |sig: i8, len: Interval, pos: Interval| if sig > 0 { len - pos } else { pos };
-        let ui = p.edge_vector(i).normalize() * f64::from(sig_i);
-        let uj = p.edge_vector(j).normalize() * f64::from(sig_j);
+        let ui = super::quantity::unit(&p.edge_vector(i)) * f64::from(sig_i);
+        let uj = super::quantity::unit(&p.edge_vector(j)) * f64::from(sig_j);
         let theta = crate::geometry::det(&ui, &uj).abs().atan2(ui.dot(&uj));
         NodeData {
             i: i as u32,

@@ -325,8 +325,6 @@ pub(crate) struct StepEval {
 /// A feasible walk and its certificate data.
 pub(crate) struct Found {
     pub(crate) cycle: RobustCycle,
-    /// Twice the smallest margin (exact form) for the exact slack order.
-    pub(crate) margin2: Form,
 }
 
 fn structural(p: &Polygon, edges: &[usize]) -> std::result::Result<Vec<NodeData>, WalkFailure> {
@@ -438,8 +436,9 @@ fn lambda_f64(p: &Polygon, i: usize, j: usize) -> f64 {
 fn foot(p: &Polygon, g: &Point, e: usize) -> Point {
     let v = p.vertex(e);
     let d = p.edge_vector(e);
-    let t = (g - v).dot(&d) / d.norm_squared();
-    v + d * t
+    let u = super::quantity::unit(&d);
+    let t = (g - v).dot(&u);
+    v + u * t
 }
 
 /// Builds the certificate of a feasible walk (`rho0x2` = twice the start `rho_0`).
@@ -472,12 +471,13 @@ pub(crate) fn certify(
         let mut coord2 = ctx.form(Prim::Pos(i as u32, j as u32), 2);
         coord2.add_form(&rho2[k], i64::from(st.nd.sig_i));
         let coord = 0.5 * ctx.value(&coord2);
-        let t = d / d.norm();
+        let t = super::quantity::unit(&d);
         grip.push(v + t * coord);
         angles.push(st.nd.theta);
     }
-    // margins (doubled forms)
-    let mut min_form: Option<Form> = None;
+    // margins (doubled forms): f64 values (precise where the enclosure is wide), exactly 0
+    // for an exact tie
+    let mut min_margin = f64::INFINITY;
     let mut slack_steps = Vec::with_capacity(m);
     for (k, st) in steps.iter().enumerate() {
         let mut ss = StepSlack {
@@ -503,36 +503,15 @@ pub(crate) fn certify(
                     (true, true) => &mut ss.tracker_lower,
                     (false, true) => &mut ss.tracker_upper,
                 };
+                // a certified walk has no negative margin: a negative f64 is rounding noise
+                let v = v.max(0.0);
                 *slot = slot.min(v);
-                // the smallest margin: by the filter; margins it cannot separate are equal
-                // to within their enclosures and either one serves (the certificate's
-                // smallest margin is not a feasibility decision: every margin is >= 0)
-                min_form = Some(match min_form {
-                    None => margin2,
-                    Some(cur) => {
-                        let d = margin2.iv() - cur.iv();
-                        let smaller = match d.sign() {
-                            Some(s) => s < 0,
-                            None => margin2.iv().mid() < cur.iv().mid(),
-                        };
-                        if smaller {
-                            margin2
-                        } else {
-                            cur
-                        }
-                    }
-                });
+                min_margin = min_margin.min(v);
             }
         }
         slack_steps.push(ss);
     }
-    let margin2 = min_form.unwrap_or_default();
-    let mut min_margin = 0.5 * ctx.value(&margin2);
-    if margin2.iv().sign().is_none() && ctx.sign(&margin2) == Some(0) {
-        min_margin = 0.0;
-    }
-    if min_margin < 0.0 {
-        // a certified walk has no negative margin; a tiny negative is f64 noise of a zero
+    if !min_margin.is_finite() {
         min_margin = 0.0;
     }
     let diameter = p.diameter();
@@ -615,7 +594,7 @@ pub(crate) fn certify(
         lap,
         free_range,
     };
-    Ok(Found { cycle, margin2 })
+    Ok(Found { cycle })
 }
 
 /// The outcome of [`check_walk`].
