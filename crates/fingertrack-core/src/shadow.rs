@@ -679,7 +679,8 @@ impl Dir {
     #[inline]
     fn of(p0: &Point, p1: &Point) -> Dir {
         let ds = pow2_scaled(&(p1 - p0));
-        let len = ds.x.hypot(ds.y);
+        // components in [1, 2): no overflow or underflow, no need for hypot
+        let len = (ds.x * ds.x + ds.y * ds.y).sqrt();
         Dir {
             ds,
             nhat: Vector::new(-ds.y / len, ds.x / len),
@@ -1088,6 +1089,8 @@ struct General<'a> {
 
 /// A normal line of edge `i` through vertex `o`, with its f64 frame for pruning.
 struct Line {
+    /// the base edge i (its own crossing is at height 0, never an event)
+    base: usize,
     op: Point,
     p0: Point,
     p1: Point,
@@ -1185,6 +1188,7 @@ impl<'a> General<'a> {
         let nn = Vector::new(-t.y, t.x);
         let op = self.v[o];
         Line {
+            base: i,
             op,
             p0,
             p1,
@@ -1302,6 +1306,9 @@ impl<'a> General<'a> {
         // exact classification of one edge; updates `best`, returns an upper bound of the
         // f64 position s of its candidate event
         let leaf = |m: usize| -> Option<f64> {
+            if m == ln.base {
+                return None;
+            }
             let a = &v[m];
             let b = &v[idx(m + 1, n)];
             let sa = dsign(&ln.op, a, &ln.p0, &ln.p1);
@@ -1667,23 +1674,33 @@ struct Ins {
     point: Point,
 }
 
-/// Enclosure of `alpha / (alpha - beta)`, the crossing parameter on `ab` of the line through
-/// `o` perpendicular to `p1 - p0` (the whole `[0, 1]` when undecided).
-fn param_enclosure(a: &Point, b: &Point, o: &Point, p0: &Point, p1: &Point) -> Interval {
-    let [ox, oy] = ivp(o);
-    let [ax, ay] = ivp(a);
-    let [bx, by] = ivp(b);
-    let [p0x, p0y] = ivp(p0);
-    let [p1x, p1y] = ivp(p1);
-    let (dx, dy) = (p1x - p0x, p1y - p0y);
-    let alpha = (ax - ox) * dx + (ay - oy) * dy;
-    let beta = (bx - ox) * dx + (by - oy) * dy;
-    match iv_div(alpha, alpha - beta) {
-        Some(t) => Interval {
-            lo: t.lo.max(0.0),
-            hi: t.hi.min(1.0),
-        },
-        None => Interval { lo: 0.0, hi: 1.0 },
+/// Enclosure of `t = alpha / (alpha - beta)`, the crossing parameter on `ab` of the line
+/// through `o` perpendicular to `ds` (a power-of-two multiple of `p1 - p0` computed in f64),
+/// from a static forward error bound: `alpha` and `beta` are evaluated as in [`dsign`]
+/// (error below `FILTER_REL` times the sum of the absolute products), and with `|t| <= 1`,
+/// `|t - alpha^/D^| <= (e_alpha + e_D) / |D^|`. The whole `[0, 1]` when undecided.
+#[inline]
+fn param_enclosure(a: &Point, b: &Point, o: &Point, ds: &Vector) -> Interval {
+    let (ax, ay) = ((a.x - o.x) * ds.x, (a.y - o.y) * ds.y);
+    let (bx, by) = ((b.x - o.x) * ds.x, (b.y - o.y) * ds.y);
+    let alpha = ax + ay;
+    let beta = bx + by;
+    let e_a = (ax.abs() + ay.abs()) * FILTER_REL + 1e-300;
+    let e_b = (bx.abs() + by.abs()) * FILTER_REL + 1e-300;
+    let den = alpha - beta;
+    let e_d = e_a + e_b + den.abs() * (2.0 * f64::EPSILON);
+    let whole = Interval { lo: 0.0, hi: 1.0 };
+    if !(den.abs() > e_d) || !den.is_finite() || !alpha.is_finite() {
+        return whole;
+    }
+    let t = alpha / den;
+    let et = (e_a + e_d) / den.abs() * (1.0 + 8.0 * f64::EPSILON) + 2.0 * f64::EPSILON;
+    if !et.is_finite() {
+        return whole;
+    }
+    Interval {
+        lo: (t - et).max(0.0),
+        hi: (t + et).min(1.0),
     }
 }
 
@@ -1725,15 +1742,22 @@ fn cmp_on_edge(v: &[Point], r1: &Ins, r2: &Ins) -> std::cmp::Ordering {
     (exact_sign!(on_edge_order, &x) * s1 * s2).cmp(&0)
 }
 
-/// Enclosure of the coordinates of an inserted point.
+/// Enclosure of the coordinates of an inserted point: `a + t (b - a)` for `t` in the
+/// parameter enclosure, padded by the rounding of the f64 evaluation.
+#[inline]
 fn point_enclosure(v: &[Point], r: &Ins) -> [Interval; 2] {
     let n = v.len();
     let (a, b) = (&v[r.edge], &v[idx(r.edge + 1, n)]);
-    let iv = Interval::point;
-    [
-        iv(a.x) + r.t * (iv(b.x) - iv(a.x)),
-        iv(a.y) + r.t * (iv(b.y) - iv(a.y)),
-    ]
+    let one = |a: f64, b: f64| {
+        let d = b - a;
+        let (x0, x1) = (r.t.lo * d, r.t.hi * d);
+        let pad = (a.abs() + d.abs()) * (3.0 * f64::EPSILON) + 1e-300;
+        Interval {
+            lo: a + x0.min(x1) - pad,
+            hi: a + x0.max(x1) + pad,
+        }
+    };
+    [one(a.x, b.x), one(a.y, b.y)]
 }
 
 /// Can the exact values enclosed by `p` and `q` round to the same float?
@@ -1829,12 +1853,15 @@ fn build_extended(v: &[Point], refs: &[[ExitRef; 2]]) -> ExtendedShadowPolygon {
             let (i, side) = (sc / 2, sc % 2);
             let origin = if side == 0 { i } else { idx(i + 1, n) };
             let (p0, p1) = (&v[i], &v[idx(i + 1, n)]);
-            let dir = Dir::of(p0, p1);
+            let dir = Dir {
+                ds: pow2_scaled(&(p1 - p0)),
+                nhat: Vector::zeros(),
+            };
             bucket.push(Ins {
                 edge: k,
                 origin,
                 dir: i,
-                t: param_enclosure(a, b, &v[origin], p0, p1),
+                t: param_enclosure(a, b, &v[origin], &dir.ds),
                 point: crossing_point(a, b, &v[origin], &dir),
             });
         }

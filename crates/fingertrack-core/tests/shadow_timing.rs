@@ -278,3 +278,27 @@ fn profile_star() {
         1e3 * t.elapsed().as_secs_f64()
     );
 }
+
+#[test]
+#[ignore]
+fn profile_extended() {
+    let p = valtr(42, 1_000_000);
+    let mut k = 0;
+    for _ in 0..10 {
+        k += extended_shadow_polygon(&p).vertices.len();
+    }
+    println!("{k}");
+}
+
+#[test]
+#[ignore]
+fn profile_star_shadows() {
+    let p = star(7, 10_000);
+    let t = Instant::now();
+    let s = edge_shadows(&p);
+    println!(
+        "{} shadows {:.1} ms",
+        s.len(),
+        1e3 * t.elapsed().as_secs_f64()
+    );
+}
