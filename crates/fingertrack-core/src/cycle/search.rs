@@ -2,7 +2,10 @@
 //!
 //! Pipeline:
 //! 1. strict pairs; none: no step at all;
-//! 2. the step graph (exact compatibility);
+//! 2. the same-sense continuation graph (signs only: `(i, j) -> (j, k)`, `k != i`, equal
+//!    senses; built while its size stays linear): it contains the step graph, so no closed
+//!    walk there is already the proof, before any length is computed;
+//! 2b. the step graph (exact compatibility, a per-edge sweep of the landing intervals);
 //! 3. Tarjan's strongly connected components: an endless run eventually stays inside one
 //!    cyclic component, using its internal arcs only; no cyclic component: no cycle;
 //! 4. the greatest fixed point of the feasibility map on (node, apex distance) states,
