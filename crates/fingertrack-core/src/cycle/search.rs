@@ -5,21 +5,21 @@
 //! 2. the same-sense continuation graph (signs only: `(i, j) -> (j, k)`, `k != i`, equal
 //!    senses; built while its size stays linear): it contains the step graph, so no closed
 //!    walk there is already the proof, before any length is computed;
-//! 2b. the step graph (exact compatibility, a per-edge sweep of the landing intervals);
-//! 3. Tarjan's strongly connected components: an endless run eventually stays inside one
+//! 3. the step graph (exact compatibility, a per-edge sweep of the landing intervals);
+//! 4. Tarjan's strongly connected components: an endless run eventually stays inside one
 //!    cyclic component, using its internal arcs only; no cyclic component: no cycle;
-//! 4. the greatest fixed point of the feasibility map on (node, apex distance) states,
+//! 5. the greatest fixed point of the feasibility map on (node, apex distance) states,
 //!    `Z_v <- hull( union over arcs v->w of S_arc ∩ Z_v ∩ f_arc^{-1}(Z_w) )`, computed with
 //!    outward-rounded f64 interval ends: every `Z_v` is at all times a certified
 //!    over-approximation of the set of states from which an endless run starts, so an empty
 //!    result is a proof, and the surviving states bound the search;
-//! 5. a depth-first search over closed walks of the surviving graph, propagating an outer
+//! 6. a depth-first search over closed walks of the surviving graph, propagating an outer
 //!    (certified f64) enclosure of the feasible start set `J` and pruning when it is empty,
 //!    when the states leave the fixed point, or when the step angles cannot add up to `pi`
 //!    (every closed walk turns by at least `pi` per lap); convex polygons skip closing at
 //!    lengths 4 and 5 (impossible for them). A walk that may close is decided exactly
 //!    (radical forms, [`super::check_walk`]'s conditions) and certified;
-//! 6. if no cycle was found, the fixed point again on the residual with exact radical ends
+//! 7. if no cycle was found, the fixed point again on the residual with exact radical ends
 //!    (every comparison exact, abandoned on an undecided sign or its bounds): empty is a
 //!    proof even where the f64 ends could not separate an exact tie.
 
