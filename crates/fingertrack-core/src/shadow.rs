@@ -13,14 +13,28 @@
 //! rule does not count).
 //!
 //! For a convex polygon the shadow is `{x in P : 0 <= (x - v_i)·t_i <= |e_i|}`, bounded by
-//! `e_i`, the two normal segments and the boundary chain between the exits.
+//! `e_i`, the two normal segments and the boundary chain between the exits. For a
+//! non-convex polygon the outline ([`Shadow::vertices`]) is traced from the exit function
+//! itself: the boundary of the closure of the shadow's interior (see [`Shadow`]).
+//!
+//! | function | returns |
+//! |---|---|
+//! | [`normal_exit`], [`normal_exits`] | exits with coordinates ([`NormalExit`], 48 bytes) |
+//! | [`exit_refs`], [`exit_from_ref`] | the compact form ([`ExitRef`], 8 bytes), coordinates on demand |
+//! | [`edge_shadow`], [`edge_shadows`] | shadows with outlines ([`Shadow`]) |
+//! | [`extended_shadow_polygon`] | Def 3.1's extended polygon ([`ExtendedShadowPolygon`]) |
 //!
 //! # Exactness
 //! Every combinatorial answer (which edge an exit lies on, whether it is exactly a vertex,
-//! which side of a normal line a vertex is on, the order of exits along an edge, which exits
-//! coincide) is what exact arithmetic on the input floats gives: the decisions go through
-//! [`crate::predicates`] and [`crate::numeric::filtered_sign`] (behind a certified f64
-//! filter, see [`FILTER_REL`]). Coordinates and distances are f64 (metric outputs).
+//! which side of a normal line a vertex is on, whether a contact is an exit or a graze, the
+//! order of contacts along a normal and of exits along an edge, which exits coincide, which
+//! round to the same float) is what exact arithmetic on the input floats gives. Signs of
+//! dot and cross products go through a certified f64 filter ([`FILTER_REL`]) in front of
+//! [`crate::predicates`]; positions along a line or an edge are compared through interval
+//! enclosures or static error bounds, with the exact polynomials
+//! ([`crate::numeric::filtered_sign`], rational fallback) deciding whenever those overlap.
+//! Coordinates and distances are f64 (metric outputs): axis-parallel cases are exact,
+//! others within a few ulps on well-conditioned input.
 //!
 //! # Algorithms
 //! - Convex polygons: `val(v) = (v - v_i)·(v_{i+1} - v_i)` is monotone along the part of the
@@ -28,12 +42,15 @@
 //!   [`ExitMethod::BinarySearch`]); [`ExitMethod::Sweep`] gallops (exponential then binary
 //!   search) from the previous edge's exit, O(log distance moved) per exit, which stays
 //!   O(n log n) on the families where exits do not advance monotonically (an arc of tiny
-//!   edges over a long edge; the pizza slice) and is O(n) on ordinary polygons.
+//!   edges over a long edge; the pizza slice) and is O(n) on ordinary polygons. Large
+//!   polygons are split into parallel chunks (rayon), each galloping from its own start.
 //! - General simple polygons: the first exit event along each normal line, found with a
-//!   parry2d-f64 [`Bvh`] over the edges (O(n log n) typical, O(n^2) worst case,
-//!   [`ExitMethod::Bvh`]) or by scanning every edge ([`ExitMethod::Scan`], O(n) per ray).
-//!   The BVH only proposes candidates (conservatively, see [`PRUNE_MARGIN_REL`]); whether a
-//!   contact is an exit or a graze, and which of two contacts comes first, is exact.
+//!   best-first query of a parry2d-f64 [`Bvh`] over the edges (O(n log n) typical, O(n^2)
+//!   worst case, [`ExitMethod::Bvh`]) or by scanning every edge ([`ExitMethod::Scan`], O(n)
+//!   per ray). The BVH only proposes candidates (conservatively, see
+//!   [`PRUNE_MARGIN_REL`]). Outlines: one line query and one region query per outline
+//!   vertex.
+//! - Extended polygon: the exits bucketed by edge (counting sort), sorted along each edge.
 //!
 //! # Examples
 //! ```
@@ -62,8 +79,9 @@ use rayon::prelude::*;
 /// Relative error bound of the f64 filter in front of the exact dot/cross-product signs:
 /// `(b - a)·(d - c)` evaluated in f64 is within `FILTER_REL * (|p| + |q|)` of the exact value
 /// (`p`, `q` the two computed products; Shewchuk's bound for this expression is
-/// `(3 + 16 eps) eps`, this is twice as large). Below it, or on overflow/underflow, the exact
-/// predicates of [`crate::predicates`] decide. Not a tolerance: it never changes an answer.
+/// `(3 + 16 eps) eps` with `eps = 2^-53`, this is `8 eps`). Below it, or on overflow or
+/// underflow, the exact predicates of [`crate::predicates`] decide. Not a tolerance: it
+/// never changes an answer.
 pub const FILTER_REL: f64 = 4.0 * f64::EPSILON;
 
 /// Conservative enlargement of every bounding-box test of the BVH queries, relative to the
@@ -1152,8 +1170,7 @@ impl<'a> General<'a> {
         mut node_ok: impl FnMut(&Point, &Point, &Self) -> bool,
         mut leaf: impl FnMut(usize, &Self),
     ) {
-        // `node_ok` and `leaf` share state through the caller's RefCell-free design: the
-        // caller passes closures that capture disjoint data or uses interior cells.
+        // `node_ok` and `leaf` may share the caller's state through `Cell`s
         match &self.bvh {
             Some(bvh) => bvh.traverse(|node| {
                 let (mn, mx) = (node.mins(), node.maxs());
@@ -1690,7 +1707,11 @@ fn param_enclosure(a: &Point, b: &Point, o: &Point, ds: &Vector) -> Interval {
     let den = alpha - beta;
     let e_d = e_a + e_b + den.abs() * (2.0 * f64::EPSILON);
     let whole = Interval { lo: 0.0, hi: 1.0 };
-    if !(den.abs() > e_d) || !den.is_finite() || !alpha.is_finite() {
+    // (NaN fails every comparison: undecided)
+    if den.abs().partial_cmp(&e_d) != Some(std::cmp::Ordering::Greater)
+        || !den.is_finite()
+        || !alpha.is_finite()
+    {
         return whole;
     }
     let t = alpha / den;

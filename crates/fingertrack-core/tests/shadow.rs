@@ -9,8 +9,9 @@
 
 use fingertrack_core::geometry::Point;
 use fingertrack_core::shadow::{
-    edge_shadows, edge_shadows_with, extended_shadow_polygon, normal_exit, normal_exits,
-    normal_exits_with, ExitMethod, NormalExit,
+    edge_shadow, edge_shadows, edge_shadows_with, exit_from_ref, exit_refs, exit_refs_with,
+    extended_shadow_polygon, normal_exit, normal_exits, normal_exits_with, ExitMethod, ExitRef,
+    NormalExit,
 };
 use fingertrack_core::{Polygon, PolygonOptions};
 use num_rational::BigRational as Q;
@@ -401,11 +402,25 @@ fn check_all_exits(p: &Polygon, what: &str) {
             "{what}: method {m:?}"
         );
     }
+    let n = p.n();
+    let shadows = edge_shadows(p);
     for (i, (l, rt)) in auto.iter().enumerate() {
         check_exit(p, &r, i, false, l, what);
         check_exit(p, &r, i, true, rt, what);
         assert_eq!(*l, normal_exit(p, i, false));
         assert_eq!(*rt, normal_exit(p, i, true));
+        // indices are taken mod n
+        assert_eq!(*rt, normal_exit(p, i + 2 * n, true));
+        assert_eq!((shadows[i].exit_left, shadows[i].exit_right), (*l, *rt));
+    }
+    if n <= 12 {
+        for i in 0..n {
+            assert_eq!(
+                edge_shadow(p, i + n),
+                shadows[i],
+                "{what}: single shadow {i}"
+            );
+        }
     }
 }
 
