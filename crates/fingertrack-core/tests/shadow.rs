@@ -401,7 +401,14 @@ fn check_all_exits(p: &Polygon, what: &str) {
             auto,
             "{what}: method {m:?}"
         );
+        let refs = exit_refs_with(p, m).unwrap();
+        for (i, (r, (l, rt))) in refs.iter().zip(&auto).enumerate() {
+            assert_eq!(*r, [ExitRef::of(l), ExitRef::of(rt)], "{what}: refs, {m:?}");
+            assert_eq!(exit_from_ref(p, i, false, r[0]), *l);
+            assert_eq!(exit_from_ref(p, i, true, r[1]), *rt);
+        }
     }
+    assert_eq!(exit_refs(p).len(), p.n());
     let n = p.n();
     let shadows = edge_shadows(p);
     for (i, (l, rt)) in auto.iter().enumerate() {
@@ -414,12 +421,8 @@ fn check_all_exits(p: &Polygon, what: &str) {
         assert_eq!((shadows[i].exit_left, shadows[i].exit_right), (*l, *rt));
     }
     if n <= 12 {
-        for i in 0..n {
-            assert_eq!(
-                edge_shadow(p, i + n),
-                shadows[i],
-                "{what}: single shadow {i}"
-            );
+        for (i, s) in shadows.iter().enumerate() {
+            assert_eq!(edge_shadow(p, i + n), *s, "{what}: single shadow {i}");
         }
     }
 }
