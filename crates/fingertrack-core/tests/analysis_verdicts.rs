@@ -347,3 +347,17 @@ fn verdicts_and_certificates_are_scale_invariant() {
         assert!((c.slack.min_margin / s - 17.50941685420953).abs() < 1e-9 * 17.5);
     }
 }
+
+#[test]
+fn step_angles_stay_in_the_open_range_at_a_subnormal_vertex() {
+    // exact area 2^-1075: angles 5e-324 (at (0, 1)), just below pi/2 (at (5e-324, 0)) and
+    // exactly pi/2 (not a strict pair)
+    let p = Polygon::new(&[[0.0, 1.0], [5e-324, 0.0], [0.0, 0.0]]).unwrap();
+    let g = fingertrack_core::cycle::step_graph(&p).unwrap();
+    assert_eq!(g.nodes.len(), 4);
+    for n in &g.nodes {
+        assert!(n.theta > 0.0 && n.theta < PI / 2.0, "{n:?}");
+    }
+    let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+    assert_eq!(a.verdict, Verdict::NotRotatable); // a right triangle
+}

@@ -104,7 +104,12 @@ impl NodeData {
         let b = |sig: i8, len: Interval, pos: Interval| if sig > 0 { len - pos } else { pos };
         let ui = super::quantity::unit(&p.edge_vector(i)) * f64::from(sig_i);
         let uj = super::quantity::unit(&p.edge_vector(j)) * f64::from(sig_j);
-        let theta = crate::geometry::det(&ui, &uj).abs().atan2(ui.dot(&uj));
+        // a strict pair has 0 < theta < pi/2 exactly; keep the f64 inside that open range
+        // (nearly parallel or nearly right wedges round to its ends)
+        let theta = crate::geometry::det(&ui, &uj)
+            .abs()
+            .atan2(ui.dot(&uj))
+            .clamp(f64::from_bits(1), std::f64::consts::FRAC_PI_2.next_down());
         NodeData {
             i: i as u32,
             j: j as u32,
