@@ -21,12 +21,6 @@ def test_tiny_triangle_is_valid_and_convex() -> None:
     assert P.vertices.tolist() == [[0.0, 1.0], [0.0, 0.0], [5e-324, 0.0]]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.step_graph(ft.Polygon([[0,1],[5e-324,0],[0,0]])) gives nodes (1, 2) and "
-    "(2, 1) the attribute theta = NaN (the angle at the subnormal vertex, exactly just below "
-    "pi/2); expected a finite angle in (0, pi/2)",
-)
 def test_step_graph_theta_is_never_nan() -> None:
     S = ft.step_graph(TINY)
     for node, d in S.nodes(data=True):
