@@ -14,7 +14,7 @@ import pytest
 from click.testing import CliRunner
 
 import fingertrack as ft
-from fingertrack.cli import DEMO_PARTS, FIELDS, main
+from fingertrack.cli import BATCH_FIELDS, DEMO_PARTS, FIELDS, main
 
 TRI = [[0, 0], [6, 0], [2, 5]]
 
@@ -74,11 +74,12 @@ def test_analyze_bad_data_is_a_row_and_exit_1(tmp_path: Path) -> None:
     assert code == 1
     rows = json.loads(out)
     assert rows[0]["error"] is None
-    assert rows[1]["error"].startswith("TooFewVerticesError: ")
+    # every error names its class, then where the polygon is (FILE#ring K), then why
+    assert rows[1]["error"].startswith(f"TooFewVerticesError: {f}#ring 1: ")
     assert rows[2]["error"].startswith(
-        "SelfIntersectionError: the boundary is not simple: edge 0 and edge 2"
+        f"SelfIntersectionError: {f}#ring 2: the boundary is not simple: edge 0 and edge 2"
     )
-    assert rows[3]["error"].startswith("InvalidInputTypeError: ")
+    assert rows[3]["error"].startswith(f"InvalidInputTypeError: {f}#ring 3: ")
     assert "3 of 4 polygon(s) failed" in err
     assert "Traceback" not in out + err
 
@@ -89,6 +90,8 @@ def test_analyze_unreadable_and_invalid_files(tmp_path: Path) -> None:
     code, out, _ = run("analyze", str(broken), str(tmp_path / "missing.json"))
     assert code == 1
     assert "invalid JSON" in out and "cannot read" in out and "FileNotFoundError" in out
+    code, out, _ = run("analyze", str(broken), "--format", "jsonl")
+    assert json.loads(out)["error"].startswith(f"InvalidInputError: {broken}:1: invalid JSON")
 
 
 def test_usage_errors_exit_2(tmp_path: Path) -> None:
@@ -138,11 +141,11 @@ def test_other_input_formats(tmp_path: Path) -> None:
     assert code == 1
     rows = {r["id"]: r for r in map(json.loads, out.splitlines())}
     assert rows[f"{wkt}:0"]["n"] == 3
-    assert rows[f"{wkt}:1"]["error"].startswith("TooFewVerticesError")
+    assert rows[f"{wkt}:1"]["error"].startswith(f"TooFewVerticesError: {wkt}:4: ")
     assert rows["a"]["n"] == 3 and rows["b"]["n"] == 3
-    assert rows[f"{geo}:2"]["error"].startswith("InvalidInputError")
+    assert rows[f"{geo}:2"]["error"].startswith(f"InvalidInputError: {geo}#feature 2: ")
     assert rows["q"]["n"] == 3 and rows["q"]["verdict"] == "rotatable"
-    assert "line 6" in rows["r"]["error"]
+    assert rows["r"]["error"] == f"InvalidInputError: {table}:6: x = 'x' is not a number"
 
 
 def test_python_m_and_console_script(tmp_path: Path) -> None:
@@ -201,14 +204,16 @@ def test_batch_streams_rows_and_never_stops(tmp_path: Path, suffix: str) -> None
         rows = list(csv.DictReader(io.StringIO(out.read_text())))
     assert len(rows) == 5 and [r["id"] for r in rows][:4] == [f"{f}:{k}" for k in range(4)]
     first = rows[0]
-    assert set(first) == set(FIELDS)
+    assert set(first) == set(BATCH_FIELDS)
     if suffix == ".jsonl":
         assert first["verdict"] == "rotatable" and first["cycle"] == [0, 2, 1]
         assert first["n"] == 3 and first["convex"] is True and first["error"] is None
-        assert rows[1]["error"].startswith("TooFewVerticesError")
-        assert rows[2]["error"].startswith("InvalidInputError: vertices must have shape (n, 2)")
+        assert rows[1]["error"].startswith(f"TooFewVerticesError: {f}#ring 1: ")
+        assert rows[2]["error"].startswith(
+            f"InvalidInputError: {f}#ring 2: vertices must have shape (n, 2)"
+        )
         assert rows[3]["verdict"] == "not_rotatable"  # a right triangle
-        assert rows[4]["error"].startswith("InvalidInputError: invalid JSON")
+        assert rows[4]["error"].startswith(f"InvalidInputError: {broken}:1: invalid JSON")
     else:
         assert first["verdict"] == "rotatable" and first["cycle"] == "0 2 1"
         assert rows[1]["verdict"] == "" and rows[1]["error"].startswith("TooFewVerticesError")

@@ -1,152 +1,543 @@
-"""Reading polygons from files: JSON, GeoJSON, WKT and CSV (SPEC 10).
+"""Reading polygons from files and streams: JSON, GeoJSON, WKT and CSV (SPEC 2, 10).
 
-Each reader yields :class:`Item` records (an id, the source and the data, or the error met
-while reading that record): a malformed record never stops the others.
+Every reader is a generator of :class:`Item` records, one per polygon, produced lazily: a
+WKT or CSV file is read line by line (a file of any size takes memory for one record at a
+time), a JSON or GeoJSON file is parsed whole. A malformed record never stops the others:
+it becomes an item whose ``error`` names the class of the error, where it is and why::
+
+    InvalidInputError: parts.wkt:7: malformed WKT point 2: '1 x' (expected 'x y')
+    InvalidInputError: parts.geojson#feature 3: GeoJSON Feature has no geometry
+
+Formats (the file's extension chooses; other extensions are sniffed from the first bytes):
+
+``.json``
+    One ring ``[[x, y], ...]``, a list of rings, or any GeoJSON object (below). Items are
+    named ``FILE:K`` (``K`` the ring's index) and located ``FILE#ring K``.
+``.geojson``
+    A Polygon geometry, a Feature, a FeatureCollection or a GeometryCollection (only Polygon
+    geometries; holes are an error). Ids come from ``Feature.id``, else from the property
+    named by `id_field`, else ``FILE:K``; items are located ``FILE#feature K``.
+``.wkt`` (also ``.txt``)
+    One ``POLYGON`` per record, a record being a line (or several lines, while its
+    parentheses are open); a ``GEOMETRYCOLLECTION`` of polygons gives one item per member.
+    Blank lines and lines starting with ``#`` are skipped. Items are named ``FILE:K`` (``K``
+    counts the polygons of the file from 0) and located ``FILE:LINE`` (1-based).
+``.csv``
+    A header with the columns ``id``, ``x``, ``y`` (any order, other columns ignored), then
+    one row per vertex. **The rows of one polygon must be contiguous** (that is what lets a
+    big file stream); an id met again after another id is an error item naming the line.
+
+Examples
+--------
+>>> import io
+>>> from fingertrack.io import iter_csv, iter_wkt
+>>> text = "id,x,y\\na,0,0\\na,6,0\\na,2,5\\nb,0,0\\nb,x,1\\n"
+>>> [(it.id, it.data, it.error) for it in iter_csv(io.StringIO(text), "t.csv")]
+... # doctest: +NORMALIZE_WHITESPACE
+[('a', [[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]], None),
+ ('b', None, "InvalidInputError: t.csv:6: x = 'x' is not a number")]
+>>> lines = ["POLYGON ((0 0, 6 0, 2 5, 0 0))", "POLYGON ((0 0, 1 x))"]
+>>> [(it.id, it.error) for it in iter_wkt(lines, "t.wkt")]
+... # doctest: +NORMALIZE_WHITESPACE
+[('t.wkt:0', None),
+ ('t.wkt:1', "InvalidInputError: t.wkt:2: malformed WKT point 1: '1 x' (expected 'x y')")]
 """
 
 from __future__ import annotations
 
 import csv
-import io
 import json
-from collections.abc import Iterator
+import re
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from fingertrack.errors import FingertrackError
-from fingertrack.geometry import Polygon, _exterior_of_geojson
+from fingertrack.geometry import _exterior_of_geojson, _parse_wkt
 
-__all__ = ["Item", "read_polygons"]
+__all__ = [
+    "SUFFIXES",
+    "Item",
+    "expand_inputs",
+    "iter_csv",
+    "iter_file",
+    "iter_geojson",
+    "iter_polygons",
+    "iter_wkt",
+    "read_polygons",
+]
+
+#: File extensions read by :func:`iter_polygons` when it expands a directory, and their format.
+SUFFIXES: dict[str, str] = {
+    ".json": "json",
+    ".geojson": "json",
+    ".wkt": "wkt",
+    ".txt": "wkt",
+    ".csv": "csv",
+}
 
 
-def _error_text(e: BaseException) -> str:
+def _error_text(e: BaseException, location: str | None = None) -> str:
+    """``"ClassName: LOCATION: message"`` (or ``"ClassName: message"`` without a location)."""
+    if location:
+        return f"{type(e).__name__}: {location}: {e}"
     return f"{type(e).__name__}: {e}"
+
+
+def _located(cls: str, location: str, reason: str) -> str:
+    return f"{cls}: {location}: {reason}"
 
 
 @dataclass
 class Item:
-    """One polygon read from an input: its id, where it came from, and its data (or the
-    error met while reading it)."""
+    """One polygon read from an input.
+
+    Attributes
+    ----------
+    id : str
+        The polygon's id (see the module's docs for how each format names it).
+    source : str
+        The file (or stream name) it came from.
+    data : list of [x, y], Polygon or None
+        The ring (not validated yet: the analysis validates it), or None after an error.
+    error : str or None
+        ``"ClassName: LOCATION: reason"`` when the record could not be read.
+    location : str
+        Where the record is: ``FILE:LINE``, ``FILE#feature K`` or ``FILE#ring K``.
+    """
 
     id: str
     source: str
     data: Any = None
     error: str | None = None
+    location: str = ""
 
 
-# ---------------------------------------------------------------------------- reading
-def _json_items(path: Path, data: Any, id_field: str) -> Iterator[Item]:
-    src = str(path)
-    if isinstance(data, dict):
-        if data.get("type") == "FeatureCollection":
-            features = data.get("features")
-            if not isinstance(features, list):
-                yield Item(f"{src}:0", src, error="InvalidInputError: no 'features' list")
+# ---------------------------------------------------------------------------- GeoJSON / JSON
+def _is_ring(obj: Any) -> bool:
+    """Whether a JSON value is one ring (a list of points), not a list of rings."""
+    return not (
+        isinstance(obj, list)
+        and obj
+        and isinstance(obj[0], list)
+        and obj[0]
+        and isinstance(obj[0][0], list)
+    )
+
+
+def iter_geojson(obj: Any, source: str = "<data>", id_field: str = "id") -> Iterator[Item]:
+    """The polygons of a parsed JSON value: GeoJSON or coordinate lists.
+
+    Parameters
+    ----------
+    obj : dict or list
+        A GeoJSON Polygon geometry, Feature, FeatureCollection or GeometryCollection; one
+        ring ``[[x, y], ...]``; a list of rings; or a list of GeoJSON objects.
+    source : str
+        The name of the input, used in ids, locations and errors.
+    id_field : str, default "id"
+        The property naming a Feature that has no ``id``.
+
+    Yields
+    ------
+    Item
+
+    Examples
+    --------
+    >>> ring = [[0, 0], [6, 0], [2, 5], [0, 0]]
+    >>> fc = {"type": "FeatureCollection", "features": [
+    ...     {"type": "Feature", "id": 7, "geometry": {"type": "Polygon", "coordinates": [ring]}},
+    ...     {"type": "Feature", "properties": {"id": "b"}, "geometry": None}]}
+    >>> [(it.id, it.error) for it in iter_geojson(fc, "f.geojson")]
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [('7', None), ('b', 'InvalidInputError: f.geojson#feature 1: GeoJSON Feature has no geometry')]
+    >>> [it.id for it in iter_geojson([ring, ring], "r.json")]
+    ['r.json:0', 'r.json:1']
+    """
+    if isinstance(obj, Mapping):
+        kind = obj.get("type")
+        if kind in ("FeatureCollection", "GeometryCollection"):
+            key, what = (
+                ("features", "feature")
+                if kind == "FeatureCollection"
+                else ("geometries", "geometry")
+            )
+            members = obj.get(key)
+            if not isinstance(members, list):
+                loc = source
+                yield Item(
+                    source,
+                    source,
+                    error=_located("InvalidInputError", loc, f"a {kind} needs a {key!r} list"),
+                    location=loc,
+                )
                 return
-            for k, feature in enumerate(features):
-                yield _geojson_item(src, k, feature, id_field)
+            for k, member in enumerate(members):
+                yield _geojson_item(source, k, member, id_field, what)
             return
-        yield _geojson_item(src, 0, data, id_field)
+        yield _geojson_item(source, 0, obj, id_field, "feature")
         return
-    if isinstance(data, list) and data and isinstance(data[0], list) and data[0]:
-        if isinstance(data[0][0], list):  # a list of rings
-            for k, ring in enumerate(data):
-                yield Item(f"{src}:{k}", src, data=ring)
-            return
-    yield Item(f"{src}:0", src, data=data)
+    if isinstance(obj, list) and obj and all(isinstance(m, Mapping) for m in obj):
+        for k, member in enumerate(obj):
+            yield _geojson_item(source, k, member, id_field, "feature")
+        return
+    if _is_ring(obj):
+        yield Item(f"{source}:0", source, data=obj, location=f"{source}#ring 0")
+        return
+    for k, ring in enumerate(obj):
+        yield Item(f"{source}:{k}", source, data=ring, location=f"{source}#ring {k}")
 
 
-def _geojson_item(src: str, k: int, obj: Any, id_field: str) -> Item:
-    ident = f"{src}:{k}"
-    if isinstance(obj, dict):
-        if obj.get("id") is not None:
-            ident = str(obj["id"])
-        else:
-            props = obj.get("properties")
-            if isinstance(props, dict) and props.get(id_field) is not None:
-                ident = str(props[id_field])
-        try:
-            return Item(ident, src, data=_exterior_of_geojson(obj))
-        except FingertrackError as e:
-            return Item(ident, src, error=_error_text(e))
-    return Item(ident, src, error="InvalidInputError: a GeoJSON object must be a JSON object")
+def _geojson_item(source: str, k: int, obj: Any, id_field: str, what: str) -> Item:
+    ident = f"{source}:{k}"
+    location = f"{source}#{what} {k}"
+    if not isinstance(obj, Mapping):
+        if what == "feature" and isinstance(obj, list):  # a ring inside a list of features
+            return Item(ident, source, data=obj, location=location)
+        reason = f"a GeoJSON object must be a JSON object, got {type(obj).__name__}"
+        return Item(
+            ident, source, error=_located("InvalidInputError", location, reason), location=location
+        )
+    if obj.get("id") is not None:
+        ident = str(obj["id"])
+    else:
+        props = obj.get("properties")
+        if isinstance(props, Mapping) and props.get(id_field) is not None:
+            ident = str(props[id_field])
+    try:
+        return Item(ident, source, data=_exterior_of_geojson(obj), location=location)
+    except FingertrackError as e:
+        return Item(ident, source, error=_error_text(e, location), location=location)
 
 
-def _wkt_items(path: Path, text: str) -> Iterator[Item]:
-    src = str(path)
-    k = 0
-    for line in text.splitlines():
-        line = line.strip()
-        if not line or line.startswith("#"):
+# ---------------------------------------------------------------------------- WKT
+_WKT_KEYWORD = re.compile(
+    r"^\s*(POLYGON|MULTIPOLYGON|GEOMETRYCOLLECTION|POINT|MULTIPOINT|LINESTRING|"
+    r"MULTILINESTRING|LINEARRING|TRIANGLE|TIN|POLYHEDRALSURFACE)\b",
+    re.I,
+)
+_WKT_COLLECTION = re.compile(
+    r"^\s*GEOMETRYCOLLECTION\s*(?P<dim>ZM|Z|M)?\s*(?P<body>.*?)\s*$", re.I | re.S
+)
+
+
+def _split_members(inner: str) -> list[str]:
+    """Split the body of a GEOMETRYCOLLECTION at its top-level commas."""
+    members, depth, start = [], 0, 0
+    for i, ch in enumerate(inner):
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            members.append(inner[start:i])
+            start = i + 1
+    members.append(inner[start:])
+    return [m.strip() for m in members]
+
+
+def _wkt_records(lines: Iterable[str]) -> Iterator[tuple[int, str, str | None]]:
+    """``(first line, text, error)`` of each WKT record: a record ends when its parentheses
+    close; a line starting with a WKT keyword while a record is open starts a new record
+    (the open one is an error: it was cut)."""
+    text: list[str] = []
+    start = depth = 0
+    opened = False
+    line_no = 0
+    for line_no, line in enumerate(lines, start=1):
+        stripped = line.strip()
+        if not text and (not stripped or stripped.startswith("#")):
             continue
-        try:
-            yield Item(f"{src}:{k}", src, data=Polygon.from_wkt(line))
-        except FingertrackError as e:
-            yield Item(f"{src}:{k}", src, error=_error_text(e))
-        k += 1
+        if text and _WKT_KEYWORD.match(stripped):
+            yield start, " ".join(text), "unbalanced parentheses (the record is cut short)"
+            text = []
+        if not text:
+            start, depth, opened = line_no, 0, False
+        text.append(stripped)
+        for ch in stripped:
+            if ch == "(":
+                depth += 1
+                opened = True
+            elif ch == ")":
+                depth -= 1
+                if depth < 0:
+                    break
+        if depth < 0:
+            yield start, " ".join(text), "unbalanced parentheses (too many ')')"
+            text = []
+        elif depth == 0 and (opened or stripped.upper().endswith("EMPTY")):
+            yield start, " ".join(text), None
+            text = []
+    if text:
+        yield start, " ".join(text), "unbalanced parentheses (the record is cut short)"
 
 
-def _csv_items(path: Path, text: str) -> Iterator[Item]:
-    src = str(path)
-    reader = csv.reader(io.StringIO(text))
-    header = [h.strip().lower() for h in next(reader, [])]
-    if header != ["id", "x", "y"]:
-        yield Item(src, src, error=f"InvalidInputError: CSV header must be id,x,y, got {header}")
+def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
+    """The polygons of WKT text, read record by record (see the module's docs).
+
+    Parameters
+    ----------
+    lines : iterable of str
+        The text's lines, e.g. an open file (read lazily).
+    source : str
+        The name of the input, used in ids, locations and errors.
+
+    Yields
+    ------
+    Item
+        Named ``SOURCE:K`` (the polygon's index), located ``SOURCE:LINE``.
+
+    Examples
+    --------
+    >>> gc = "GEOMETRYCOLLECTION (POLYGON ((0 0, 6 0, 2 5, 0 0)), POINT (1 2))"
+    >>> for it in iter_wkt([gc], "c.wkt"):
+    ...     print(it.id, it.location, it.error)
+    c.wkt:0 c.wkt:1 None
+    c.wkt:1 c.wkt:1 InvalidInputError: c.wkt:1: member 1: expected a WKT POLYGON, got 'POINT (1 2)'
+    """
+    k = 0
+    for line_no, text, problem in _wkt_records(lines):
+        location = f"{source}:{line_no}"
+        if problem is not None:
+            error = _located("InvalidInputError", location, f"{problem}: {text[:60]!r}")
+            yield Item(f"{source}:{k}", source, error=error, location=location)
+            k += 1
+            continue
+        m = _WKT_COLLECTION.match(text)
+        if m is None:
+            members: list[tuple[str, str]] = [(location, text)]
+        else:
+            body = m.group("body")
+            if m.group("dim"):
+                reason = f"only 2-D WKT is supported, got GEOMETRYCOLLECTION {m.group('dim')}"
+                error = _located("InvalidInputError", location, reason)
+                yield Item(f"{source}:{k}", source, error=error, location=location)
+                k += 1
+                continue
+            if body.upper() == "EMPTY":
+                continue
+            inner = body[1:-1] if body.startswith("(") and body.endswith(")") else body
+            members = [
+                (f"{location}: member {j}", member)
+                for j, member in enumerate(_split_members(inner))
+            ]
+        for where, member in members:
+            try:
+                data = _parse_wkt(member)
+            except FingertrackError as e:
+                yield Item(f"{source}:{k}", source, error=_error_text(e, where), location=location)
+            else:
+                yield Item(f"{source}:{k}", source, data=data, location=location)
+            k += 1
+
+
+# ---------------------------------------------------------------------------- CSV
+def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
+    """The polygons of CSV text (columns ``id``, ``x``, ``y``), read row by row.
+
+    The rows of one polygon must be contiguous; an id that comes back after another id is
+    an error item naming the line. The item of a polygon is located at its first row.
+
+    Parameters
+    ----------
+    lines : iterable of str
+        The text's lines, e.g. a file opened with ``newline=""`` (read lazily).
+    source : str
+        The name of the input, used in locations and errors.
+
+    Yields
+    ------
+    Item
+    """
+    reader = csv.reader(lines)
+    try:
+        header = next(reader)
+    except StopIteration:
         return
-    rings: dict[str, list[list[float]]] = {}
-    bad: dict[str, str] = {}
-    for line_no, row in enumerate(reader, start=2):
+    names = [h.strip().lower() for h in header]
+    try:
+        col = [names.index(c) for c in ("id", "x", "y")]
+    except ValueError:
+        reason = f"the CSV header must have the columns id, x, y; got {header}"
+        yield Item(source, source, error=_located("InvalidInputError", f"{source}:1", reason))
+        return
+    width = max(col) + 1
+    seen: set[str] = set()
+    ident: str | None = None
+    ring: list[list[float]] = []
+    first_line = 0
+    problem: str | None = None
+
+    def finish() -> Item:
+        assert ident is not None
+        location = f"{source}:{first_line}"
+        if problem is not None:
+            return Item(ident, source, error=problem, location=location)
+        return Item(ident, source, data=ring, location=location)
+
+    for row in reader:
+        line_no = reader.line_num
         if not row or all(not c.strip() for c in row):
             continue
-        ident = row[0].strip()
-        ring = rings.setdefault(ident, [])
-        try:
-            if len(row) != 3:
-                raise ValueError(f"expected 3 fields, got {len(row)}")
-            ring.append([float(row[1]), float(row[2])])
-        except ValueError as e:
-            bad.setdefault(ident, f"InvalidInputError: line {line_no}: {e}")
-    for ident, ring in rings.items():
-        if ident in bad:
-            yield Item(ident, src, error=bad[ident])
-        else:
-            yield Item(ident, src, data=ring)
+        name = row[col[0]].strip() if len(row) > col[0] else ""
+        if name != ident:
+            if ident is not None:
+                yield finish()
+                seen.add(ident)
+            ident, ring, first_line, problem = name, [], line_no, None
+            if name in seen:
+                problem = _located(
+                    "InvalidInputError",
+                    f"{source}:{line_no}",
+                    f"the rows of id {name!r} are not contiguous (a polygon's rows must be"
+                    " consecutive)",
+                )
+            elif not name:
+                problem = _located("InvalidInputError", f"{source}:{line_no}", "empty id")
+        if problem is not None:
+            continue
+        if len(row) < width:
+            reason = f"expected {len(header)} fields, got {len(row)}"
+            problem = _located("InvalidInputError", f"{source}:{line_no}", reason)
+            continue
+        point = []
+        for axis, c in zip("xy", col[1:], strict=True):
+            cell = row[c].strip()
+            try:
+                point.append(float(cell))
+            except ValueError:
+                reason = f"{axis} = {cell!r} is not a number"
+                problem = _located("InvalidInputError", f"{source}:{line_no}", reason)
+                break
+        ring.append(point)
+    if ident is not None:
+        yield finish()
 
 
-def read_polygons(path: Path | str, id_field: str = "id") -> list[Item]:
-    """Read every polygon of one input file.
+# ---------------------------------------------------------------------------- files
+def _sniff(path: Path) -> str:
+    """The format of a file with an unknown extension, from its first bytes."""
+    with path.open("rb") as f:
+        head = f.read(4096).lstrip()
+    if head[:1] in (b"[", b"{"):
+        return "json"
+    first = head.split(b"\n", 1)[0].lower()
+    if b"," in first and b"id" in first and not _WKT_KEYWORD.match(first.decode("latin-1")):
+        return "csv"
+    return "wkt"
 
-    The format follows the extension (``.json``/``.geojson``, ``.wkt``, ``.csv``); other
-    files are read as JSON, else as WKT. A file that cannot be read gives one item with
-    its error.
+
+def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) -> Iterator[Item]:
+    """The polygons of one file, lazily (see the module's docs for the formats).
+
+    A file that cannot be read (missing, not UTF-8, not JSON) gives one error item.
 
     Parameters
     ----------
     path : path-like
         The file.
     id_field : str, default "id"
-        GeoJSON property naming a feature when it has no ``id``.
+        GeoJSON property naming a feature that has no ``id``.
+    fmt : {"json", "wkt", "csv"}, optional
+        The format; by default from the extension (:data:`SUFFIXES`), else sniffed.
 
-    Returns
-    -------
-    list of Item
+    Yields
+    ------
+    Item
     """
     path = Path(path)
     src = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        return [Item(src, src, error=f"cannot read {src}: {e.__class__.__name__}: {e}")]
-    suffix = path.suffix.lower()
-    if suffix == ".wkt":
-        return list(_wkt_items(path, text))
-    if suffix == ".csv":
-        return list(_csv_items(path, text))
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        if suffix in (".json", ".geojson") or not text.lstrip().upper().startswith("POLYGON"):
-            return [Item(src, src, error=f"InvalidInputError: invalid JSON in {src}: {e}")]
-        return list(_wkt_items(path, text))
-    return list(_json_items(path, data, id_field))
+        if fmt is None:
+            fmt = SUFFIXES.get(path.suffix.lower()) or _sniff(path)
+        if fmt == "json":
+            raw = path.read_bytes()
+        else:
+            handle = path.open(encoding="utf-8", newline="" if fmt == "csv" else None)
+    except OSError as e:
+        yield Item(
+            src, src, error=_located(type(e).__name__, src, f"cannot read: {e}"), location=src
+        )
+        return
+    if fmt == "json":
+        try:
+            data = json.loads(raw)
+        except json.JSONDecodeError as e:
+            loc = f"{src}:{e.lineno}"
+            reason = f"invalid JSON: {e.msg} (column {e.colno})"
+            yield Item(src, src, error=_located("InvalidInputError", loc, reason), location=loc)
+            return
+        except UnicodeDecodeError as e:
+            yield Item(
+                src, src, error=_located("InvalidInputError", src, f"not UTF-8: {e}"), location=src
+            )
+            return
+        yield from iter_geojson(data, src, id_field)
+        return
+    with handle:
+        reader = iter_csv(handle, src) if fmt == "csv" else iter_wkt(handle, src)
+        try:
+            yield from reader
+        except (OSError, UnicodeDecodeError) as e:
+            reason = f"cannot read further: {type(e).__name__}: {e}"
+            yield Item(src, src, error=_located("InvalidInputError", src, reason), location=src)
+
+
+def expand_inputs(inputs: Iterable[Path | str] | Path | str) -> Iterator[Path]:
+    """The files of `inputs`: files as given, directories expanded to the files with a known
+    extension (:data:`SUFFIXES`) below them, recursively, in sorted order (hidden files and
+    directories skipped)."""
+    if isinstance(inputs, (str, Path)):
+        inputs = [inputs]
+    for item in inputs:
+        path = Path(item)
+        if path.is_dir():
+            found = [
+                p
+                for p in path.rglob("*")
+                if p.suffix.lower() in SUFFIXES
+                and not any(part.startswith(".") for part in p.relative_to(path).parts)
+                and p.is_file()
+            ]
+            yield from sorted(found)
+        else:
+            yield path
+
+
+def iter_polygons(
+    inputs: Iterable[Path | str] | Path | str, id_field: str = "id"
+) -> Iterator[Item]:
+    """The polygons of any number of files and directories, lazily, in order.
+
+    Parameters
+    ----------
+    inputs : path-like or iterable of path-like
+        Files, or directories (expanded by :func:`expand_inputs`).
+    id_field : str, default "id"
+        GeoJSON property naming a feature that has no ``id``.
+
+    Yields
+    ------
+    Item
+        One per polygon; a malformed record, or a file that cannot be read, is an item with
+        its ``error`` set.
+    """
+    for path in expand_inputs(inputs):
+        yield from iter_file(path, id_field)
+
+
+def read_polygons(path: Path | str, id_field: str = "id") -> list[Item]:
+    """Every polygon of one file (or directory), as a list: ``list(iter_polygons(path))``.
+
+    Examples
+    --------
+    >>> import json, tempfile, os
+    >>> d = tempfile.mkdtemp()
+    >>> p = os.path.join(d, "t.json")
+    >>> with open(p, "w") as f:
+    ...     json.dump([[[0, 0], [6, 0], [2, 5]], [[0, 0], [1, 1]]], f)
+    >>> [item.data for item in read_polygons(p)]
+    [[[0, 0], [6, 0], [2, 5]], [[0, 0], [1, 1]]]
+    """
+    return list(iter_polygons(path, id_field))

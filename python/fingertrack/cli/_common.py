@@ -16,7 +16,7 @@ from fingertrack.errors import FingertrackError
 from fingertrack.geometry import Polygon
 from fingertrack.io import Item, _error_text
 
-__all__ = ["FIELDS", "TABLE_COLUMNS", "analyse_polygon", "render_table"]
+__all__ = ["BATCH_FIELDS", "FIELDS", "TABLE_COLUMNS", "analyse_polygon", "render_table"]
 
 #: Row fields of ``analyze`` output, in order.
 FIELDS = (
@@ -28,6 +28,22 @@ FIELDS = (
     "reason",
     "cycle",
     "direction",
+    "rotation_per_lap",
+    "slack",
+    "n_pairs",
+    "seconds",
+    "error",
+)
+
+#: Row fields of ``batch`` output, in order (SPEC 10): the batch engine gives no ``reason``
+#: nor ``direction`` (``analyze`` does).
+BATCH_FIELDS = (
+    "id",
+    "source",
+    "n",
+    "convex",
+    "verdict",
+    "cycle",
     "rotation_per_lap",
     "slack",
     "n_pairs",
@@ -53,7 +69,7 @@ TABLE_COLUMNS = (
 
 # ---------------------------------------------------------------------------- analysis
 def analyse_polygon(
-    ident: str, source: str, data: Any, max_length: int = 9
+    ident: str, source: str, data: Any, max_length: int = 9, location: str = ""
 ) -> tuple[dict[str, Any], Analysis | None]:
     """One output row for one polygon (its fields are :data:`FIELDS`), and its analysis.
 
@@ -65,11 +81,14 @@ def analyse_polygon(
         The polygon.
     max_length : int, default 9
         Longest cycle searched (see :func:`fingertrack.analyze`).
+    location : str, optional
+        Where the polygon is (``FILE:LINE``, ``FILE#feature K``), named in its error.
 
     Returns
     -------
     row : dict
-        ``error`` is None when the polygon was analysed, else ``"ClassName: message"``.
+        ``error`` is None when the polygon was analysed, else
+        ``"ClassName: LOCATION: message"`` (``"ClassName: message"`` without a location).
     analysis : Analysis or None
         None when the polygon failed.
 
@@ -78,8 +97,8 @@ def analyse_polygon(
     >>> row, a = analyse_polygon("t", "-", [[0, 0], [6, 0], [2, 5]])
     >>> row["n"], row["convex"], row["verdict"], row["cycle"], row["error"]
     (3, True, 'rotatable', [0, 2, 1], None)
-    >>> analyse_polygon("bad", "-", [[0, 0], [1, 1]])[0]["error"]
-    'TooFewVerticesError: polygon needs at least 3 vertices, got 2'
+    >>> analyse_polygon("bad", "-", [[0, 0], [1, 1]], location="f.wkt:3")[0]["error"]
+    'TooFewVerticesError: f.wkt:3: polygon needs at least 3 vertices, got 2'
     """
     row: dict[str, Any] = dict.fromkeys(FIELDS)
     row.update(id=ident, source=source)
@@ -98,19 +117,25 @@ def analyse_polygon(
                 slack=a.cycle.slack,
             )
     except FingertrackError as e:
-        row["error"] = _error_text(e)
+        row["error"] = _one_line(_error_text(e, location))
     row["seconds"] = time.perf_counter() - start
     return row, a
 
 
+def _one_line(text: str) -> str:
+    """Error texts stay on one line (one output row is one line of JSONL or CSV)."""
+    return " ".join(text.splitlines())
+
+
 def _rows(items: Iterable[Item], max_length: int) -> Iterator[dict[str, Any]]:
+    """``analyze`` rows of items, one at a time."""
     for item in items:
         if item.error is not None:
             row: dict[str, Any] = dict.fromkeys(FIELDS)
-            row.update(id=item.id, source=item.source, error=item.error, seconds=0.0)
+            row.update(id=item.id, source=item.source, error=_one_line(item.error), seconds=0.0)
             yield row
         else:
-            yield analyse_polygon(item.id, item.source, item.data, max_length)[0]
+            yield analyse_polygon(item.id, item.source, item.data, max_length, item.location)[0]
 
 
 # ---------------------------------------------------------------------------- output
@@ -157,21 +182,31 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def _write(rows: list[dict[str, Any]], fmt: str, out: Any) -> None:
+def _json_row(row: dict[str, Any]) -> str:
+    return json.dumps({k: _jsonable(v) for k, v in row.items()})
+
+
+def _write(rows: Iterable[dict[str, Any]], fmt: str, out: Any) -> None:
+    """Write rows as a table, a JSON list, JSON lines or CSV; JSONL and CSV rows are written
+    as they come (the table and the JSON list need them all)."""
     if fmt == "table":
-        out.write(render_table(rows, TABLE_COLUMNS) + "\n")
+        out.write(render_table(list(rows), TABLE_COLUMNS) + "\n")
     elif fmt == "json":
         clean = [{k: _jsonable(v) for k, v in r.items()} for r in rows]
         out.write(json.dumps(clean, indent=2) + "\n")
     elif fmt == "jsonl":
         for r in rows:
-            out.write(json.dumps({k: _jsonable(v) for k, v in r.items()}) + "\n")
+            out.write(_json_row(r) + "\n")
     else:
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow(FIELDS)
         for r in rows:
-            writer.writerow(_csv_cells(r))
+            writer.writerow(_csv_cells(r, FIELDS))
 
 
-def _csv_cells(row: dict[str, Any]) -> list[Any]:
-    return ["" if row.get(c) is None else _cell(row[c]) if c == "cycle" else row[c] for c in FIELDS]
+def _csv_cells(row: dict[str, Any], fields: Sequence[str] = FIELDS) -> list[Any]:
+    """A row's CSV cells: empty for missing values, the cycle as space-separated edges."""
+    return [
+        "" if row.get(c) is None else _cell(row[c]) if c == "cycle" else _jsonable(row[c])
+        for c in fields
+    ]

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import click
 
 from fingertrack.cli._common import _rows, _write
-from fingertrack.io import read_polygons
+from fingertrack.io import iter_polygons
 
 __all__ = ["analyze_command"]
 
@@ -21,7 +23,7 @@ __all__ = ["analyze_command"]
     type=click.Choice(["table", "json", "jsonl", "csv"]),
     default="table",
     show_default=True,
-    help="Output format.",
+    help="Output format (jsonl and csv rows are printed as they are computed).",
 )
 @click.option(
     "--id-field",
@@ -29,14 +31,29 @@ __all__ = ["analyze_command"]
     show_default=True,
     help="GeoJSON property naming a feature that has no id.",
 )
-@click.option("--max-length", default=9, show_default=True, help="Longest cycle searched.")
+@click.option(
+    "--max-length",
+    type=click.IntRange(min=1),
+    default=9,
+    show_default=True,
+    help="Longest cycle searched.",
+)
 def analyze_command(files: tuple[Path, ...], fmt: str, id_field: str, max_length: int) -> None:
-    """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV)."""
-    items = [item for path in files for item in read_polygons(path, id_field)]
-    rows = list(_rows(items, max_length))
-    out = click.get_text_stream("stdout")
-    _write(rows, fmt, out)
-    failed = sum(1 for r in rows if r["error"])
-    if failed:
-        click.echo(f"{failed} of {len(rows)} polygon(s) failed", err=True)
+    """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV files, or directories).
+
+    One row per polygon, with its verdict and certificate, or its error (naming the file
+    and the line or feature). Exit status 0 when every polygon was analysed, 1 when some
+    failed, 2 for a usage error.
+    """
+    counts = {"rows": 0, "failed": 0}
+
+    def counted() -> Iterator[dict[str, Any]]:
+        for row in _rows(iter_polygons(files, id_field), max_length):
+            counts["rows"] += 1
+            counts["failed"] += row["error"] is not None
+            yield row
+
+    _write(counted(), fmt, click.get_text_stream("stdout"))
+    if counts["failed"]:
+        click.echo(f"{counts['failed']} of {counts['rows']} polygon(s) failed", err=True)
         sys.exit(1)

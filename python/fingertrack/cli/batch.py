@@ -1,26 +1,228 @@
-"""``fingertrack batch``: many polygons, in parallel, streamed to a JSONL or CSV file."""
+"""``fingertrack batch``: many polygons, in parallel, streamed to a JSONL or CSV file.
+
+The inputs are read lazily (:func:`fingertrack.io.iter_polygons`) and cut into chunks of at
+most ``--chunk`` polygons and :data:`CHUNK_VERTICES` vertices; each chunk goes to
+:func:`fingertrack.analyze_batch` as flat coordinates and ring offsets (the engine releases
+the GIL and runs on ``--workers`` threads) while the next chunk is read, or, with
+``--scheduler``, to :func:`fingertrack.dask.map_batch` on a dask cluster. At most a few
+chunks are held at a time, so the memory does not grow with the number of polygons (only a
+set of the ids of a CSV file, to check that its rows are contiguous, and with ``--resume``
+the keys of the rows already written). The rows are written in input order.
+"""
 
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import sys
+from collections import Counter, deque
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import click
 import numpy as np
-from tqdm import tqdm
+from numpy.typing import NDArray
 
-from fingertrack.analysis import analyze_batch
-from fingertrack.cli._common import FIELDS, _csv_cells, _jsonable
+from fingertrack.analysis import BatchResult, analyze_batch
+from fingertrack.cli._common import BATCH_FIELDS, _csv_cells, _json_row, _one_line
 from fingertrack.errors import FingertrackError
 from fingertrack.geometry import Polygon, as_coordinates
-from fingertrack.io import Item, _error_text, read_polygons
+from fingertrack.io import Item, _error_text, expand_inputs, iter_file
 
-__all__ = ["batch"]
+__all__ = ["CHUNK_VERTICES", "EXIT_INTERRUPTED", "batch"]
+
+#: The most vertices of one chunk (a polygon bigger than this is a chunk of its own).
+CHUNK_VERTICES = 1_000_000
+
+#: Exit status after Ctrl-C (the rows written so far are complete; ``--resume`` continues).
+EXIT_INTERRUPTED = 130
+
+_Key = tuple[str, str]
 
 
+@dataclass
+class _Chunk:
+    """Rows of a chunk (filled in when its result comes back) and its engine input."""
+
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    locations: list[str] = field(default_factory=list)
+    slots: list[int] = field(default_factory=list)  # rows that go to the engine
+    rings: list[NDArray[np.float64]] = field(default_factory=list)
+    n_vertices: int = 0
+
+    def add(self, item: Item) -> None:
+        row: dict[str, Any] = dict.fromkeys(BATCH_FIELDS)
+        row.update(id=item.id, source=item.source)
+        error = item.error
+        if error is None:
+            data = item.data.vertices if isinstance(item.data, Polygon) else item.data
+            try:
+                ring = as_coordinates(data)
+            except FingertrackError as e:
+                error = _error_text(e, item.location)
+            else:
+                if (ring.ndim == 2 and ring.shape[1] == 2) or ring.size == 0:
+                    ring = ring.reshape(-1, 2)
+                    self.slots.append(len(self.rows))
+                    self.locations.append(item.location)
+                    self.rings.append(ring)
+                    self.n_vertices += len(ring)
+                else:  # a bad shape would spoil the whole chunk: the extension names it
+                    error = _shape_error(ring, item.location)
+        if error is not None:
+            row.update(error=_one_line(error), seconds=0.0)
+        self.rows.append(row)
+
+    def engine_input(self) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """``(coords (N, 2) float64, offsets (M + 1,) int64)`` of the chunk's rings."""
+        sizes = [len(r) for r in self.rings]
+        coords = np.concatenate(self.rings) if self.rings else np.zeros((0, 2))
+        offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
+        np.cumsum(sizes, out=offsets[1:])
+        self.rings = []  # the flat copy is all the engine needs
+        return coords, offsets
+
+    def finish(self, result: BatchResult) -> list[dict[str, Any]]:
+        """The chunk's rows, completed with the engine's result."""
+        if len(result) != len(self.slots):
+            raise click.ClickException(
+                f"the batch engine returned {len(result)} rows for {len(self.slots)} polygons"
+            )
+        messages = {r: (cls, msg) for r, cls, msg in result.errors}
+        n, convex, n_pairs = result.n.tolist(), result.convex.tolist(), result.n_pairs.tolist()
+        verdicts, seconds = result.verdicts(), result.seconds.tolist()
+        rot, slack = result.rotation_per_lap.tolist(), result.slack.tolist()
+        for r, slot in enumerate(self.slots):
+            row = self.rows[slot]
+            row["seconds"] = seconds[r]
+            err = messages.get(r)
+            if err is not None:
+                row["error"] = _one_line(f"{err[0]}: {self.locations[r]}: {err[1]}")
+                continue
+            cycle = list(result.cycle(r))
+            row.update(
+                n=n[r],
+                convex=convex[r],
+                verdict=verdicts[r],
+                cycle=cycle or None,
+                rotation_per_lap=rot[r] if cycle else None,
+                slack=slack[r] if cycle else None,
+                n_pairs=n_pairs[r],
+            )
+        return self.rows
+
+
+def _shape_error(ring: NDArray[np.float64], location: str) -> str:
+    try:
+        Polygon(ring)
+    except FingertrackError as e:
+        return _error_text(e, location)
+    return f"InvalidInputError: {location}: not an (n, 2) array"  # pragma: no cover
+
+
+def _chunks(items: Iterable[Item], skip: Callable[[Item], bool], size: int) -> Iterator[_Chunk]:
+    chunk = _Chunk()
+    for item in items:
+        if skip(item):
+            continue
+        chunk.add(item)
+        if len(chunk.rows) >= size or chunk.n_vertices >= CHUNK_VERTICES:
+            yield chunk
+            chunk = _Chunk()
+    if chunk.rows:
+        yield chunk
+
+
+def _local_results(
+    chunks: Iterable[_Chunk], workers: int | None, max_length: int
+) -> Iterator[list[dict[str, Any]]]:
+    """Rows of each chunk, in order; the engine runs on a chunk while the next one is read."""
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="fingertrack-batch") as pool:
+        pending: deque[tuple[_Chunk, Future[BatchResult]]] = deque()
+        for chunk in chunks:
+            coords, offsets = chunk.engine_input()
+            future = pool.submit(analyze_batch, coords, offsets, workers, max_length=max_length)
+            pending.append((chunk, future))
+            if len(pending) > 1:
+                done, result = pending.popleft()
+                yield done.finish(result.result())
+        while pending:
+            done, result = pending.popleft()
+            yield done.finish(result.result())
+
+
+def _dask_results(
+    chunks: Iterable[_Chunk], scheduler: str, max_length: int
+) -> Iterator[list[dict[str, Any]]]:
+    """Rows of each chunk, in order, computed on a dask cluster."""
+    map_batch = _dask_map_batch()
+    sent: deque[_Chunk] = deque()
+
+    def inputs() -> Iterator[tuple[NDArray[np.float64], NDArray[np.int64]]]:
+        for chunk in chunks:
+            sent.append(chunk)
+            yield chunk.engine_input()
+
+    for result in map_batch(inputs(), scheduler=scheduler, max_length=max_length):
+        yield sent.popleft().finish(result)
+
+
+def _dask_map_batch() -> Any:
+    try:
+        module = importlib.import_module("fingertrack.dask")
+    except ImportError as e:
+        raise click.UsageError(
+            f'--scheduler needs dask ({e}); install it with: pip install "fingertrack[dask]"'
+        ) from None
+    return module.map_batch
+
+
+# ---------------------------------------------------------------------------- resuming
+def _previous_rows(output: Path, suffix: str) -> dict[_Key, deque[bool]]:
+    """The ``(source, id)`` keys of the rows already in `output` (each with whether the row
+    is an error), after cutting a last line left unfinished by a killed run."""
+    done: dict[_Key, deque[bool]] = {}
+    if not output.exists():
+        return done
+    data = output.read_bytes()
+    end = data.rfind(b"\n") + 1
+    if end < len(data):  # a partial last row: drop it (it is computed again)
+        with output.open("r+b") as f:
+            f.truncate(end)
+        data = data[:end]
+    text = data.decode("utf-8")
+    if suffix == ".csv":
+        lines = text.splitlines()
+        if not lines:
+            return done
+        header = next(csv.reader(lines[:1]))
+        if tuple(header) != BATCH_FIELDS:
+            raise click.UsageError(
+                f"cannot resume: {output} is not a CSV of fingertrack batch (header {header})"
+            )
+        rows: Iterable[dict[str, Any]] = csv.DictReader(lines)
+    else:
+        rows = []
+        for k, line in enumerate(text.splitlines(), start=1):
+            try:
+                row = json.loads(line)
+                assert isinstance(row, dict) and "id" in row and "source" in row
+            except (ValueError, AssertionError):
+                raise click.UsageError(
+                    f"cannot resume: line {k} of {output} is not a row of fingertrack batch"
+                ) from None
+            rows.append(row)
+    for row in rows:
+        key = (str(row["source"]), str(row["id"]))
+        done.setdefault(key, deque()).append(row["error"] not in (None, ""))
+    return done
+
+
+# ---------------------------------------------------------------------------- command
 @click.command()
 @click.argument("inputs", nargs=-1, required=True, type=click.Path(path_type=Path))
 @click.option(
@@ -30,10 +232,39 @@ __all__ = ["batch"]
     required=True,
     help="Output file: .jsonl or .csv (one row per polygon).",
 )
-@click.option("--workers", type=click.IntRange(min=1), default=None, help="Threads (all cores).")
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Threads of the batch engine [default: all cores].",
+)
 @click.option("--id-field", default="id", show_default=True, help="GeoJSON id property.")
-@click.option("--max-length", default=9, show_default=True, help="Longest cycle searched.")
-@click.option("--chunk", default=10000, show_default=True, help="Polygons per parallel batch.")
+@click.option(
+    "--max-length",
+    type=click.IntRange(min=1),
+    default=9,
+    show_default=True,
+    help="Longest cycle searched.",
+)
+@click.option(
+    "--chunk",
+    type=click.IntRange(min=1),
+    default=10000,
+    show_default=True,
+    help="Polygons per parallel batch (also at most 10^6 vertices).",
+)
+@click.option(
+    "--resume",
+    is_flag=True,
+    help="Skip the polygons already in OUTPUT and append the others to it.",
+)
+@click.option(
+    "--scheduler",
+    metavar="ADDRESS",
+    default=None,
+    help='Run the chunks on a dask cluster (needs pip install "fingertrack[dask]").',
+)
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar and no summary.")
 def batch(
     inputs: tuple[Path, ...],
     output: Path,
@@ -41,82 +272,99 @@ def batch(
     id_field: str,
     max_length: int,
     chunk: int,
+    resume: bool,
+    scheduler: str | None,
+    quiet: bool,
 ) -> None:
-    """Analyse every polygon of INPUT... at scale; stream one row per polygon to OUTPUT.
+    """Analyse every polygon of INPUT... (files or directories) at scale; stream one row per
+    polygon to OUTPUT.
 
-    A bad polygon never stops the batch: its row carries the error.
+    A bad polygon never stops the batch: its row carries the error, naming the file and the
+    line or feature. Exit status 0 when every polygon was analysed, 1 when some failed, 2
+    for a usage error, 130 when interrupted (rerun with --resume to finish).
     """
     suffix = output.suffix.lower()
     if suffix not in (".jsonl", ".csv"):
         raise click.UsageError(f"the output must end in .jsonl or .csv, got {output.name!r}")
-    items = [item for path in inputs for item in read_polygons(path, id_field)]
-    failed = 0
-    with output.open("w", encoding="utf-8", newline="") as out:
-        writer = None
-        if suffix == ".csv":
-            writer = csv.writer(out, lineterminator="\n")
-            writer.writerow(FIELDS)
-        bar = tqdm(total=len(items), unit="polygon", disable=not sys.stderr.isatty())
-        for start in range(0, len(items), max(1, chunk)):
-            rows = _batch_rows(items[start : start + max(1, chunk)], workers, max_length)
-            for row in rows:
-                failed += row["error"] is not None
-                if writer is None:
-                    out.write(json.dumps({k: _jsonable(v) for k, v in row.items()}) + "\n")
-                else:
-                    writer.writerow(_csv_cells(row))
-            bar.update(len(rows))
-        bar.close()
-    click.echo(
-        f"{len(items) - failed} of {len(items)} polygon(s) analysed; wrote {output}", err=True
-    )
+    if scheduler is not None:
+        _dask_map_batch()  # a usage error now if dask is missing, before any output
+    previous = _previous_rows(output, suffix) if resume else {}
+    counts: Counter[str] = Counter()
+
+    def skip(item: Item) -> bool:
+        flags = previous.get((item.source, item.id))
+        if not flags:
+            return False
+        counts["skipped"] += 1
+        counts["failed_before"] += flags.popleft()
+        return True
+
+    target = output.resolve()
+    files = (p for p in expand_inputs(inputs) if p.resolve() != target)  # never read OUTPUT
+    items = (item for path in files for item in iter_file(path, id_field))
+    chunks = _chunks(items, skip, chunk)
+    if scheduler is None:
+        results = _local_results(chunks, workers, max_length)
+    else:
+        results = _dask_results(chunks, scheduler, max_length)
+    show_bar = not quiet and sys.stderr.isatty()
+    mode = "a" if resume and output.exists() else "w"
+    with output.open(mode, encoding="utf-8", newline="") as out:
+        write = _writer(out, suffix, header=mode == "w" or output.stat().st_size == 0)
+        try:
+            _run(results, write, out, counts, show_bar)
+        except KeyboardInterrupt:
+            out.flush()
+            click.echo(
+                f"\ninterrupted after {counts['rows']} new row(s); run the same command with"
+                " --resume to finish",
+                err=True,
+            )
+            sys.exit(EXIT_INTERRUPTED)
+    failed = counts["failed"] + counts["failed_before"]
+    total = counts["rows"] + counts["skipped"]
+    if not quiet:
+        resumed = f" ({counts['skipped']} already in {output})" if counts["skipped"] else ""
+        click.echo(
+            f"{total - failed} of {total} polygon(s) analysed{resumed}; wrote {output}", err=True
+        )
     if failed:
         sys.exit(1)
 
 
-def _batch_rows(items: list[Item], workers: int | None, max_length: int) -> list[dict[str, Any]]:
-    """Rows of one chunk: the readable rings go to :func:`fingertrack.analyze_batch`."""
-    rings: list[np.ndarray] = []
-    slots: list[int] = []
-    rows: list[dict[str, Any]] = []
-    for item in items:
-        row: dict[str, Any] = dict.fromkeys(FIELDS)
-        row.update(id=item.id, source=item.source, error=item.error)
-        if item.error is None:
-            data = item.data.vertices if isinstance(item.data, Polygon) else item.data
-            try:
-                ring = as_coordinates(data)
-            except FingertrackError as e:
-                row["error"] = _error_text(e)
-            else:
-                if (ring.ndim == 2 and ring.shape[1] == 2) or ring.size == 0:
-                    slots.append(len(rows))
-                    rings.append(ring.reshape(-1, 2))
-                else:  # a bad shape would spoil the whole chunk: the extension names it
-                    row["error"] = _shape_error(ring)
-        if row["error"] is not None:
-            row["seconds"] = 0.0
-        rows.append(row)
-    if rings:
-        b = analyze_batch(rings, workers=workers, max_length=max_length)
-        for k, cell in zip(slots, b.to_list(), strict=True):
-            rows[k].update(
-                n=cell["n"],
-                convex=cell["convex"],
-                verdict=None if cell["error"] else cell["verdict"],
-                cycle=cell["cycle"],
-                rotation_per_lap=cell["rotation_per_lap"],
-                slack=cell["slack"],
-                n_pairs=cell["n_pairs"],
-                seconds=cell["seconds"],
-                error=cell["error"],
-            )
-    return rows
+def _writer(out: IO[str], suffix: str, header: bool) -> Callable[[dict[str, Any]], None]:
+    if suffix == ".jsonl":
+
+        def write_json(row: dict[str, Any]) -> None:
+            out.write(_json_row(row) + "\n")
+
+        return write_json
+    writer = csv.writer(out, lineterminator="\n")
+    if header:
+        writer.writerow(BATCH_FIELDS)
+
+    def write_csv(row: dict[str, Any]) -> None:
+        writer.writerow(_csv_cells(row, BATCH_FIELDS))
+
+    return write_csv
 
 
-def _shape_error(ring: np.ndarray) -> str:
-    try:
-        Polygon(ring)
-    except FingertrackError as e:
-        return _error_text(e)
-    return "InvalidInputError: not an (n, 2) array"  # pragma: no cover - Polygon raised
+def _run(
+    results: Iterable[list[dict[str, Any]]],
+    write: Callable[[dict[str, Any]], None],
+    out: IO[str],
+    counts: Counter[str],
+    show_bar: bool,
+) -> None:
+    from tqdm import tqdm
+
+    with tqdm(unit=" polygons", disable=not show_bar, file=sys.stderr, dynamic_ncols=True) as bar:
+        for rows in results:
+            for row in rows:
+                write(row)
+                counts["failed"] += row["error"] is not None
+            out.flush()
+            counts["rows"] += len(rows)
+            bar.update(len(rows))
+            if counts["failed"]:
+                bar.set_postfix(failed=counts["failed"], refresh=False)
