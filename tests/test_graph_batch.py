@@ -81,8 +81,29 @@ def test_offsets_errors() -> None:
         ft.analyze_batch(c, [0.0, 3.0])
     with pytest.raises(errors.InvalidInputError, match="offsets are needed"):
         ft.analyze_batch(c)
-    with pytest.raises(errors.InvalidInputError, match="workers must be at least 1"):
+    with pytest.raises(errors.InvalidInputError, match="workers must be at least 1, got 0"):
         ft.analyze_batch(c, [0, 3], workers=0)
+
+
+@pytest.mark.parametrize("w", [-1, -(2**70), 0])
+def test_workers_below_one_is_an_input_error(w: int) -> None:
+    c = np.array([[0, 0], [6, 0], [2, 5]], dtype=float)
+    with pytest.raises(errors.InvalidInputError, match=f"workers must be at least 1, got {w}"):
+        ft.analyze_batch(c, [0, 3], workers=w)
+
+
+@pytest.mark.parametrize("w", [True, 2.0, "2", np.float64(1.0)])
+def test_workers_not_an_int_is_a_type_error(w: object) -> None:
+    c = np.array([[0, 0], [6, 0], [2, 5]], dtype=float)
+    with pytest.raises(errors.InvalidInputTypeError, match="workers must be an int"):
+        ft.analyze_batch(c, [0, 3], workers=w)  # type: ignore[arg-type]
+
+
+def test_workers_too_many_and_numpy_int() -> None:
+    c = np.array([[0, 0], [6, 0], [2, 5]], dtype=float)
+    with pytest.raises(errors.InvalidInputError, match="workers must be at most 4096"):
+        ft.analyze_batch(c, [0, 3], workers=2**64)
+    assert ft.analyze_batch(c, [0, 3], workers=np.int32(2)).verdicts() == ["rotatable"]
 
 
 def test_ring_list_shape_error() -> None:

@@ -559,13 +559,8 @@ def test_edge_shadows_non_string_method_is_typed() -> None:
         ft.edge_shadows([[0, 0], [6, 0], [2, 5]], method=1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.analyze_batch(T, [0, 3], workers=-1) raises OverflowError (can't convert "
-    "negative int to unsigned); expected InvalidInputError 'workers must be at least 1'",
-)
 def test_analyze_batch_negative_workers_is_typed() -> None:
-    with pytest.raises(fe.InvalidInputError, match="workers"):
+    with pytest.raises(fe.InvalidInputError, match="workers must be at least 1, got -1"):
         ft.analyze_batch(np.array([[0, 0], [6, 0], [2, 5]], dtype=float), [0, 3], workers=-1)
 
 

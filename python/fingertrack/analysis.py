@@ -79,6 +79,19 @@ def _check_search(max_length: int, budget: int | None) -> tuple[int, int | None]
     return max_length, budget
 
 
+#: Largest number of worker threads :func:`analyze_batch` accepts.
+MAX_WORKERS = 4096
+
+
+def _check_workers(workers: object) -> int:
+    w = _check_int("workers", workers)
+    if w < 1:
+        raise InvalidInputError(f"workers must be at least 1, got {w}")
+    if w > MAX_WORKERS:
+        raise InvalidInputError(f"workers must be at most {MAX_WORKERS}, got {w}")
+    return w
+
+
 @dataclass(frozen=True)
 class Contact:
     """A finger in contact: its number, its edge and its point (the polygon's own frame)."""
@@ -346,6 +359,10 @@ def find_robust_cycle(
 class Analysis:
     """The verdict of :func:`analyze` with its certificate or proof.
 
+    The fields are read from the core's answer when first accessed (the certificate, the
+    cost dict and the graphs are built on demand), so that :func:`analyze` costs little more
+    than the core's work.
+
     Attributes
     ----------
     verdict : {"rotatable", "not_rotatable", "unknown"}
@@ -363,36 +380,68 @@ class Analysis:
         What the decision really cost (expansions, exact fallbacks, fixed-point updates...).
     polygon : Polygon
         The part analysed.
+    max_length : int
+        The length bound of the search.
     """
 
-    __slots__ = (
-        "_graph",
-        "_step_graph",
-        "cost",
-        "cycle",
-        "max_length",
-        "n_arcs",
-        "n_nodes",
-        "n_pairs",
-        "polygon",
-        "reason",
-        "reason_text",
-        "verdict",
-    )
+    __slots__ = ("_cost", "_cycle", "_d", "_graph", "_step_graph", "max_length", "polygon")
 
     def __init__(self, polygon: Polygon, d: dict[str, Any], max_length: int) -> None:
         self.polygon = polygon
-        self.verdict: str = str(d["verdict"])
-        self.reason: str = str(d["reason"])
-        self.reason_text: str = str(d["reason_text"])
-        self.cycle = None if d["cycle"] is None else RobustCycle._from_core(d["cycle"])
-        self.n_pairs = int(d["n_pairs"])
-        self.n_nodes = int(d["n_nodes"])
-        self.n_arcs = int(d["n_arcs"])
-        self.cost: dict[str, Any] = dict(d["cost"])
+        self._d = d
         self.max_length = max_length
         self._graph: nx.Graph | None = None
         self._step_graph: nx.DiGraph | None = None
+
+    @property
+    def verdict(self) -> str:
+        """``"rotatable"``, ``"not_rotatable"`` or ``"unknown"``."""
+        return self._d["verdict"]  # type: ignore[no-any-return]
+
+    @property
+    def reason(self) -> str:
+        """A code of :data:`REASONS`."""
+        return self._d["reason"]  # type: ignore[no-any-return]
+
+    @property
+    def reason_text(self) -> str:
+        """One sentence explaining :attr:`reason`."""
+        return self._d["reason_text"]  # type: ignore[no-any-return]
+
+    @property
+    def n_pairs(self) -> int:
+        """Number of strict pairs."""
+        return self._d["n_pairs"]  # type: ignore[no-any-return]
+
+    @property
+    def n_nodes(self) -> int:
+        """Step graph nodes (ordered strict pairs)."""
+        return self._d["n_nodes"]  # type: ignore[no-any-return]
+
+    @property
+    def n_arcs(self) -> int:
+        """Step graph arcs."""
+        return self._d["n_arcs"]  # type: ignore[no-any-return]
+
+    @property
+    def cycle(self) -> RobustCycle | None:
+        """The certificate (a :class:`RobustCycle`) when rotatable, else None; built on first
+        access."""
+        try:
+            return self._cycle  # type: ignore[no-any-return]
+        except AttributeError:
+            c = self._d["cycle"]
+            self._cycle = None if c is None else RobustCycle._from_core(c)
+            return self._cycle  # type: ignore[no-any-return]
+
+    @property
+    def cost(self) -> dict[str, Any]:
+        """What the decision really cost (a new dict on first access, then the same one)."""
+        try:
+            return self._cost  # type: ignore[no-any-return]
+        except AttributeError:
+            self._cost = dict(self._d["cost"])
+            return self._cost  # type: ignore[no-any-return]
 
     @property
     def graph(self) -> nx.Graph:
@@ -412,22 +461,27 @@ class Analysis:
         return self._step_graph
 
     def __repr__(self) -> str:
-        cycle = "" if self.cycle is None else f", cycle={list(self.cycle.edges)}"
+        c = self._d["cycle"]
+        cycle = "" if c is None else f", cycle={[int(e) for e in c['edges']]}"
         return f"<Analysis {self.verdict} ({self.reason}){cycle}>"
 
     def to_dict(self) -> dict[str, Any]:
         """The analysis as a JSON-friendly dict (without the graphs)."""
+        cycle = self.cycle
         return {
             "verdict": self.verdict,
             "reason": self.reason,
             "reason_text": self.reason_text,
-            "cycle": None if self.cycle is None else self.cycle.to_dict(),
+            "cycle": None if cycle is None else cycle.to_dict(),
             "n_pairs": self.n_pairs,
             "n_nodes": self.n_nodes,
             "n_arcs": self.n_arcs,
             "max_length": self.max_length,
             "cost": dict(self.cost),
         }
+
+
+_core_analyze = _fingertrack.analyze
 
 
 def analyze(
@@ -438,7 +492,7 @@ def analyze(
     Parameters
     ----------
     polygon : Polygon or array_like
-        The part.
+        The part (a :class:`Polygon` is used as it is, not validated again).
     max_length : int, default 9
         Longest closed walk of the step graph searched (at most 64).
     budget : int, optional
@@ -466,9 +520,11 @@ def analyze(
     >>> ft.analyze([[0, 0], [10, 0], [-2, 3]]).verdict              # obtuse
     'not_rotatable'
     """
-    max_length, budget = _check_search(max_length, budget)
-    P = as_polygon(polygon)
-    return Analysis(P, _fingertrack.analyze(P._core, max_length, budget), max_length)
+    # fast path: the defaults (or a plain int in range) and a Polygon need no conversion
+    if type(max_length) is not int or not 1 <= max_length <= 64 or budget is not None:
+        max_length, budget = _check_search(max_length, budget)
+    P = polygon if type(polygon) is Polygon else as_polygon(polygon)
+    return Analysis(P, _core_analyze(P._core, max_length, budget), max_length)
 
 
 def step_graph(polygon: Polygon | ArrayLike) -> nx.DiGraph:
@@ -627,7 +683,8 @@ def analyze_batch(
     offsets : array_like of int, shape (M + 1,), optional
         Ring boundaries, non-decreasing, ``offsets[-1] <= N``.
     workers : int, optional
-        Threads (all cores when None; 1 runs in the calling thread).
+        Threads, from 1 to :data:`MAX_WORKERS` (all cores when None; 1 runs in the calling
+        thread).
     max_length, budget
         As for :func:`analyze`.
 
@@ -638,7 +695,9 @@ def analyze_batch(
     Raises
     ------
     InvalidInputError
-        For malformed `coords` or `offsets`, or bad options.
+        For malformed `coords` or `offsets`, or bad options (`workers` below 1, say).
+    InvalidInputTypeError
+        For a `workers` that is not an int (a bool or a float, say).
 
     Examples
     --------
@@ -652,7 +711,7 @@ def analyze_batch(
     """
     max_length, budget = _check_search(max_length, budget)
     if workers is not None:
-        workers = _check_int("workers", workers)
+        workers = _check_workers(workers)
     if offsets is None:
         if isinstance(coords, np.ndarray):
             raise InvalidInputError("offsets are needed with a flat (N, 2) coords array")
