@@ -17,7 +17,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
-from fingertrack import errors, protocols
+from fingertrack import errors, plot, protocols
 from fingertrack._fingertrack import __version__ as _core_version
 from fingertrack.analysis import (
     Analysis,
@@ -88,6 +88,7 @@ __all__ = [
     "pairing_graph",
     "pairing_table",
     "pizza_slice",
+    "plot",
     "protocols",
     "random_convex_polygon",
     "replay",

@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 
 from fingertrack.analysis import Analysis
 from fingertrack.cli._common import TABLE_COLUMNS, _jsonable, analyse_polygon, render_table
@@ -55,73 +54,6 @@ def _certificate_text(name: str, a: Analysis) -> str:
     return "\n".join(lines)
 
 
-def _draw_demo(path: Path, parts: dict[str, tuple[Polygon, Analysis]]) -> None:
-    """One panel per part: the polygon, its strict pairs (chords between edge midpoints)
-    and the certified cycle (grip centres and apexes)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, len(parts), figsize=(4 * len(parts), 4))
-    for ax, (name, (P, a)) in zip(np.atleast_1d(axes), parts.items(), strict=True):
-        v = np.vstack([P.vertices, P.vertices[:1]])
-        ax.fill(v[:, 0], v[:, 1], color="#dde6f0", edgecolor="#334", linewidth=1.2)
-        mid = (P.vertices + np.roll(P.vertices, -1, axis=0)) / 2
-        for i, j in a.graph.edges:
-            ax.plot(*zip(mid[i], mid[j], strict=True), color="#999", linewidth=0.8, ls="--")
-        if a.cycle is not None:
-            g = np.vstack([a.cycle.grip_centres, a.cycle.grip_centres[:1]])
-            ax.plot(g[:, 0], g[:, 1], "o-", color="#c33", markersize=4, linewidth=1)
-            ax.plot(a.cycle.apexes[:, 0], a.cycle.apexes[:, 1], "x", color="#36c")
-        ax.set_title(f"{name}\n{a.verdict}", fontsize=9)
-        ax.set_aspect("equal")
-        ax.axis("off")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-
-
-def _animate_demo(path: Path, P: Polygon, a: Analysis) -> None:
-    """A GIF of one lap of the certified cycle, replayed (world frame)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from fingertrack.replay import replay
-
-    assert a.cycle is not None
-    T = replay(P, a.cycle, laps=1, samples_per_step=12)
-    fig, ax = plt.subplots(figsize=(4, 4))
-    c, s = np.cos(T.phi), np.sin(T.phi)
-    world = (
-        np.einsum(
-            "nij,kj->nki", np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1), P.vertices
-        )
-        + T.t[:, None, :]
-    )
-    lo, hi = world.reshape(-1, 2).min(0), world.reshape(-1, 2).max(0)
-    pad = 0.1 * float((hi - lo).max())
-    (outline,) = ax.plot([], [], color="#334")
-    (fingers,) = ax.plot([], [], "o", color="#c33")
-    ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal")
-    ax.axis("off")
-
-    def frame(k: int) -> tuple[Any, ...]:
-        w = np.vstack([world[k], world[k][:1]])
-        outline.set_data(w[:, 0], w[:, 1])
-        fingers.set_data(T.contacts[k][:, 0], T.contacts[k][:, 1])
-        return outline, fingers
-
-    anim = FuncAnimation(fig, frame, frames=len(T.phi), blit=True)
-    anim.save(path, writer=PillowWriter(fps=12))
-    plt.close(fig)
-
-
 @click.command()
 @click.option(
     "--out",
@@ -153,11 +85,14 @@ def demo(out: Path | None, max_length: int) -> None:
             "analyses": {name: a.to_dict() for name, (_, a) in parts.items()},
         }
         (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-        _draw_demo(out / "demo.png", parts)
+        from fingertrack import plot
+
+        plot.draw_demo(parts, out / "demo.png")
         first = next(((P, a) for P, a in parts.values() if a.cycle is not None), None)
         written = ["demo.json", "demo.png"]
         if first is not None:
-            _animate_demo(out / "demo.gif", *first)
+            # one lap of the first rotatable part, with its step counter and angle
+            plot.animate(first[0], first[1].cycle, out / "demo.gif", laps=1, samples_per_step=16)
             written.append("demo.gif")
         click.echo(f"\nwrote {', '.join(str(out / w) for w in written)}")
     if any(r["error"] for r in rows):
