@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import importlib
 import json
+import shutil
 import sys
 from collections import Counter, deque
 from collections.abc import Callable, Iterable, Iterator
@@ -358,7 +359,15 @@ def _run(
 ) -> None:
     from tqdm import tqdm
 
-    with tqdm(unit=" polygons", disable=not show_bar, file=sys.stderr, dynamic_ncols=True) as bar:
+    # the size from shutil (tqdm's own probe gives -1 on some pseudo-terminals: no bar at all)
+    size = shutil.get_terminal_size((80, 24))
+    with tqdm(
+        unit=" polygons",
+        disable=not show_bar,
+        file=sys.stderr,
+        ncols=max(size.columns, 20),
+        nrows=max(size.lines, 2),
+    ) as bar:
         for rows in results:
             for row in rows:
                 write(row)
