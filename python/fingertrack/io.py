@@ -51,7 +51,7 @@ import re
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from fingertrack.errors import FingertrackError
 from fingertrack.geometry import _exterior_of_geojson, _parse_wkt
@@ -376,7 +376,19 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             return Item(ident, source, error=problem, location=location)
         return Item(ident, source, data=ring, location=location)
 
-    for row in reader:
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            break
+        except csv.Error as e:  # e.g. a NUL byte, a stray newline in a quoted field
+            location = f"{source}:{reader.line_num}"
+            reason = f"unreadable CSV row: {e}"
+            if ident is not None and problem is None:
+                problem = _located("InvalidInputError", location, reason)
+            elif ident is None:
+                yield Item(location, source, error=_located("InvalidInputError", location, reason))
+            continue
         line_no = reader.line_num
         if not row or all(not c.strip() for c in row):
             continue
@@ -454,11 +466,10 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         if fmt == "json":
             raw = path.read_bytes()
         else:
-            handle = path.open(encoding="utf-8", newline="" if fmt == "csv" else None)
+            handle = path.open("rb")
     except OSError as e:
-        yield Item(
-            src, src, error=_located(type(e).__name__, src, f"cannot read: {e}"), location=src
-        )
+        error = _located(type(e).__name__, src, f"cannot read: {e}")
+        yield Item(src, src, error=error, location=src)
         return
     if fmt == "json":
         try:
@@ -469,19 +480,31 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
             yield Item(src, src, error=_located("InvalidInputError", loc, reason), location=loc)
             return
         except UnicodeDecodeError as e:
-            yield Item(
-                src, src, error=_located("InvalidInputError", src, f"not UTF-8: {e}"), location=src
-            )
+            error = _located("InvalidInputError", src, f"not UTF-8: {e}")
+            yield Item(src, src, error=error, location=src)
             return
         yield from iter_geojson(data, src, id_field)
         return
     with handle:
-        reader = iter_csv(handle, src) if fmt == "csv" else iter_wkt(handle, src)
+        lines = _text_lines(handle)
+        reader = iter_csv(lines, src) if fmt == "csv" else iter_wkt(lines, src)
         try:
             yield from reader
-        except (OSError, UnicodeDecodeError) as e:
+        except OSError as e:
             reason = f"cannot read further: {type(e).__name__}: {e}"
             yield Item(src, src, error=_located("InvalidInputError", src, reason), location=src)
+
+
+def _text_lines(handle: IO[bytes]) -> Iterator[str]:
+    """The lines of a binary file as text: UTF-8 (a leading byte order mark dropped); a
+    byte that is not UTF-8 becomes U+FFFD, which spoils its own record only."""
+    first = True
+    for raw in handle:
+        line = raw.decode("utf-8", errors="replace")
+        if first:
+            line = line.removeprefix("\ufeff")
+            first = False
+        yield line
 
 
 def expand_inputs(inputs: Iterable[Path | str] | Path | str) -> Iterator[Path]:
