@@ -463,9 +463,9 @@ def draw(
             for k in range(m):
                 for point, text, colour, sense in (
                     (apex[k], f"$V_{{{k}}}$", _APEX, 1.0),
-                    (F[k], f"$F_{{{k}}}$", _CYCLE, -1.0),
+                    (F[k], f"$F_{{{k}}}$", _CYCLE, 1.0),
                 ):
-                    # apexes: away from the part; grip centres: into it
+                    # away from the part's centroid (grip centres lie on its boundary)
                     d = sense * (point - centroid)
                     d = d / max(float(np.hypot(d[0], d[1])), 1e-300)
                     ax.annotate(
@@ -486,15 +486,20 @@ def draw(
                         },
                     )
             for f in (*s.fixed, s.tracker):
+                # into the part (the finger on E_k sits on F_k, whose label points out)
+                d = centroid - np.asarray(f.point)
+                d = d / max(float(np.hypot(d[0], d[1])), 1e-300)
                 ax.annotate(
                     f"f{f.finger}",
                     f.point,
-                    xytext=(0, -13),
+                    xytext=(13 * d[0], 13 * d[1]),
+                    va="center",
                     textcoords="offset points",
                     ha="center",
-                    fontsize=fs - 1,
+                    fontsize=fs - 0.5,
                     color=_FIXED,
                     zorder=9,
+                    bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7},
                 )
 
     # edge numbers, outside the part
@@ -601,8 +606,16 @@ def draw_file(
     ax = fig.add_subplot()
     ax._fingertrack_own = True  # type: ignore[attr-defined]  # draw may use the whole figure
     draw(P, ax=ax, **kwargs)
-    fig.savefig(path, dpi=dpi)
+    _save(fig, path, dpi)
     return path
+
+
+def _save(fig: Figure, path: Path, dpi: int) -> None:
+    """Write `fig`; an SVG keeps its text as text (searchable, editable)."""
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        fig.savefig(path, dpi=dpi)
 
 
 def draw_demo(
@@ -693,7 +706,7 @@ def draw_demo(
         )
     if widths:
         _colorbar(fig, Normalize(0.0, top), axes)
-    fig.savefig(path, dpi=dpi)
+    _save(fig, path, dpi)
     return path
 
 
@@ -865,7 +878,7 @@ def animate(
 
     part = PolygonPatch(world[0], closed=True, fc=_FACE, ec=_OUTLINE, lw=1.8, zorder=1)
     ax.add_patch(part)
-    (mark,) = ax.plot([], [], "-", color=_OUTLINE, lw=1.0, alpha=0.6, zorder=2)
+    (mark,) = ax.plot([], [], "s", ms=5, color=_OUTLINE, zorder=2)
     circle = Circle((0, 0), 1.0, fill=False, ls="--", lw=1.1, color=_CYCLE, alpha=0.8, zorder=3)
     ax.add_patch(circle)
     (trail,) = ax.plot([], [], "-", color=_TRACKER, lw=1.2, alpha=0.6, zorder=3)
@@ -875,24 +888,21 @@ def animate(
     counter = ax.text(
         0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=10, family="monospace"
     )
-    ax.legend(
+    fig.legend(
         [
             Line2D([], [], ls="", marker="o", ms=9, color=_FIXED),
             Line2D([], [], ls="", marker="o", ms=9, color=_TRACKER),
             Line2D([], [], ls="", marker="o", ms=6, color=_CYCLE),
             Line2D([], [], ls="--", color=_CYCLE),
             Line2D([], [], ls="-", color=_TRACKER, alpha=0.6),
+            Line2D([], [], ls="", marker="s", ms=5, color=_OUTLINE),
         ],
-        ["fixed fingers", "tracker", "grip centre", "grip circle", "tracker path"],
-        loc="lower center",
-        bbox_to_anchor=(0.5, -0.01),
+        ["fixed fingers", "tracker", "grip centre", "grip circle", "tracker path", "vertex v0"],
+        loc="outside lower center",
         ncol=3,
         fontsize=9,
         frameon=False,
     )
-    centroid = P.vertices.mean(axis=0)
-    cen_w = np.stack([cs * centroid[0] - sn * centroid[1], sn * centroid[0] + cs * centroid[1]], 1)
-    cen_w = cen_w + T.t
     phi0 = float(T.phi[0])
     m = None
     c0 = trajectory_or_cycle.cycle if isinstance(trajectory_or_cycle, Analysis) else None
@@ -904,7 +914,7 @@ def animate(
     def update(k: int) -> tuple[Any, ...]:
         i = int(frames[k])
         part.set_xy(world[i])
-        mark.set_data([cen_w[i, 0], world[i, 0, 0]], [cen_w[i, 1], world[i, 0, 1]])
+        mark.set_data([world[i, 0, 0]], [world[i, 0, 1]])
         if math.isfinite(float(circ_r[i])):
             circle.set_center((float(circ_c[i, 0]), float(circ_c[i, 1])))
             circle.set_radius(float(circ_r[i]))

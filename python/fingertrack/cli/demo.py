@@ -87,12 +87,15 @@ def demo(out: Path | None, max_length: int) -> None:
         (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
         from fingertrack import plot
 
-        plot.draw_demo(parts, out / "demo.png")
-        first = next(((P, a) for P, a in parts.values() if a.cycle is not None), None)
+        plot.draw_demo(parts, out / "demo.png", extended_shadow=True)
+        first = next((k for k, (_, a) in parts.items() if a.cycle is not None), None)
         written = ["demo.json", "demo.png"]
         if first is not None:
             # one lap of the first rotatable part, with its step counter and angle
-            plot.animate(first[0], first[1].cycle, out / "demo.gif", laps=1, samples_per_step=16)
+            P, a = parts[first]
+            assert a.cycle is not None
+            title = f"{first}: robust cycle {list(a.cycle.edges)}, one lap"
+            plot.animate(P, a.cycle, out / "demo.gif", samples_per_step=16, title=title)
             written.append("demo.gif")
         click.echo(f"\nwrote {', '.join(str(out / w) for w in written)}")
     if any(r["error"] for r in rows):
