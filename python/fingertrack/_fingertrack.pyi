@@ -1,5 +1,8 @@
 # Hand-written stubs of the Rust extension fingertrack._fingertrack (crates/fingertrack-py).
 # Only the modules of the fingertrack package import it; users see fingertrack.*.
+# tests/test_stubs.py checks them against the built module: every name here exists there with
+# the same kind and parameter names, and every public name there is here. Update both when a
+# binding changes.
 
 from typing import Any
 
@@ -34,7 +37,17 @@ class Grip:
         fixed: list[tuple[int, tuple[float, float]]],
         tracker: int,
         on_edge_tol: float = ...,
+        angle_tol: float = ...,
     ) -> None: ...
+    @staticmethod
+    def from_centre(
+        polygon: Polygon,
+        centre: tuple[float, float],
+        fixed_edges: tuple[int, int],
+        tracker: int,
+        on_edge_tol: float = ...,
+        angle_tol: float = ...,
+    ) -> Grip: ...
     def edges(self) -> tuple[int, int, int]: ...
     def fixed_points(self) -> NDArray[np.float64]: ...
     def centre(self) -> tuple[float, float]: ...
