@@ -318,3 +318,27 @@ def test_animate_mp4(tmp_path: Path) -> None:
     out = tmp_path / "a.mp4"
     plot.animate(P, ft.find_robust_cycle(P), out, samples_per_step=2, dpi=30)
     assert out.stat().st_size > 0
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-12, 1e12, 1e300])
+def test_draw_extreme_scales_without_warnings(tmp_path: Path, scale: float) -> None:
+    import warnings
+
+    P = ft.Polygon(np.array(TV1, dtype=float) * scale)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow, underflow or NaN on the way
+        ax = plot.draw(P)
+    texts = {t.get_text(): t.get_position() for t in ax.texts}
+    for i in range(3):
+        x, y = texts[f"e{i}"]
+        assert math.isfinite(x) and math.isfinite(y)
+    x0, x1 = ax.get_xlim()
+    assert x0 < 0 < 6 * scale < x1
+
+
+def test_draw_non_convex_polygon() -> None:
+    P = ft.Polygon([[0, 0], [10, 0], [10, 10], [5, 3], [0, 10]])
+    assert not P.is_convex
+    ax = plot.draw(P, shadows="all", extended_shadow=True)
+    assert {f"e{i}" for i in range(5)} <= {t.get_text() for t in ax.texts}
+    assert ax.get_title().startswith(ft.analyze(P).verdict)

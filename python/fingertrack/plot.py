@@ -86,8 +86,28 @@ def _outward(P: Polygon) -> NDArray[np.float64]:
     """Unit outward normals of the edges (``-n_i``)."""
     v = P.vertices
     d = np.roll(v, -1, axis=0) - v
-    d = d / np.linalg.norm(d, axis=1)[:, None]
+    d = d / np.hypot(d[:, 0], d[:, 1])[:, None]  # hypot: no overflow or underflow
     return np.stack([d[:, 1], -d[:, 0]], axis=1)
+
+
+def _diameter(P: Polygon) -> float:
+    """``P.diameter``, or (when it overflows, at coordinates near 1e300) the same computed on
+    scaled coordinates; 1 for a degenerate value."""
+    d = float(P.diameter)
+    if math.isfinite(d) and d > 0:
+        return d
+    v = P.vertices
+    scale = float(np.abs(v).max())
+    if not math.isfinite(scale) or scale <= 0:
+        return 1.0
+    w = v / scale
+    if len(w) <= 4000:
+        diff = w[:, None, :] - w[None, :, :]
+        d = float(np.hypot(diff[..., 0], diff[..., 1]).max()) * scale
+    else:  # the bounding box's diagonal: within a factor sqrt(2)
+        ext = w.max(axis=0) - w.min(axis=0)
+        d = float(np.hypot(ext[0], ext[1])) * scale
+    return d if math.isfinite(d) and d > 0 else 1.0
 
 
 def _shadow_edges(shadows: Any, P: Polygon, cycle: RobustCycle | None) -> list[int]:
@@ -128,7 +148,7 @@ def pair_widths(
     """
     P = as_polygon(P)
     a = analysis if analysis is not None else analyze(P)
-    diameter = P.diameter if P.diameter > 0 else 1.0
+    diameter = _diameter(P)
     out: dict[tuple[int, int], float] = {}
     for i, j, d in a.graph.edges(data=True):
         rho = d.get("rho_interval")
@@ -281,7 +301,7 @@ def draw(
         ax = _new_figure((8.0, 6.0), interactive=True).add_subplot()
     fig = ax.get_figure()
     v = P.vertices
-    diameter = P.diameter if P.diameter > 0 else 1.0
+    diameter = _diameter(P)
     fs = 8.5
     extra: list[NDArray[np.float64]] = []
 
