@@ -350,3 +350,21 @@ def test_analyze_mixed_directory(mixed: tuple[Path, dict[str, Any], dict[str, st
     assert lines[0].split()[:4] == ["id", "n", "convex", "verdict"]
     assert len(lines) == 2 + total
     assert any(line.startswith("g1 ") and "rotatable" in line for line in lines)
+
+
+def test_budget_option_matches_analyze(
+    mixed: tuple[Path, dict[str, Any], dict[str, str]], tmp_path: Path
+) -> None:
+    root, good, _ = mixed
+    out = tmp_path / "o.jsonl"
+    assert run("batch", str(root), "-o", str(out), "--budget", "1")[0] == 1
+    code, text, _ = run("analyze", str(root), "--format", "jsonl", "--budget", "1")
+    assert code == 1
+    batch_rows = {f"{r['source']}|{r['id']}": r for r in read_rows(out)}
+    analyze_rows = {f"{r['source']}|{r['id']}": r for r in map(json.loads, text.splitlines())}
+    verdicts = {key: ft.analyze(ring, budget=1).verdict for key, ring in good.items()}
+    assert "unknown" in verdicts.values()
+    for key, verdict in verdicts.items():
+        assert batch_rows[key]["verdict"] == analyze_rows[key]["verdict"] == verdict, key
+    bad = run("batch", str(root), "-o", str(out), "--budget", "1", "--scheduler", "synchronous")
+    assert bad[0] == 2

@@ -69,7 +69,12 @@ TABLE_COLUMNS = (
 
 # ---------------------------------------------------------------------------- analysis
 def analyse_polygon(
-    ident: str, source: str, data: Any, max_length: int = 9, location: str = ""
+    ident: str,
+    source: str,
+    data: Any,
+    max_length: int = 9,
+    location: str = "",
+    budget: int | None = None,
 ) -> tuple[dict[str, Any], Analysis | None]:
     """One output row for one polygon (its fields are :data:`FIELDS`), and its analysis.
 
@@ -83,6 +88,8 @@ def analyse_polygon(
         Longest cycle searched (see :func:`fingertrack.analyze`).
     location : str, optional
         Where the polygon is (``FILE:LINE``, ``FILE#feature K``), named in its error.
+    budget : int, optional
+        Expansion budget of the cycle search (see :func:`fingertrack.analyze`).
 
     Returns
     -------
@@ -107,7 +114,7 @@ def analyse_polygon(
     try:
         P = data if isinstance(data, Polygon) else Polygon(data)
         row.update(n=P.n, convex=P.is_convex)
-        a = analyze(P, max_length=max_length)
+        a = analyze(P, max_length=max_length, budget=budget)
         row.update(verdict=a.verdict, reason=a.reason, n_pairs=a.n_pairs)
         if a.cycle is not None:
             row.update(
@@ -127,7 +134,9 @@ def _one_line(text: str) -> str:
     return " ".join(text.splitlines())
 
 
-def _rows(items: Iterable[Item], max_length: int) -> Iterator[dict[str, Any]]:
+def _rows(
+    items: Iterable[Item], max_length: int, budget: int | None = None
+) -> Iterator[dict[str, Any]]:
     """``analyze`` rows of items, one at a time."""
     for item in items:
         if item.error is not None:
@@ -135,7 +144,9 @@ def _rows(items: Iterable[Item], max_length: int) -> Iterator[dict[str, Any]]:
             row.update(id=item.id, source=item.source, error=_one_line(item.error), seconds=0.0)
             yield row
         else:
-            yield analyse_polygon(item.id, item.source, item.data, max_length, item.location)[0]
+            yield analyse_polygon(
+                item.id, item.source, item.data, max_length, item.location, budget
+            )[0]
 
 
 # ---------------------------------------------------------------------------- output

@@ -38,7 +38,15 @@ __all__ = ["analyze_command"]
     show_default=True,
     help="Longest cycle searched.",
 )
-def analyze_command(files: tuple[Path, ...], fmt: str, id_field: str, max_length: int) -> None:
+@click.option(
+    "--budget",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Expansion budget of the cycle search (verdict unknown when it runs out).",
+)
+def analyze_command(
+    files: tuple[Path, ...], fmt: str, id_field: str, max_length: int, budget: int | None
+) -> None:
     """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV files, or directories).
 
     One row per polygon, with its verdict and certificate, or its error (naming the file
@@ -48,7 +56,7 @@ def analyze_command(files: tuple[Path, ...], fmt: str, id_field: str, max_length
     counts = {"rows": 0, "failed": 0}
 
     def counted() -> Iterator[dict[str, Any]]:
-        for row in _rows(iter_polygons(files, id_field), max_length):
+        for row in _rows(iter_polygons(files, id_field), max_length, budget):
             counts["rows"] += 1
             counts["failed"] += row["error"] is not None
             yield row

@@ -139,14 +139,16 @@ def _chunks(items: Iterable[Item], skip: Callable[[Item], bool], size: int) -> I
 
 
 def _local_results(
-    chunks: Iterable[_Chunk], workers: int | None, max_length: int
+    chunks: Iterable[_Chunk], workers: int | None, max_length: int, budget: int | None
 ) -> Iterator[list[dict[str, Any]]]:
     """Rows of each chunk, in order; the engine runs on a chunk while the next one is read."""
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="fingertrack-batch") as pool:
         pending: deque[tuple[_Chunk, Future[BatchResult]]] = deque()
         for chunk in chunks:
             coords, offsets = chunk.engine_input()
-            future = pool.submit(analyze_batch, coords, offsets, workers, max_length=max_length)
+            future = pool.submit(
+                analyze_batch, coords, offsets, workers, max_length=max_length, budget=budget
+            )
             pending.append((chunk, future))
             if len(pending) > 1:
                 done, result = pending.popleft()
@@ -248,6 +250,12 @@ def _previous_rows(output: Path, suffix: str) -> dict[_Key, deque[bool]]:
     help="Longest cycle searched.",
 )
 @click.option(
+    "--budget",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Expansion budget of the cycle search (verdict unknown when it runs out).",
+)
+@click.option(
     "--chunk",
     type=click.IntRange(min=1),
     default=10000,
@@ -272,6 +280,7 @@ def batch(
     workers: int | None,
     id_field: str,
     max_length: int,
+    budget: int | None,
     chunk: int,
     resume: bool,
     scheduler: str | None,
@@ -287,6 +296,8 @@ def batch(
     suffix = output.suffix.lower()
     if suffix not in (".jsonl", ".csv"):
         raise click.UsageError(f"the output must end in .jsonl or .csv, got {output.name!r}")
+    if scheduler is not None and budget is not None:
+        raise click.UsageError("--budget is not available with --scheduler")
     if scheduler is not None:
         _dask_map_batch()  # a usage error now if dask is missing, before any output
     previous = _previous_rows(output, suffix) if resume else {}
@@ -305,7 +316,7 @@ def batch(
     items = (item for path in files for item in iter_file(path, id_field))
     chunks = _chunks(items, skip, chunk)
     if scheduler is None:
-        results = _local_results(chunks, workers, max_length)
+        results = _local_results(chunks, workers, max_length, budget)
     else:
         results = _dask_results(chunks, scheduler, max_length)
     show_bar = not quiet and sys.stderr.isatty()
