@@ -42,15 +42,16 @@ def test_draw_png_and_svg(tmp_path: Path, parts: Path) -> None:
         assert im.format == "PNG" and im.size == (8 * 40, 6 * 40)
     svg = tmp_path / "f.svg"
     code, _, _ = run(
-        "draw", str(parts), "--index", "1", "-o", str(svg), "--size", "5", "4", "--shadows", "0,4"
-    )
+        "draw", str(parts), "--index", "1", "-o", str(svg), "--size", "5", "4",
+        "--shadows", "0,4", "--step", "2",
+    )  # fmt: skip
     assert code == 0
     root = ET.parse(svg).getroot()
     assert root.tag == "{http://www.w3.org/2000/svg}svg"
     assert (root.get("width"), root.get("height")) == ("360pt", "288pt")
     texts = {"".join(t.itertext()).strip() for t in root.iter("{http://www.w3.org/2000/svg}text")}
     assert {f"e{i}" for i in range(6)} <= texts
-    assert {"shadow of e0", "shadow of e4"} <= texts
+    assert {"shadow of e0", "shadow of e4", "grip circle of step 2 (Prop 2.1)"} <= texts
     assert f"{parts}:1: rotatable, robust 3-cycle [0, 4, 2] (ccw)" in texts
 
 
@@ -85,6 +86,11 @@ def test_draw_errors(tmp_path: Path, parts: Path) -> None:
     assert code == 2 and "--shadows" in err
     code, _, err = run("draw", str(parts), "--index", "0", "-o", out, "--shadows", "5")
     assert code == 1 and "shadow edge 5 is out of range" in err
+    code, _, err = run("draw", str(parts), "--index", "0", "-o", out, "--step", "3")
+    assert code == 1 and "step must be in [0, 3)" in err
+    for bad in (["--size", "0", "3"], ["--max-length", "0"], ["--dpi", "5"]):
+        code, _, err = run("draw", str(parts), "-o", out, *bad)
+        assert code == 2 and bad[0] in err
     code, _, err = run("draw", str(tmp_path / "missing.json"), "-o", out)
     assert code == 1 and "cannot read" in err
     broken = tmp_path / "broken.json"

@@ -98,7 +98,13 @@ _select_options = [
         show_default=True,
         help="GeoJSON property naming a feature that has no id.",
     ),
-    click.option("--max-length", default=9, show_default=True, help="Longest cycle searched."),
+    click.option(
+        "--max-length",
+        default=9,
+        show_default=True,
+        type=click.IntRange(1, 64),
+        help="Longest cycle searched.",
+    ),
 ]
 
 
@@ -133,12 +139,21 @@ def _with_select(f: Any) -> Any:
 )
 @click.option("--pairs/--no-pairs", default=True, show_default=True, help="The pairing graph.")
 @click.option("--cycle/--no-cycle", default=True, show_default=True, help="The robust cycle.")
+@click.option(
+    "--step",
+    default=0,
+    show_default=True,
+    type=click.IntRange(0),
+    help="The cycle step whose grip circle and fingers are drawn.",
+)
 @click.option("--title", default=None, help="Figure title (default: the verdict and cycle).")
-@click.option("--dpi", default=150, show_default=True, help="Resolution of a PNG.")
+@click.option(
+    "--dpi", default=150, show_default=True, type=click.IntRange(10, 1200), help="PNG resolution."
+)
 @click.option(
     "--size",
     nargs=2,
-    type=float,
+    type=click.FloatRange(1.0, 50.0),
     default=(8.0, 6.0),
     show_default=True,
     help="Width and height in inches.",
@@ -154,6 +169,7 @@ def draw_command(
     extended_shadow: bool,
     pairs: bool,
     cycle: bool,
+    step: int,
     title: str | None,
     dpi: int,
     size: tuple[float, float],
@@ -176,6 +192,7 @@ def draw_command(
             extended_shadow=extended_shadow,
             pairs=pairs,
             cycle=cycle,
+            step=step,
             title=title if title is not None else f"{name}: {_verdict(a)}",
         )
     except FingertrackError as e:
@@ -202,8 +219,12 @@ def _verdict(a: Any) -> str:
     help="The animation: .gif, .html or .mp4 (needs ffmpeg).",
 )
 @_with_select
-@click.option("--laps", default=1, show_default=True, type=click.IntRange(1, 100))
-@click.option("--fps", default=20, show_default=True, type=click.IntRange(1, 120))
+@click.option(
+    "--laps", default=1, show_default=True, type=click.IntRange(1, 100), help="Laps of the cycle."
+)
+@click.option(
+    "--fps", default=20, show_default=True, type=click.IntRange(1, 120), help="Frames per second."
+)
 @click.option(
     "--samples-per-step",
     default=24,
@@ -211,7 +232,13 @@ def _verdict(a: Any) -> str:
     type=click.IntRange(2, 1000),
     help="Frames per step (one more for the last).",
 )
-@click.option("--dpi", default=90, show_default=True, type=click.IntRange(10, 600))
+@click.option(
+    "--dpi",
+    default=90,
+    show_default=True,
+    type=click.IntRange(10, 600),
+    help="Resolution (the frames are 5 x 5 inches).",
+)
 def animate_command(
     file: Path,
     output: Path,
