@@ -360,8 +360,14 @@ def test_budget_option_matches_analyze(
     assert run("batch", str(root), "-o", str(out), "--budget", "1")[0] == 1
     code, text, _ = run("analyze", str(root), "--format", "jsonl", "--budget", "1")
     assert code == 1
-    batch_rows = {f"{r['source']}|{r['id']}": r for r in read_rows(out)}
-    analyze_rows = {f"{r['source']}|{r['id']}": r for r in map(json.loads, text.splitlines())}
+    batch_rows: dict[str, Any] = {}
+    analyze_rows: dict[str, Any] = {}
+    for rows, keyed in (
+        (read_rows(out), batch_rows),
+        (map(json.loads, text.splitlines()), analyze_rows),
+    ):
+        for r in rows:
+            keyed.setdefault(f"{r['source']}|{r['id']}", r)  # the first "p" of c.csv
     verdicts = {key: ft.analyze(ring, budget=1).verdict for key, ring in good.items()}
     assert "unknown" in verdicts.values()
     for key, verdict in verdicts.items():
