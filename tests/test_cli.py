@@ -231,3 +231,29 @@ def test_batch_output_suffix_is_a_usage_error(tmp_path: Path) -> None:
     f.write_text(json.dumps(TRI))
     assert run("batch", str(f), "-o", str(tmp_path / "out.txt"))[0] == 2
     assert run("batch", str(f))[0] == 2
+
+
+# ---------------------------------------------------------------------------- docs
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_readme_python_snippets_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's tour runs as written (REPL transcripts with >>> show errors: skipped)."""
+    pytest.importorskip("shapely")
+    import re
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if ">>>" not in b]
+    assert len(blocks) >= 5
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {}
+    for k, block in enumerate(blocks):
+        exec(compile(block, f"README.md python block {k}", "exec"), namespace)
+
+
+def test_readme_quick_start_is_two_lines() -> None:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("## Quick start", 1)[1]
+    block = section.split("```bash\n", 1)[1].split("```", 1)[0]
+    lines = block.splitlines()
+    assert len(lines) == 2 and lines[0] == "pip install . && fingertrack demo"
