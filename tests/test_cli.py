@@ -257,3 +257,27 @@ def test_readme_quick_start_is_two_lines() -> None:
     block = section.split("```bash\n", 1)[1].split("```", 1)[0]
     lines = block.splitlines()
     assert len(lines) == 2 and lines[0] == "pip install . && fingertrack demo"
+
+
+def test_docs_cli_covers_every_command_option_field_and_status() -> None:
+    import click
+
+    from fingertrack.cli import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE
+
+    text = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+    sections = {s.split("\n", 1)[0].strip(): s for s in text.split("\n## ")[1:]}
+    for name, command in main.commands.items():
+        assert name in sections, f"docs/cli.md has no section '## {name}'"
+        for param in command.params:
+            if isinstance(param, click.Option) and param.name != "help":
+                for flag in param.opts + param.secondary_opts:
+                    assert f"`{flag}" in sections[name] or f" {flag}" in sections[name], (
+                        f"docs/cli.md, ## {name}: option {flag} is not documented"
+                    )
+    for field in set(FIELDS) | set(BATCH_FIELDS):
+        assert f"`{field}`" in text, field
+    for status in (EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED):
+        assert f"| {status} |" in sections["Exit statuses"], status
+    for cls in ("TooFewVerticesError", "SelfIntersectionError", "InternalError"):
+        code = getattr(ft.errors, cls).code
+        assert f"| {code} | `{cls}`" in sections["Errors"], cls
