@@ -342,3 +342,26 @@ def test_draw_non_convex_polygon() -> None:
     ax = plot.draw(P, shadows="all", extended_shadow=True)
     assert {f"e{i}" for i in range(5)} <= {t.get_text() for t in ax.texts}
     assert ax.get_title().startswith(ft.analyze(P).verdict)
+
+
+@pytest.mark.parametrize("coords", [TV1, TV4])
+def test_labels_do_not_overlap(coords: list[list[int]]) -> None:
+    """Readable labels: the edge numbers and the names of the apexes and blocked grip centres
+    have disjoint boxes in the rendered figure."""
+    fig = plot._new_figure((8, 6), interactive=False)
+    ax = fig.add_subplot()
+    plot.draw(coords, ax=ax)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()  # lays out and renders the text
+    renderer = canvas.get_renderer()
+    boxes = [
+        (t.get_text(), t.get_window_extent(renderer))
+        for t in ax.texts
+        if t.get_text().startswith(("e", "$F", "$V"))
+    ]
+    assert len(boxes) == len(coords) + 2 * 3
+    for k, (a, box_a) in enumerate(boxes):
+        for b, box_b in boxes[k + 1 :]:
+            assert not box_a.overlaps(box_b), (a, b)

@@ -110,6 +110,36 @@ def _diameter(P: Polygon) -> float:
     return d if math.isfinite(d) and d > 0 else 1.0
 
 
+#: Edge numbers sit this fraction of the diameter outside their edge's midpoint.
+_EDGE_LABEL_OFFSET = 0.045
+
+
+def _edge_label_positions(P: Polygon, diameter: float) -> NDArray[np.float64]:
+    return _midpoints(P) + _EDGE_LABEL_OFFSET * diameter * _outward(P)
+
+
+def _free_direction(
+    d: NDArray[np.float64],
+    point: NDArray[np.float64],
+    taken: NDArray[np.float64] | None,
+    diameter: float,
+) -> NDArray[np.float64]:
+    """A unit direction for a label next to `point`: `d`, or the first of `d` turned by 90,
+    -90 or 180 degrees whose label (about 3% of the diameter away) stays clear of the
+    `taken` positions (the edge numbers)."""
+    d = d / max(float(np.hypot(d[0], d[1])), 1e-300)
+    if taken is None or not len(taken):
+        return d
+    options = [d, np.array([-d[1], d[0]]), np.array([d[1], -d[0]]), -d]
+    clearance = []
+    for c in options:
+        p = point + 0.03 * diameter * c
+        clearance.append(float(np.hypot(*(taken - p).T).min()))
+        if clearance[-1] >= 0.06 * diameter:
+            return c
+    return options[int(np.argmax(clearance))]
+
+
 def _shadow_edges(shadows: Any, P: Polygon, cycle: RobustCycle | None) -> list[int]:
     if shadows is None:
         return []
@@ -480,14 +510,15 @@ def draw(
         )
         if labels:
             centroid = v.mean(axis=0)
+            taken = _edge_label_positions(P, diameter) if P.n <= MAX_LABELLED_EDGES else None
             for k in range(m):
-                for point, text, colour, sense in (
-                    (apex[k], f"$V_{{{k}}}$", _APEX, 1.0),
-                    (F[k], f"$F_{{{k}}}$", _CYCLE, 1.0),
+                for point, text, colour in (
+                    (apex[k], f"$V_{{{k}}}$", _APEX),
+                    (F[k], f"$F_{{{k}}}$", _CYCLE),
                 ):
-                    # away from the part's centroid (grip centres lie on its boundary)
-                    d = sense * (point - centroid)
-                    d = d / max(float(np.hypot(d[0], d[1])), 1e-300)
+                    # away from the part's centroid (grip centres lie on its boundary),
+                    # turned aside when an edge number sits there
+                    d = _free_direction(point - centroid, point, taken, diameter)
                     ax.annotate(
                         text,
                         tuple(point),
@@ -525,11 +556,11 @@ def draw(
     # edge numbers, outside the part
     if labels and P.n <= MAX_LABELLED_EDGES:
         mid, out = _midpoints(P), _outward(P)
-        off = 0.045 * diameter
-        for i in range(P.n):
+        off = _EDGE_LABEL_OFFSET * diameter
+        for i, (x, y) in enumerate(_edge_label_positions(P, diameter)):
             ax.text(
-                mid[i][0] + off * out[i][0],
-                mid[i][1] + off * out[i][1],
+                x,
+                y,
                 f"e{i}",
                 ha="center",
                 va="center",
