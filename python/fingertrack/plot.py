@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from fingertrack.analysis import Analysis, RobustCycle, analyze
 from fingertrack.errors import FingertrackError, InvalidInputError
 from fingertrack.geometry import Polygon, as_polygon, edge_shadows, extended_shadow_polygon
+from fingertrack.graph import pairing_graph
 from fingertrack.grip import Grip
 from fingertrack.replay import Trajectory, replay
 
@@ -177,10 +178,10 @@ def pair_widths(
     ([(0, 1), (0, 2), (1, 2)], True)
     """
     P = as_polygon(P)
-    a = analysis if analysis is not None else analyze(P)
+    G = analysis.graph if analysis is not None else pairing_graph(P)
     diameter = _diameter(P)
     out: dict[tuple[int, int], float] = {}
-    for i, j, d in a.graph.edges(data=True):
+    for i, j, d in G.edges(data=True):
         rho = d.get("rho_interval")
         if rho is None:
             continue
@@ -326,6 +327,8 @@ def draw(
     a = analysis if analysis is not None or not need else analyze(P)
     c = a.cycle if a is not None else None
     shadow_list = _shadow_edges(shadows, P, c)
+    if cycle and c is not None and not 0 <= step < len(c.edges):
+        raise InvalidInputError(f"step must be in [0, {len(c.edges)}), got {step}")
     own = ax is None or bool(getattr(ax, "_fingertrack_own", False))
     if ax is None:
         ax = _new_figure((8.0, 6.0), interactive=True).add_subplot()
@@ -402,8 +405,6 @@ def draw(
     # certified cycle
     if cycle and c is not None:
         m = len(c.edges)
-        if not 0 <= step < m:
-            raise InvalidInputError(f"step must be in [0, {m}), got {step}")
         apex = np.asarray(c.apexes, dtype=np.float64)
         F = np.asarray(c.grip_centres, dtype=np.float64)
         sign = 1.0 if c.direction == "ccw" else -1.0
