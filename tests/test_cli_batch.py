@@ -374,3 +374,47 @@ def test_budget_option_matches_analyze(
         assert batch_rows[key]["verdict"] == analyze_rows[key]["verdict"] == verdict, key
     bad = run("batch", str(root), "-o", str(out), "--budget", "1", "--scheduler", "synchronous")
     assert bad[0] == 2
+
+
+def test_batch_progress_bar_on_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    batch_module = importlib.import_module("fingertrack.cli.batch")
+    monkeypatch.setattr(batch_module, "_stderr_is_terminal", lambda: True)
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([TRI, SQUARE, [[0, 0], [1, 1]]]))
+    out = tmp_path / "o.jsonl"
+    code, _, err = run("batch", str(f), "-o", str(out))
+    assert code == 1 and "3 polygons" in err and "failed=1" in err
+    code, _, err = run("batch", str(f), "-o", str(out), "--quiet")
+    assert code == 1 and err == ""
+
+
+def test_batch_interrupted_exits_130_and_resumes(
+    mixed: tuple[Path, dict[str, Any], dict[str, str]],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    batch_module = importlib.import_module("fingertrack.cli.batch")
+    real = batch_module._local_results
+
+    def interrupted(*args: Any) -> Any:
+        for k, rows in enumerate(real(*args)):
+            if k == 2:
+                raise KeyboardInterrupt
+            yield rows
+
+    monkeypatch.setattr(batch_module, "_local_results", interrupted)
+    root, good, bad = mixed
+    out = tmp_path / "o.csv"
+    code, _, err = run("batch", str(root), "-o", str(out), "--chunk", "3")
+    assert code == 130 and "interrupted after 6 new row(s)" in err and "--resume" in err
+    assert len(read_rows(out)) == 6  # two whole chunks, flushed
+    monkeypatch.setattr(batch_module, "_local_results", real)
+    assert run("batch", str(root), "-o", str(out), "--resume")[0] == 1
+    check_rows(read_rows(out), good, bad)
+
+
+def test_batch_unwritable_output_is_a_usage_error(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps(TRI))
+    code, _, err = run("batch", str(f), "-o", str(tmp_path / "no" / "such" / "o.jsonl"))
+    assert code == 2 and "cannot write" in err

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -61,7 +62,13 @@ def analyze_command(
             counts["failed"] += row["error"] is not None
             yield row
 
-    _write(counted(), fmt, click.get_text_stream("stdout"))
+    try:
+        _write(counted(), fmt, click.get_text_stream("stdout"))
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. `fingertrack analyze big.csv | head`: stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        sys.exit(1)
     if counts["failed"]:
         click.echo(f"{counts['failed']} of {counts['rows']} polygon(s) failed", err=True)
         sys.exit(1)

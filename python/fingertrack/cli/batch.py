@@ -187,42 +187,64 @@ def _dask_map_batch() -> Any:
 # ---------------------------------------------------------------------------- resuming
 def _previous_rows(output: Path, suffix: str) -> dict[_Key, deque[bool]]:
     """The ``(source, id)`` keys of the rows already in `output` (each with whether the row
-    is an error), after cutting a last line left unfinished by a killed run."""
+    is an error), read line by line; a last line left unfinished by a killed run is cut off
+    the file (after the file is known to be an output of ``batch``)."""
     done: dict[_Key, deque[bool]] = {}
     if not output.exists():
         return done
-    data = output.read_bytes()
-    end = data.rfind(b"\n") + 1
-    if end < len(data):  # a partial last row: drop it (it is computed again)
-        with output.open("r+b") as f:
-            f.truncate(end)
-        data = data[:end]
-    text = data.decode("utf-8")
+    partial = 0
+
+    def lines(f: IO[bytes]) -> Iterator[str]:
+        nonlocal partial
+        for raw in f:
+            if not raw.endswith(b"\n"):  # only the last line can lack its newline
+                partial = len(raw)
+                return
+            yield raw.decode("utf-8", errors="replace")
+
+    try:
+        with output.open("rb") as f:
+            for key, failed in _keys(lines(f), output, suffix):
+                done.setdefault(key, deque()).append(failed)
+        if partial:
+            with output.open("r+b") as g:
+                g.truncate(output.stat().st_size - partial)
+    except OSError as e:
+        raise click.UsageError(f"cannot resume from {output}: {e}") from None
+    return done
+
+
+def _keys(lines: Iterator[str], output: Path, suffix: str) -> Iterator[tuple[_Key, bool]]:
+    """``((source, id), failed)`` of each row of a ``batch`` output."""
     if suffix == ".csv":
-        lines = text.splitlines()
-        if not lines:
-            return done
-        header = next(csv.reader(lines[:1]))
+        reader = csv.reader(lines)
+        header = next(reader, None)
+        if header is None:
+            return
         if tuple(header) != BATCH_FIELDS:
             raise click.UsageError(
                 f"cannot resume: {output} is not a CSV of fingertrack batch (header {header})"
             )
-        rows: Iterable[dict[str, Any]] = csv.DictReader(lines)
-    else:
-        rows = []
-        for k, line in enumerate(text.splitlines(), start=1):
-            try:
-                row = json.loads(line)
-                assert isinstance(row, dict) and "id" in row and "source" in row
-            except (ValueError, AssertionError):
+        at = {name: k for k, name in enumerate(header)}
+        for cells in reader:
+            if len(cells) != len(header):
                 raise click.UsageError(
-                    f"cannot resume: line {k} of {output} is not a row of fingertrack batch"
-                ) from None
-            rows.append(row)
-    for row in rows:
-        key = (str(row["source"]), str(row["id"]))
-        done.setdefault(key, deque()).append(row["error"] not in (None, ""))
-    return done
+                    f"cannot resume: line {reader.line_num} of {output} is not a row of"
+                    " fingertrack batch"
+                )
+            key = (cells[at["source"]], cells[at["id"]])
+            yield key, cells[at["error"]] != ""
+        return
+    for k, line in enumerate(lines, start=1):
+        try:
+            row = json.loads(line)
+            if not (isinstance(row, dict) and "id" in row and "source" in row):
+                raise ValueError(line)
+        except ValueError:
+            raise click.UsageError(
+                f"cannot resume: line {k} of {output} is not a row of fingertrack batch"
+            ) from None
+        yield (str(row["source"]), str(row["id"])), row.get("error") is not None
 
 
 # ---------------------------------------------------------------------------- command
@@ -319,9 +341,13 @@ def batch(
         results = _local_results(chunks, workers, max_length, budget)
     else:
         results = _dask_results(chunks, scheduler, max_length)
-    show_bar = not quiet and sys.stderr.isatty()
+    show_bar = not quiet and _stderr_is_terminal()
     mode = "a" if resume and output.exists() else "w"
-    with output.open(mode, encoding="utf-8", newline="") as out:
+    try:
+        out = output.open(mode, encoding="utf-8", newline="")
+    except OSError as e:
+        raise click.UsageError(f"cannot write {output}: {e}") from None
+    with out:
         write = _writer(out, suffix, header=mode == "w" or output.stat().st_size == 0)
         try:
             _run(results, write, out, counts, show_bar)
@@ -333,6 +359,11 @@ def batch(
                 err=True,
             )
             sys.exit(EXIT_INTERRUPTED)
+        except OSError as e:  # e.g. the disk is full
+            raise click.ClickException(
+                f"cannot write {output} after {counts['rows']} row(s): {e}; free some space"
+                " and run the same command with --resume"
+            ) from None
     failed = counts["failed"] + counts["failed_before"]
     total = counts["rows"] + counts["skipped"]
     if not quiet:
@@ -342,6 +373,10 @@ def batch(
         )
     if failed:
         sys.exit(1)
+
+
+def _stderr_is_terminal() -> bool:
+    return sys.stderr.isatty()
 
 
 def _writer(out: IO[str], suffix: str, header: bool) -> Callable[[dict[str, Any]], None]:
