@@ -31,7 +31,7 @@ pub struct Polygon {
     vertices: Vec<Point>,
     input_reversed: bool,
     /// canonical edge -> first input edge it covers
-    input_edge: Vec<usize>,
+    input_edge: InputEdges,
     convex: bool,
     well_scaled: bool,
 }
@@ -64,20 +64,47 @@ impl Polygon {
     /// assert_eq!(p.n(), 4);
     /// ```
     pub fn with_options(coords: &[[f64; 2]], opts: PolygonOptions) -> Result<Self> {
-        for (index, c) in coords.iter().enumerate() {
-            if !c[0].is_finite() || !c[1].is_finite() {
-                return Err(Error::NonFiniteCoordinate {
-                    index,
-                    x: c[0],
-                    y: c[1],
-                });
-            }
+        let mut finite = true;
+        for c in coords {
+            finite &= c[0].is_finite() & c[1].is_finite();
+        }
+        if !finite {
+            let (index, c) = coords
+                .iter()
+                .enumerate()
+                .find(|(_, c)| !(c[0].is_finite() && c[1].is_finite()))
+                .unwrap_or((0, &[f64::NAN, f64::NAN]));
+            return Err(Error::NonFiniteCoordinate {
+                index,
+                x: c[0],
+                y: c[1],
+            });
         }
         let mut n = coords.len();
         if n >= 2 && coords[0] == coords[n - 1] {
             n -= 1; // closing vertex
         }
         let pts: Vec<Point> = coords[..n].iter().map(|c| Point::new(c[0], c[1])).collect();
+        if n >= 3 {
+            if let Some(ccw) = strictly_convex_turning_once(&pts) {
+                // one pass of exact orientation tests proved a strictly convex, simple
+                // polygon (so its vertices are distinct and no angle is straight)
+                let (vertices, input_edge) = if ccw {
+                    (pts, InputEdges::Identity)
+                } else {
+                    let v: Vec<Point> = (0..n).map(|i| pts[(n - i) % n]).collect();
+                    (v, InputEdges::Reversed)
+                };
+                return Ok(Self::finish(vertices, !ccw, input_edge, true));
+            }
+        }
+        Self::validate_general(pts, opts)
+    }
+
+    /// The general validation (any input, including every non-convex or degenerate one):
+    /// duplicates by sorting, straight angles, convexity, and a sweep for simplicity.
+    fn validate_general(pts: Vec<Point>, opts: PolygonOptions) -> Result<Self> {
+        let n = pts.len();
         check_duplicates(&pts)?;
         if n < 3 {
             return Err(Error::TooFewVertices { got: n });
@@ -107,7 +134,7 @@ impl Polygon {
         };
         let (vertices, input_edge) = if ccw {
             let v: Vec<Point> = kept.iter().map(|&k| pts[k]).collect();
-            (v, kept.clone())
+            (v, kept)
         } else {
             // v_i = w_{k_{(m-i) mod m}}; edge i runs from kept[(m-i)%m] back to kept[m-i-1]
             let v: Vec<Point> = (0..m).map(|i| pts[kept[(m - i) % m]]).collect();
@@ -119,16 +146,33 @@ impl Polygon {
                 .collect();
             (v, e)
         };
+        Ok(Self::finish(
+            vertices,
+            !ccw,
+            InputEdges::Explicit(input_edge),
+            convex,
+        ))
+    }
+
+    fn finish(
+        vertices: Vec<Point>,
+        input_reversed: bool,
+        input_edge: InputEdges,
+        convex: bool,
+    ) -> Self {
         let (lo, hi) = WELL_SCALED_RANGE;
         let ok = |x: f64| x == 0.0 || (lo..=hi).contains(&x.abs());
-        let well_scaled = vertices.iter().all(|v| ok(v.x) && ok(v.y));
-        Ok(Polygon {
+        let mut well_scaled = true;
+        for v in &vertices {
+            well_scaled &= ok(v.x) & ok(v.y);
+        }
+        Polygon {
             vertices,
-            input_reversed: !ccw,
+            input_reversed,
             input_edge,
             convex,
             well_scaled,
-        })
+        }
     }
 
     /// Number of vertices (and edges).
@@ -204,7 +248,12 @@ impl Polygon {
     /// collinear vertices were merged).
     #[inline]
     pub fn input_index(&self, i: usize) -> usize {
-        self.input_edge[i % self.input_edge.len()]
+        let n = self.n();
+        match &self.input_edge {
+            InputEdges::Identity => i % n,
+            InputEdges::Reversed => n - 1 - i % n,
+            InputEdges::Explicit(e) => e[i % e.len()],
+        }
     }
 
     /// Area (shoelace, f64, positive).
@@ -254,6 +303,58 @@ impl Polygon {
                 .max((hull[j % h] - b).norm());
         }
         best
+    }
+}
+
+/// How canonical edges map to the caller's edges.
+#[derive(Debug, Clone, PartialEq)]
+enum InputEdges {
+    /// Canonical edge `i` is input edge `i`.
+    Identity,
+    /// Clockwise input without merged vertices: canonical edge `i` is input edge `n - 1 - i`.
+    Reversed,
+    /// Any other case: the table.
+    Explicit(Vec<usize>),
+}
+
+/// One pass over the vertices: `Some(ccw)` when every turn is strictly left (or every turn
+/// strictly right) and the edge directions turn exactly once around, decided exactly; such a
+/// closed polygon is strictly convex and simple (its edge directions are strictly monotone
+/// over one revolution), so its vertices are distinct and no angle is straight. `None`
+/// otherwise (the general validation then decides).
+///
+/// The turning is counted as the crossings of direction angle 0, with half 0 = `[0, pi)`
+/// and half 1 = `[pi, 2 pi)` from the exact signs of coordinate differences: each turn of a
+/// one-signed polygon is below `pi`, so the direction crosses angle 0 exactly when it passes
+/// from half 1 to half 0 (left turns) or from half 0 to half 1 (right turns).
+fn strictly_convex_turning_once(pts: &[Point]) -> Option<bool> {
+    let n = pts.len();
+    let half = |p: &Point, q: &Point| {
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        !(dy > 0.0 || (dy == 0.0 && dx > 0.0))
+    };
+    let (mut left, mut right, mut up, mut down) = (0usize, 0usize, 0usize, 0usize);
+    let mut prev = pts[n - 1];
+    let mut cur = pts[0];
+    let mut h_prev = half(&prev, &cur);
+    for k in 0..n {
+        let next = pts[if k + 1 == n { 0 } else { k + 1 }];
+        let o = orient(&prev, &cur, &next);
+        left += (o > 0) as usize;
+        right += (o < 0) as usize;
+        let h = half(&cur, &next);
+        up += (h_prev & !h) as usize;
+        down += (!h_prev & h) as usize;
+        h_prev = h;
+        prev = cur;
+        cur = next;
+    }
+    if left == n && up == 1 {
+        Some(true)
+    } else if right == n && down == 1 {
+        Some(false)
+    } else {
+        None
     }
 }
 
@@ -522,5 +623,92 @@ mod tests {
         assert_eq!(p.n(), 4);
         assert_eq!(p.vertices()[0], Point::new(2.0, 0.0));
         assert_eq!(p.input_index(3), 4);
+    }
+
+    /// The general validation on the same input (closing vertex dropped).
+    fn general(v: &[[f64; 2]]) -> Result<Polygon> {
+        let mut n = v.len();
+        if n >= 2 && v[0] == v[n - 1] {
+            n -= 1;
+        }
+        let pts = v[..n].iter().map(|c| Point::new(c[0], c[1])).collect();
+        Polygon::validate_general(pts, PolygonOptions::default())
+    }
+
+    fn assert_same(v: &[[f64; 2]]) {
+        let fast = Polygon::new(v);
+        let slow = general(v);
+        match (&fast, &slow) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.vertices, b.vertices, "{v:?}");
+                assert_eq!(
+                    (a.input_reversed, a.convex, a.well_scaled),
+                    (b.input_reversed, b.convex, b.well_scaled),
+                    "{v:?}"
+                );
+                for i in 0..a.n() + 2 {
+                    assert_eq!(a.input_index(i), b.input_index(i), "{v:?}");
+                }
+            }
+            _ => assert_eq!(fast, slow, "{v:?}"),
+        }
+    }
+
+    /// The one-pass convex validation gives exactly the general validation's polygon (or
+    /// error) on random convex polygons in both orientations, small lattice polygons (many
+    /// collinear, repeated, self-touching and non-convex cases), and at scales 2^-1074 to
+    /// 2^1000 (subnormal, tiny, huge).
+    #[test]
+    fn fast_convex_validation_equals_the_general_one() {
+        let mut r = crate::random::SplitMix64::new(99);
+        let scales = [
+            1.0,
+            0.1,
+            f64::from_bits(1), // 2^-1074: subnormal lattice
+            2f64.powi(-500),
+            2f64.powi(500),
+            2f64.powi(1000),
+            3.0e-310,
+        ];
+        let mut convex = 0;
+        for k in 0..6000 {
+            let s = scales[k % scales.len()];
+            let m = 3 + r.below(6) as usize;
+            let mut v: Vec<[f64; 2]> = (0..m)
+                .map(|_| [(r.below(5) as f64 - 2.0) * s, (r.below(5) as f64 - 2.0) * s])
+                .collect();
+            if k % 3 == 0 {
+                v.push(v[0]);
+            }
+            assert_same(&v);
+            v.reverse();
+            assert_same(&v);
+            convex += Polygon::new(&v).map_or(0, |p| p.is_convex() as usize);
+        }
+        assert!(convex > 500, "{convex}");
+        for n in [3usize, 4, 10, 100, 1000] {
+            for seed in 0..5 {
+                let v = crate::random::random_convex_polygon(n, seed).unwrap();
+                for s in [1.0, 2f64.powi(-500), 2f64.powi(500), 1e-310] {
+                    let mut w: Vec<[f64; 2]> = v.iter().map(|c| [c[0] * s, c[1] * s]).collect();
+                    assert_same(&w);
+                    assert!(Polygon::new(&w).unwrap().is_convex());
+                    w.reverse();
+                    assert_same(&w);
+                }
+            }
+        }
+        // a doubly wound star and a convex polygon run twice are not "turning once"
+        let star: Vec<[f64; 2]> = (0..7)
+            .map(|k| {
+                let a = (k as f64) * 4.0 * std::f64::consts::PI / 7.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert_same(&star);
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let twice: Vec<[f64; 2]> = sq.iter().chain(sq.iter()).copied().collect();
+        assert_same(&twice);
+        assert!(Polygon::new(&twice).is_err());
     }
 }

@@ -20,6 +20,35 @@ use crate::numeric::Scalar;
 /// ```
 #[inline]
 pub fn orient(a: &Point, b: &Point, c: &Point) -> i8 {
+    // Shewchuk's stage A, inline: the f64 determinant with his static error bound
+    // `ccwerrboundA (|detleft| + |detright|)` decides almost every call; the bound also holds
+    // when a product underflows as long as the magnitude is at least 2^-900 (an underflow
+    // error of 2^-1075 is far below the bound's slack of about 10 eps^2 2^-900).
+    let detleft = (a.x - c.x) * (b.y - c.y);
+    let detright = (a.y - c.y) * (b.x - c.x);
+    let det = detleft - detright;
+    if static_bound_decides(det, detleft.abs() + detright.abs()) {
+        return if det > 0.0 { 1 } else { -1 };
+    }
+    orient_adaptive(a, b, c)
+}
+
+/// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
+const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+/// Below this sum of product magnitudes the static bound is not used (underflow).
+const STATIC_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
+
+/// Does Shewchuk's static bound certify the sign of `s = p1 ± p2`, two rounded products of
+/// rounded differences of floats, with `mag = |p1| + |p2|`? (False for NaN, infinities and
+/// magnitudes below 2^-900.)
+#[inline(always)]
+pub(crate) fn static_bound_decides(s: f64, mag: f64) -> bool {
+    mag >= STATIC_MIN_MAGNITUDE && mag.is_finite() && s.abs() > CCW_ERRBOUND_A * mag
+}
+
+/// The adaptive and exact stages of [`orient`] (out of line: rarely reached).
+#[inline(never)]
+fn orient_adaptive(a: &Point, b: &Point, c: &Point) -> i8 {
     if in_adaptive_range(a) && in_adaptive_range(b) && in_adaptive_range(c) {
         let o = robust::orient2d(
             robust::Coord { x: a.x, y: a.y },
@@ -205,5 +234,54 @@ mod tests {
         let b = Point::new(-1e300, 1e300);
         // (b - a) overflows to -inf in f64; the exact sign is still found
         assert_eq!(dot_sign(&a, &b, &a, &b), 1);
+    }
+
+    /// The inline static filter of `orient` equals the exact rational sign: near-degenerate
+    /// lattice triples (many exact zeros), decimals and points on a line through large
+    /// coordinates, at scales from subnormal to 2^1000.
+    #[test]
+    fn filtered_orient_equals_the_exact_sign() {
+        use crate::numeric::{rational_from_f64 as q, rational_sign};
+        let exact = |a: &Point, b: &Point, c: &Point| {
+            let (ax, ay, bx, by, cx, cy) = (q(a.x), q(a.y), q(b.x), q(b.y), q(c.x), q(c.y));
+            rational_sign(&((bx - ax.clone()) * (cy - ay.clone()) - (by - ay) * (cx - ax)))
+        };
+        let mut r = crate::random::SplitMix64::new(7);
+        let scales = [
+            1.0,
+            f64::from_bits(1),
+            1e-310,
+            2f64.powi(-500),
+            2f64.powi(-300),
+            2f64.powi(300),
+            2f64.powi(500),
+            2f64.powi(1000),
+        ];
+        let mut zeros = 0;
+        for k in 0..40_000 {
+            let s = scales[k % scales.len()];
+            let mut c = |m: u64| (r.below(m) as f64 - (m / 2) as f64) * s;
+            let (a, b, p) = if k % 2 == 0 {
+                (
+                    Point::new(c(7), c(7)),
+                    Point::new(c(7), c(7)),
+                    Point::new(c(7), c(7)),
+                )
+            } else {
+                // nearly collinear: c on the line a b up to one unit of the lattice
+                let (x0, y0, dx, dy) = (c(1 << 20), c(1 << 20), c(1 << 10), c(1 << 10));
+                let t = (k % 5) as f64 + 0.1;
+                let e = c(3);
+                (
+                    Point::new(x0, y0),
+                    Point::new(x0 + dx, y0 + dy),
+                    Point::new(x0 + t * dx + e, y0 + t * dy),
+                )
+            };
+            let o = orient(&a, &b, &p);
+            assert_eq!(o, exact(&a, &b, &p), "{a:?} {b:?} {p:?}");
+            zeros += (o == 0) as usize;
+        }
+        assert!(zeros > 1000, "{zeros}");
     }
 }

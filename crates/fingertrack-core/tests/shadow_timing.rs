@@ -254,3 +254,84 @@ fn timing_nonconvex() {
         );
     }
 }
+
+/// One read pass over the coordinates (the SPEC 12 baseline): the sum of all 2n values.
+fn read_pass(v: &[[f64; 2]]) -> f64 {
+    v.iter().map(|c| c[0] + c[1]).sum()
+}
+
+/// SPEC 12 report: `Polygon::new`, `strict_pairs` and `analyze` as ratios to one read pass
+/// over the coordinates, measured in the same run (best of several), and the growth exponent
+/// between consecutive sizes. `FINGERTRACK_TIMING_MAX_N` sets the top size (default 10^6).
+/// Run with `RAYON_NUM_THREADS=1` for single-core figures.
+#[test]
+#[ignore]
+fn timing_analyze() {
+    use fingertrack_core::analysis::{analyze, AnalysisOptions};
+    use fingertrack_core::pairing::strict_pairs;
+    use fingertrack_core::random;
+    let top: usize = std::env::var("FINGERTRACK_TIMING_MAX_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    println!("threads: {}", rayon::current_num_threads());
+    for family in ["random", "arc", "pizza"] {
+        let mut prev: Option<(usize, f64)> = None;
+        let mut n = 1_000usize;
+        while n <= top {
+            let v = match family {
+                "random" => random::random_convex_polygon(n, 12),
+                "arc" => random::arc_over_long_edge(n),
+                _ => random::pizza_slice(n),
+            }
+            .unwrap();
+            let reps = (3_000_000 / n).clamp(3, 200);
+            let (t_read, s) = best_of(reps, || read_pass(std::hint::black_box(&v)));
+            std::hint::black_box(s);
+            let (t_new, p) = best_of(reps, || Polygon::new(std::hint::black_box(&v)).unwrap());
+            let (t_pairs, k) = best_of(reps, || strict_pairs(&p).unwrap().len());
+            let opts = AnalysisOptions::default();
+            let (t_an, a) = best_of(reps, || analyze(&p, &opts).unwrap());
+            let total = t_new + t_an;
+            let growth = prev
+                .map(|(m, t)| format!("{:.3}", (total / t).ln() / (n as f64 / m as f64).ln()))
+                .unwrap_or_else(|| "-".into());
+            println!(
+                "{family:<7} n={n:>8} read {:>8.3} ms | new {:>6.1}x  strict_pairs {:>6.1}x \
+                 ({k} pairs)  analyze {:>6.1}x ({})  new+analyze {:>6.1}x  growth {growth}",
+                1e3 * t_read,
+                t_new / t_read,
+                t_pairs / t_read,
+                t_an / t_read,
+                a.reason.code(),
+                total / t_read,
+            );
+            prev = Some((n, total));
+            n *= 10;
+        }
+    }
+}
+
+/// One `Polygon::new` + `analyze` of a random convex polygon, for instruction-count profiles:
+/// `FINGERTRACK_PROFILE_N=100000 valgrind --tool=callgrind <test binary> profile_analyze
+/// --ignored` (family from `FINGERTRACK_PROFILE_FAMILY`: random, arc or pizza).
+#[test]
+#[ignore]
+fn profile_analyze() {
+    use fingertrack_core::analysis::{analyze, AnalysisOptions};
+    use fingertrack_core::random;
+    let n: usize = std::env::var("FINGERTRACK_PROFILE_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000);
+    let family = std::env::var("FINGERTRACK_PROFILE_FAMILY").unwrap_or_else(|_| "random".into());
+    let v = match family.as_str() {
+        "arc" => random::arc_over_long_edge(n),
+        "pizza" => random::pizza_slice(n),
+        _ => random::random_convex_polygon(n, 12),
+    }
+    .unwrap();
+    let p = Polygon::new(&v).unwrap();
+    let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+    println!("{family} n={n}: {} ({} pairs)", a.reason.code(), a.n_pairs);
+}

@@ -26,11 +26,6 @@ use crate::geometry::Point;
 use crate::polygon::Polygon;
 use crate::predicates::orient;
 
-/// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
-const ERRBOUND_2X2: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
-/// Below this sum of product magnitudes the static bound is not trusted (underflow).
-const MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
-
 /// The unit roundoff `u = 2^-53`.
 const U: f64 = f64::EPSILON / 2.0;
 /// The absolute error allowance of an underflowing product (smallest subnormal, 2^-1074).
@@ -38,12 +33,7 @@ const ETA: f64 = f64::from_bits(1);
 /// Inflation of a final running error bound for the rounding of the bound itself.
 const BOUND_INFLATION: f64 = 1.0 + f64::from_bits((1023 - 40) << 52); // 1 + 2^-40
 
-/// Does the static bound certify the sign of `s = p1 ± p2`, two rounded products of rounded
-/// differences of floats, with `mag = |p1| + |p2|` (Shewchuk's `orient2d` stage A)?
-#[inline]
-pub(crate) fn static_bound_decides(s: f64, mag: f64) -> bool {
-    mag >= MIN_MAGNITUDE && mag.is_finite() && s.abs() > ERRBOUND_2X2 * mag
-}
+pub(crate) use crate::predicates::static_bound_decides;
 
 /// Exact sign of `(b - a) · (d - c)`, equal to [`crate::predicates::dot_sign`].
 #[inline]
