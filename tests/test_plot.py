@@ -365,3 +365,15 @@ def test_labels_do_not_overlap(coords: list[list[int]]) -> None:
     for k, (a, box_a) in enumerate(boxes):
         for b, box_b in boxes[k + 1 :]:
             assert not box_a.overlaps(box_b), (a, b)
+
+
+def test_animate_a_protocol_plan(tmp_path: Path) -> None:
+    T = ft.Polygon(TV1)
+    plan = ft.protocols.robust_triangle(T)
+    out = tmp_path / "plan.gif"
+    anim = plot.animate(T, plan, out, samples_per_step=3, dpi=20)
+    with Image.open(out) as im:
+        assert im.n_frames == len(plan.steps) * (3 - 1) + 1
+    text = "\n".join(t.get_text() for t in anim._fig.axes[0].texts)  # type: ignore[attr-defined]
+    turned = math.degrees(sum(s.rotation for s in plan.steps))
+    assert f"step {len(plan.steps)}/{len(plan.steps)}" in text and f"{turned:+7.1f}°" in text
