@@ -51,7 +51,7 @@ import re
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 from fingertrack.errors import FingertrackError
 from fingertrack.geometry import _exterior_of_geojson, _parse_wkt
@@ -362,7 +362,7 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
         reason = f"the CSV header must have the columns id, x, y; got {header}"
         yield Item(source, source, error=_located("InvalidInputError", f"{source}:1", reason))
         return
-    width = max(col) + 1
+    ci, cx, cy = col
     seen: set[str] = set()
     ident: str | None = None
     ring: list[list[float]] = []
@@ -389,14 +389,22 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             elif ident is None:
                 yield Item(location, source, error=_located("InvalidInputError", location, reason))
             continue
-        line_no = reader.line_num
-        if not row or all(not c.strip() for c in row):
-            continue
-        name = row[col[0]].strip() if len(row) > col[0] else ""
+        xs: str | None
+        ys: str | None
+        try:
+            name, xs, ys = row[ci].strip(), row[cx], row[cy]
+        except IndexError:  # a short row (or a blank line)
+            if not row or all(not c.strip() for c in row):
+                continue
+            name = row[ci].strip() if len(row) > ci else ""
+            xs = ys = None
         if name != ident:
+            if not name and all(not c.strip() for c in row):
+                continue  # a row of empty cells
             if ident is not None:
                 yield finish()
                 seen.add(ident)
+            line_no = reader.line_num
             ident, ring, first_line, problem = name, [], line_no, None
             if name in seen:
                 problem = _located(
@@ -409,20 +417,20 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
                 problem = _located("InvalidInputError", f"{source}:{line_no}", "empty id")
         if problem is not None:
             continue
-        if len(row) < width:
+        if xs is None or ys is None:
             reason = f"expected {len(header)} fields, got {len(row)}"
-            problem = _located("InvalidInputError", f"{source}:{line_no}", reason)
+            problem = _located("InvalidInputError", f"{source}:{reader.line_num}", reason)
             continue
-        point = []
-        for axis, c in zip("xy", col[1:], strict=True):
-            cell = row[c].strip()
-            try:
-                point.append(float(cell))
-            except ValueError:
-                reason = f"{axis} = {cell!r} is not a number"
-                problem = _located("InvalidInputError", f"{source}:{line_no}", reason)
-                break
-        ring.append(point)
+        try:
+            ring.append([float(xs), float(ys)])
+        except ValueError:
+            for axis, cell in (("x", xs), ("y", ys)):
+                try:
+                    float(cell)
+                except ValueError:
+                    reason = f"{axis} = {cell.strip()!r} is not a number"
+                    problem = _located("InvalidInputError", f"{source}:{reader.line_num}", reason)
+                    break
     if ident is not None:
         yield finish()
 
@@ -466,7 +474,9 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         if fmt == "json":
             raw = path.read_bytes()
         else:
-            handle = path.open("rb")
+            # UTF-8, a byte order mark dropped; a byte that is not UTF-8 becomes U+FFFD and
+            # spoils its own record only; line ends are kept (the csv module wants them)
+            handle = path.open(encoding="utf-8-sig", errors="replace", newline="")
     except OSError as e:
         error = _located(type(e).__name__, src, f"cannot read: {e}")
         yield Item(src, src, error=error, location=src)
@@ -486,25 +496,12 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         yield from iter_geojson(data, src, id_field)
         return
     with handle:
-        lines = _text_lines(handle)
-        reader = iter_csv(lines, src) if fmt == "csv" else iter_wkt(lines, src)
+        reader = iter_csv(handle, src) if fmt == "csv" else iter_wkt(handle, src)
         try:
             yield from reader
         except OSError as e:
             reason = f"cannot read further: {type(e).__name__}: {e}"
             yield Item(src, src, error=_located("InvalidInputError", src, reason), location=src)
-
-
-def _text_lines(handle: IO[bytes]) -> Iterator[str]:
-    """The lines of a binary file as text: UTF-8 (a leading byte order mark dropped); a
-    byte that is not UTF-8 becomes U+FFFD, which spoils its own record only."""
-    first = True
-    for raw in handle:
-        line = raw.decode("utf-8", errors="replace")
-        if first:
-            line = line.removeprefix("\ufeff")
-            first = False
-        yield line
 
 
 def expand_inputs(inputs: Iterable[Path | str] | Path | str) -> Iterator[Path]:

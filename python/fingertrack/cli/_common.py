@@ -194,7 +194,11 @@ def _jsonable(value: Any) -> Any:
 
 
 def _json_row(row: dict[str, Any]) -> str:
-    return json.dumps({k: _jsonable(v) for k, v in row.items()})
+    """One row as a line of JSON: NaN and infinities become null, numpy scalars numbers."""
+    try:
+        return json.dumps(row, allow_nan=False)  # the common case: plain finite values
+    except (TypeError, ValueError):
+        return json.dumps({k: _jsonable(v) for k, v in row.items()})
 
 
 def _write(rows: Iterable[dict[str, Any]], fmt: str, out: Any) -> None:
