@@ -938,7 +938,15 @@ def animate(
     (fixed,) = ax.plot([], [], "o", ms=11, color=_FIXED, mec="white", mew=1.5, zorder=6)
     (tracker,) = ax.plot([], [], "o", ms=11, color=_TRACKER, mec="white", mew=1.5, zorder=6)
     counter = ax.text(
-        0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=10, family="monospace"
+        0.02,
+        0.98,
+        "",
+        transform=ax.transAxes,
+        va="top",
+        fontsize=10,
+        family="monospace",
+        zorder=10,
+        bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#cccccc", "alpha": 0.85},
     )
     fig.legend(
         [
@@ -987,6 +995,10 @@ def animate(
         counter.set_text(f"{where}\nrotation {turned:+7.1f}°")
         return part, mark, circle, trail, centre, fixed, tracker, counter
 
+    # lay the figure out once (on the first frame), not again for every frame
+    update(0)
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
     anim = FuncAnimation(fig, update, frames=len(frames), interval=1000.0 / fps, blit=False)
     if out is not None:
         if suffix == ".gif":
