@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -143,6 +144,34 @@ def test_map_batch_by_address_and_max_length(client: Any) -> None:
     )
     for (coords, offsets), g in zip(chunks, got, strict=True):
         assert_same(g, ft.analyze_batch(coords, offsets, workers=1, max_length=3))
+
+
+def test_map_batch_budget(client: Any) -> None:
+    chunk = flat(rings(30, 6))
+    (got,) = fdask.map_batch([chunk], scheduler=client, budget=1)
+    want = ft.analyze_batch(*chunk, workers=1, budget=1)
+    assert_same(got, want)
+    assert (want.verdict == 2).any()  # the budget decides something: "unknown" rows
+
+
+def test_cli_batch_scheduler_equals_local(client: Any, tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from fingertrack.cli import main
+
+    rs = [r for r in rings(25, 7) if all(math.isfinite(x) for p in r for x in p)]
+    src = tmp_path / "parts.json"
+    src.write_text(json.dumps(rs))
+    outs = []
+    for extra in ([], ["--scheduler", client.scheduler.address]):
+        out = tmp_path / f"out{len(outs)}.jsonl"
+        res = CliRunner().invoke(main, ["batch", str(src), "-o", str(out), "--quiet", *extra])
+        assert res.exit_code == 1, res.output  # the bad rings failed, the others did not
+        outs.append([json.loads(line) for line in out.read_text().splitlines()])
+    local, remote = ([{k: v for k, v in r.items() if k != "seconds"} for r in o] for o in outs)
+    assert remote == local and len(local) == len(rs)
+    assert {r["verdict"] for r in local} >= {"rotatable", "not_rotatable"}
+    assert any(r["error"] for r in local)  # the bad rings: error rows, same on both
 
 
 def test_map_batch_reads_chunks_lazily_with_a_bounded_window(client: Any) -> None:

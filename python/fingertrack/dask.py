@@ -84,10 +84,14 @@ RESULT_COLUMNS = (
 
 
 def _analyze_chunk(
-    coords: NDArray[np.float64], offsets: NDArray[np.int64], max_length: int, workers: int
+    coords: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    max_length: int,
+    workers: int,
+    budget: int | None = None,
 ) -> BatchResult:
     """The task run on a dask worker (module level so that it pickles by reference)."""
-    return analyze_batch(coords, offsets, workers, max_length=max_length)
+    return analyze_batch(coords, offsets, workers, max_length=max_length, budget=budget)
 
 
 def _as_chunk(chunk: Any, k: int) -> Chunk:
@@ -109,6 +113,7 @@ def map_batch(
     *,
     scheduler: str | distributed.Client,
     max_length: int = 9,
+    budget: int | None = None,
     max_in_flight: int | None = None,
     workers_per_task: int = 1,
 ) -> Iterator[BatchResult]:
@@ -125,6 +130,8 @@ def map_batch(
         and closed here), or ``"synchronous"`` to run in this process without dask.
     max_length : int, default 9
         As for :func:`~fingertrack.analyze`.
+    budget : int, optional
+        As for :func:`~fingertrack.analyze` (the search's expansion bound per ring).
     max_in_flight : int, optional
         Chunks in flight (default: twice the cluster's worker threads, at least 2).
     workers_per_task : int, default 1
@@ -149,15 +156,18 @@ def map_batch(
     if isinstance(scheduler, str) and scheduler in LOCAL_SCHEDULERS:
         for k, chunk in enumerate(chunks):
             c, o = _as_chunk(chunk, k)
-            yield _analyze_chunk(c, o, max_length, workers_per_task)
+            yield _analyze_chunk(c, o, max_length, workers_per_task, budget)
         return
-    yield from _map_distributed(chunks, scheduler, max_length, max_in_flight, workers_per_task)
+    yield from _map_distributed(
+        chunks, scheduler, max_length, budget, max_in_flight, workers_per_task
+    )
 
 
 def _map_distributed(
     chunks: Iterable[Any],
     scheduler: str | distributed.Client,
     max_length: int,
+    budget: int | None,
     max_in_flight: int | None,
     workers_per_task: int,
 ) -> Iterator[BatchResult]:
@@ -179,7 +189,9 @@ def _map_distributed(
             # scatter first: large arrays travel as data, not inside the task graph
             data = client.scatter([c, o], hash=False)
             pending.append(
-                client.submit(_analyze_chunk, *data, max_length, workers_per_task, pure=False)
+                client.submit(
+                    _analyze_chunk, *data, max_length, workers_per_task, budget, pure=False
+                )
             )
             while len(pending) >= max_in_flight:
                 yield pending.popleft().result()
