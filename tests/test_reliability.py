@@ -149,17 +149,19 @@ def test_extreme_scale_polygon_is_valid(s: float) -> None:
     assert P.n == 3 and P.is_convex and not P.input_reversed
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="BUG (being fixed, hence not strict): at 2**-540, 2**-1000, 2**900 and 2**1000 "
-    "the analysis of [[0,0],[6,0],[2,5]] * s differs from scale 1 (pairs lost, verdict "
-    "'unknown'); expected the scale-1 answer",
-)
 @pytest.mark.parametrize(
     "s", [2.0**-540, 2.0**-1000, 2.0**900, 2.0**1000], ids=["2^-540", "2^-1000", "2^900", "2^1000"]
 )
 def test_extreme_power_of_two_scale_keeps_the_answer(s: float) -> None:
+    """Far from scale 1 the analysis runs on an exactly rescaled copy (a power of two):
+    the same answer, and the metric outputs are those of scale 1 times s."""
     assert _summary(np.array(TRIANGLE) * s) == _summary(TRIANGLE)
+    one, far = ft.analyze(TRIANGLE), ft.analyze(np.array(TRIANGLE) * s)
+    assert far.cycle.slack == pytest.approx(one.cycle.slack, rel=1e-12)
+    np.testing.assert_allclose(far.cycle.landing_distances / s, one.cycle.landing_distances)
+    t1, tf = ft.pairing_table(TRIANGLE), ft.pairing_table(np.array(TRIANGLE) * s)
+    np.testing.assert_allclose(tf.theta, t1.theta, rtol=1e-12)
+    np.testing.assert_allclose(tf.rho_interval / s, t1.rho_interval, rtol=1e-12)
 
 
 def test_area_overflow_is_inf_not_nan() -> None:

@@ -227,6 +227,7 @@ pub fn analyze(p: &Polygon, opts: &AnalysisOptions) -> Result<Analysis> {
         budget: opts.budget,
         ..SearchOptions::default()
     };
+    // (a polygon far from scale 1 is analysed on its exactly rescaled copy, see [`rescaled`])
     let s = search_cycles(p, &sopts)?;
     let reason = if !s.cycles.is_empty() {
         Reason::CycleFound
@@ -257,4 +258,86 @@ pub fn analyze(p: &Polygon, opts: &AnalysisOptions) -> Result<Analysis> {
         n_arcs: s.stats.n_arcs,
         cost: s.stats,
     })
+}
+
+/// `x * 2^k`, in steps of at most `2^1000` (exact whenever the result is a normal float or
+/// exactly representable: the intermediate values lie between `x` and the result).
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::analysis::scale_pow2;
+/// assert_eq!(scale_pow2(3.0, -1075), f64::from_bits(2)); // 1.5 * 2^-1074 rounds to even
+/// assert_eq!(scale_pow2(f64::from_bits(1), 1074), 1.0);
+/// assert_eq!(scale_pow2(1.5, 2000), f64::INFINITY);
+/// ```
+pub fn scale_pow2(x: f64, k: i32) -> f64 {
+    const UP: f64 = f64::from_bits((1023 + 1000) << 52); // 2^1000
+    const DOWN: f64 = f64::from_bits((1023 - 1000) << 52); // 2^-1000
+    let (mut x, mut k) = (x, k);
+    while k > 1000 {
+        x *= UP;
+        k -= 1000;
+    }
+    while k < -1000 {
+        x *= DOWN;
+        k += 1000;
+    }
+    x * f64::from_bits(((1023 + k) as u64) << 52)
+}
+
+/// An exactly rescaled copy of a polygon that is not [`Polygon::is_well_scaled`]: every
+/// coordinate multiplied by the power of two `2^k` that brings the largest coordinate
+/// magnitude into `[1, 2)`, and `k`; `None` when `p` is well scaled already or when the
+/// scaling would not be exact (a coordinate would underflow: a polygon spanning more than
+/// about `2^1000` in magnitudes).
+///
+/// Multiplying by a power of two is exact barring underflow and overflow, and every
+/// decision of the analysis (orientation, pairability, compatibility, feasibility) is
+/// invariant under scaling, so the copy has the same pairs, step graph and cycles; its
+/// metric outputs are those of `p` times `2^k` (angles and the slack ratio unchanged). The
+/// f64 metric formulas, which under- or overflow far from scale 1, are accurate on the copy.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::{Polygon, analysis::rescaled};
+/// let s = 2f64.powi(-540);
+/// let p = Polygon::new(&[[0.0, 0.0], [6.0 * s, 0.0], [2.0 * s, 5.0 * s]]).unwrap();
+/// let (q, k) = rescaled(&p).unwrap();
+/// assert_eq!(k, 538); // 6 * 2^-540 * 2^538 = 1.5
+/// assert_eq!(q.vertices()[1].x, 1.5);
+/// assert!(q.is_well_scaled());
+/// let unit = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+/// assert!(rescaled(&unit).is_none());
+/// ```
+pub fn rescaled(p: &Polygon) -> Option<(Polygon, i32)> {
+    if p.is_well_scaled() {
+        return None;
+    }
+    let m = p
+        .vertices()
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+    if !(m > 0.0 && m.is_finite()) {
+        return None;
+    }
+    // m = f * 2^e with f in [1, 2): e from the exponent bits (subnormals: from the top bit)
+    let bits = m.to_bits();
+    let e = if (bits >> 52) == 0 {
+        -1074 + (63 - bits.leading_zeros() as i32)
+    } else {
+        ((bits >> 52) as i32) - 1023
+    };
+    let k = -e;
+    let mut coords = Vec::with_capacity(p.n());
+    for v in p.vertices() {
+        let (x, y) = (scale_pow2(v.x, k), scale_pow2(v.y, k));
+        if scale_pow2(x, -k) != v.x || scale_pow2(y, -k) != v.y {
+            return None; // not exact (underflow)
+        }
+        coords.push([x, y]);
+    }
+    // the same canonical vertices, so the same edge indices; validation cannot fail on an
+    // exact copy of a valid polygon
+    let q = Polygon::new(&coords).ok()?;
+    (q.n() == p.n() && !q.input_reversed()).then_some((q, k))
 }

@@ -361,3 +361,75 @@ fn step_angles_stay_in_the_open_range_at_a_subnormal_vertex() {
     let a = analyze(&p, &AnalysisOptions::default()).unwrap();
     assert_eq!(a.verdict, Verdict::NotRotatable); // a right triangle
 }
+
+#[test]
+fn extreme_scales_keep_the_slack_and_every_length() {
+    // analysed on the exactly rescaled copy: the slack ratio, the step graph's numbers and
+    // the certificate's lengths are those of scale 1 times the scale (to rounding)
+    let base = |s: f64| -> Vec<[f64; 2]> { TV4.iter().map(|q| [q[0] * s, q[1] * s]).collect() };
+    let one = analyze(
+        &Polygon::new(&base(1.0)).unwrap(),
+        &AnalysisOptions::default(),
+    )
+    .unwrap();
+    let c1 = one.cycle.unwrap();
+    let g1 = fingertrack_core::cycle::step_graph(&Polygon::new(&base(1.0)).unwrap()).unwrap();
+    for e in [-1060, -1000, -540, -320, 301, 900, 1000] {
+        let s = fingertrack_core::analysis::scale_pow2(1.0, e);
+        // relative 1e-12, plus the rounding of a subnormal output (2^-1075 at scale 2^e)
+        let sub = fingertrack_core::analysis::scale_pow2(1.0, -1075 - e);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + sub;
+        let p = Polygon::new(&base(s)).unwrap();
+        assert!(!p.is_well_scaled());
+        let (q, k) = fingertrack_core::analysis::rescaled(&p).unwrap();
+        assert!(q.is_well_scaled(), "2^{e}");
+        assert_eq!(k, -e - 6); // the largest coordinate is 108 = 1.69 * 2^6
+        let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+        assert_eq!(
+            (a.verdict, a.n_pairs, a.n_arcs),
+            (one.verdict, one.n_pairs, one.n_arcs)
+        );
+        let c = a.cycle.unwrap();
+        assert_eq!(
+            (c.edges.clone(), c.direction),
+            (c1.edges.clone(), c1.direction)
+        );
+        assert!(
+            close(c.slack.value, c1.slack.value),
+            "2^{e}: {}",
+            c.slack.value
+        );
+        let un = |x: f64| fingertrack_core::analysis::scale_pow2(x, -e);
+        for m in 0..3 {
+            assert!(
+                close(un(c.landing_distances[m]), c1.landing_distances[m]),
+                "2^{e}"
+            );
+            assert!(
+                close(un(c.grip_centres[m].x), c1.grip_centres[m].x),
+                "2^{e}"
+            );
+            assert!(close(un(c.apexes[m].y), c1.apexes[m].y), "2^{e}");
+            assert!(close(
+                un(c.slack.steps[m].fixed_upper),
+                c1.slack.steps[m].fixed_upper
+            ));
+        }
+        assert!(close(un(c.slack.min_margin), c1.slack.min_margin), "2^{e}");
+        let g = fingertrack_core::cycle::step_graph(&p).unwrap();
+        assert_eq!(g.arcs.len(), g1.arcs.len());
+        for (n, n1) in g.nodes.iter().zip(&g1.nodes) {
+            assert_eq!(n.edges, n1.edges);
+            assert!(close(n.theta, n1.theta));
+            assert!(close(un(n.rho_interval.1), n1.rho_interval.1), "2^{e}");
+        }
+    }
+    let _ = &g1;
+    // a subnormal polygon is scaled up exactly
+    let tiny = Polygon::new(&[[0.0, 0.0], [6e-322, 0.0], [2e-322, 5e-322]]).unwrap();
+    let (q, _) = fingertrack_core::analysis::rescaled(&tiny).unwrap();
+    assert!(q.is_well_scaled());
+    // magnitudes spanning more than the f64 range cannot be rescaled exactly
+    let wide = Polygon::new(&[[0.0, 0.0], [1e300, 0.0], [1e-300, 1e300]]).unwrap();
+    assert!(fingertrack_core::analysis::rescaled(&wide).is_none());
+}

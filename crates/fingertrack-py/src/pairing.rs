@@ -9,6 +9,8 @@ use fingertrack_core::pairing::{
     pairing_graph as core_pairing_graph, Method, PairingOptions, Rule,
 };
 
+use fingertrack_core::analysis::{rescaled, scale_pow2};
+
 use crate::convert;
 use crate::errors::{core, guard, invalid_input};
 use crate::polygon::PyPolygon;
@@ -59,7 +61,14 @@ pub fn pairing_columns<'py>(
             min_theta,
         };
         let p = polygon.inner.clone();
-        let pairs = core(py.detach(|| core_pairing_graph(&p, &opts)))?;
+        // far from scale 1 the f64 metrics under- or overflow: compute on the exactly
+        // rescaled copy (the same pairs) and scale the lengths back
+        let (pairs, back) = core(py.detach(|| match rescaled(&p) {
+            Some((q, k)) => core_pairing_graph(&q, &opts).map(|v| (v, Some(-k))),
+            None => core_pairing_graph(&p, &opts).map(|v| (v, None)),
+        }))?;
+        let f = |x: f64| back.map_or(x, |k| scale_pow2(x, k));
+        let f2 = |v: Option<(f64, f64)>| v.map(|(a, b)| (f(a), f(b)));
         let k = pairs.len();
         let mut i = Vec::with_capacity(k);
         let mut j = Vec::with_capacity(k);
@@ -78,12 +87,12 @@ pub fn pairing_columns<'py>(
             adjacent.push(q.adjacent);
             parallel.push(q.parallel);
             strict.push(q.strict);
-            apex.push(q.apex.map_or([f64::NAN; 2], |a| [a.x, a.y]));
+            apex.push(q.apex.map_or([f64::NAN; 2], |a| [f(a.x), f(a.y)]));
             theta.push(q.theta.unwrap_or(f64::NAN));
-            range_i.push(or_nan(q.range_i));
-            range_j.push(or_nan(q.range_j));
-            rho.push(or_nan(q.rho_interval));
-            length.push(or_nan(q.length_interval));
+            range_i.push(or_nan(f2(q.range_i)));
+            range_j.push(or_nan(f2(q.range_j)));
+            rho.push(or_nan(f2(q.rho_interval)));
+            length.push(or_nan(f2(q.length_interval)));
         }
         let d = PyDict::new(py);
         d.set_item("i", PyArray1::from_vec(py, i))?;

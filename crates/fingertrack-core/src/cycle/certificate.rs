@@ -118,4 +118,39 @@ impl RobustCycle {
     pub fn is_empty(&self) -> bool {
         self.edges.is_empty()
     }
+
+    /// Multiplies every length and point of the certificate by `2^k` (angles, the slack
+    /// ratio and the combinatorial fields are scale invariant): the certificate of the
+    /// polygon scaled by `2^k`, from the certificate of the polygon itself.
+    pub(crate) fn scale_lengths(&mut self, k: i32) {
+        let f = |x: f64| crate::analysis::scale_pow2(x, k);
+        let fp = |q: &mut Point| {
+            q.x = f(q.x);
+            q.y = f(q.y);
+        };
+        self.apexes.iter_mut().for_each(fp);
+        self.grip_centres.iter_mut().for_each(fp);
+        for x in self
+            .apex_distances
+            .iter_mut()
+            .chain(self.landing_distances.iter_mut())
+        {
+            *x = f(*x);
+        }
+        self.slack.min_margin = f(self.slack.min_margin);
+        for st in &mut self.slack.steps {
+            st.fixed_lower = f(st.fixed_lower);
+            st.fixed_upper = f(st.fixed_upper);
+            st.tracker_lower = f(st.tracker_lower);
+            st.tracker_upper = f(st.tracker_upper);
+        }
+        for st in &mut self.schedule {
+            for c in st.fixed.iter_mut().chain([&mut st.tracker, &mut st.place]) {
+                fp(&mut c.point);
+            }
+        }
+        if let Some((a, b)) = self.free_range {
+            self.free_range = Some((f(a), f(b)));
+        }
+    }
 }

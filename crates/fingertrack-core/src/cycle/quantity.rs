@@ -120,19 +120,58 @@ pub(crate) fn tau<T: Field>(p: &Polygon, i: usize, j: usize, k: usize) -> T {
     dot(&w, &dk).div(dot(&dk, &dk))
 }
 
-/// Exact `sign det(d_a, d_b)`.
+/// Shewchuk's `ccwerrboundA`, `(3 + 16 eps) eps` with `eps = 2^-53`: the static error bound
+/// of two rounded products of rounded differences of floats, added or subtracted (his
+/// `orient2d` stage A; "Adaptive precision floating-point arithmetic and fast robust
+/// geometric predicates", 1997, section 4.3). It assumes no overflow and no underflow,
+/// which [`Polygon::is_well_scaled`] guarantees: nonzero coordinates in `[2^-300, 2^300]`
+/// make every nonzero difference at least `2^-352` and every product at most `2^602`.
+const ERRBOUND_2X2: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+
+/// The certified sign of `s = p1 ± p2` (`mag = |p1| + |p2|`) under [`ERRBOUND_2X2`], or 0 when
+/// the bound does not decide. Exact zeros (`mag == 0`: a zero difference, which is exact)
+/// are not decided here either.
+#[inline]
+fn static_sign(s: f64, mag: f64) -> i8 {
+    if s > ERRBOUND_2X2 * mag {
+        1
+    } else if -s > ERRBOUND_2X2 * mag {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Exact `sign det(d_a, d_b)`: the static filter on well-scaled polygons, the exact
+/// predicate ([`cross_sign`]) when it cannot decide.
 #[inline]
 pub(crate) fn det_sign(p: &Polygon, a: usize, b: usize) -> i8 {
     let (a0, a1) = p.edge(a);
     let (b0, b1) = p.edge(b);
+    if p.is_well_scaled() {
+        let t1 = (a1.x - a0.x) * (b1.y - b0.y);
+        let t2 = (a1.y - a0.y) * (b1.x - b0.x);
+        let s = static_sign(t1 - t2, t1.abs() + t2.abs());
+        if s != 0 {
+            return s;
+        }
+    }
     cross_sign(a0, a1, b0, b1)
 }
 
-/// Exact `sign (d_a . d_b)`.
+/// Exact `sign (d_a . d_b)` (static filter first, as [`det_sign`]).
 #[inline]
 pub(crate) fn dot_sgn(p: &Polygon, a: usize, b: usize) -> i8 {
     let (a0, a1) = p.edge(a);
     let (b0, b1) = p.edge(b);
+    if p.is_well_scaled() {
+        let t1 = (a1.x - a0.x) * (b1.x - b0.x);
+        let t2 = (a1.y - a0.y) * (b1.y - b0.y);
+        let s = static_sign(t1 + t2, t1.abs() + t2.abs());
+        if s != 0 {
+            return s;
+        }
+    }
     dot_sign(a0, a1, b0, b1)
 }
 

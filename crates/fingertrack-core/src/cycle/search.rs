@@ -150,6 +150,57 @@ impl CycleSearch {
     }
 }
 
+/// Largest number of step graph nodes (ordered strict pairs) handled by the bitset fast path
+/// of the continuation test ([`small_continuation_acyclic`]).
+const SMALL_GRAPH: usize = 64;
+
+/// The same-sense continuation graph of at most [`SMALL_GRAPH`] ordered pairs (sorted, as
+/// [`ordered_pairs`]) as one `u64` successor mask per node, without allocation: is it
+/// acyclic, and how many arcs has it? The same arcs as [`continuation_graph`]; acyclicity by
+/// peeling sinks (a finite digraph is acyclic iff repeatedly deleting the nodes without
+/// successors deletes every node).
+fn small_continuation_acyclic(p: &Polygon, ordered: &[(u32, u32)]) -> (bool, usize) {
+    let m = ordered.len();
+    debug_assert!(m <= SMALL_GRAPH);
+    let mut sense = [0i8; SMALL_GRAPH];
+    for (s, &(i, j)) in sense.iter_mut().zip(ordered) {
+        *s = -super::quantity::det_sign(p, i as usize, j as usize);
+    }
+    let mut succ = [0u64; SMALL_GRAPH];
+    let mut arcs = 0usize;
+    for (a, &(i, j)) in ordered.iter().enumerate() {
+        let start = ordered.partition_point(|&(x, _)| x < j);
+        let mut mask = 0u64;
+        for (b, &(x, k)) in ordered.iter().enumerate().skip(start) {
+            if x != j {
+                break;
+            }
+            if k != i && sense[b] == sense[a] {
+                mask |= 1u64 << b;
+            }
+        }
+        arcs += mask.count_ones() as usize;
+        succ[a] = mask;
+    }
+    let mut alive: u64 = if m == 64 { u64::MAX } else { (1u64 << m) - 1 };
+    loop {
+        let mut peeled = 0u64;
+        let mut rest = alive;
+        while rest != 0 {
+            let v = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            if succ[v] & alive & !peeled == 0 {
+                peeled |= 1u64 << v;
+            }
+        }
+        if peeled == 0 {
+            break;
+        }
+        alive &= !peeled;
+    }
+    (alive == 0, arcs)
+}
+
 /// Tarjan's strongly connected components (iterative). Returns the component id of every
 /// node and, per component, its size.
 fn tarjan(n: usize, out: &[u32], to: &dyn Fn(usize) -> usize) -> (Vec<u32>, Vec<u32>) {
@@ -745,6 +796,18 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
             opts.max_length
         )));
     }
+    // far from scale 1: the exactly rescaled copy (the same decisions; accurate metrics)
+    if let Some((q, k)) = crate::analysis::rescaled(p) {
+        let mut s = search_scaled(&q, opts)?;
+        for c in &mut s.cycles {
+            c.scale_lengths(-k);
+        }
+        return Ok(s);
+    }
+    search_scaled(p, opts)
+}
+
+fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     let ctx = Ctx::new(p, opts.exact_budget);
     let budget = opts.budget.unwrap_or(DEFAULT_SEARCH_BUDGET);
     let pairs = strict_pairs_of(p)?;
@@ -780,19 +843,20 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         sq_deg += 2 * run - 1; // adds up to deg^2 over each run
     }
     let cheap = sq_deg <= 16 * ordered.len() + 1024;
-    let (cout, cto) = if cheap {
-        continuation_graph(p, &ordered)
-    } else {
-        (Vec::new(), Vec::new())
-    };
-    let acyclic = cheap && {
+    let (acyclic, n_cont) = if cheap && ordered.len() <= SMALL_GRAPH {
+        small_continuation_acyclic(p, &ordered)
+    } else if cheap {
+        let (cout, cto) = continuation_graph(p, &ordered);
         let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
-        (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1)
+        let acyclic = (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1);
+        (acyclic, cto.len())
+    } else {
+        (false, 0)
     };
     if acyclic {
         res.proof = Proof::AcyclicStepGraph;
         res.stats.n_nodes = ordered.len();
-        res.stats.n_arcs = cto.len();
+        res.stats.n_arcs = n_cont;
         res.stats.compat_checked = false;
         res.stats.fixed_point_converged = true;
         return Ok(res);
@@ -1023,6 +1087,122 @@ mod tests {
         assert!(!canonical_and_primitive(&[0, 2, 1, 0, 2, 1]));
         assert!(canonical_and_primitive(&[0, 2, 0, 3]));
         assert!(!canonical_and_primitive(&[0, 3, 0, 2]));
+    }
+
+    /// Small lattice polygons with ties: convex hulls of random points of a small grid
+    /// (parallel edges, right angles, equal lengths) and star-shaped non-convex ones.
+    pub(crate) fn lattice_polygons(count: usize, seed: u64) -> Vec<Polygon> {
+        let mut rng = crate::random::SplitMix64::new(seed);
+        let mut out = Vec::new();
+        while out.len() < count {
+            let g = 3 + rng.below(8) as i64;
+            let k = 3 + rng.below(14) as usize;
+            let pts: Vec<(i64, i64)> = (0..k)
+                .map(|_| (rng.below(g as u64) as i64, rng.below(g as u64) as i64))
+                .collect();
+            let ring: Vec<(i64, i64)> = if rng.coin() {
+                hull(pts)
+            } else {
+                // star-shaped around the centre of the grid, by exact angle order
+                let c = (g - 1, g - 1); // doubled coordinates of the centre
+                let mut q: Vec<(i64, i64)> = pts.iter().map(|&(x, y)| (2 * x, 2 * y)).collect();
+                q.retain(|&v| v != c);
+                q.sort_by(|&a, &b| {
+                    let (a, b) = ((a.0 - c.0, a.1 - c.1), (b.0 - c.0, b.1 - c.1));
+                    let half = |v: (i64, i64)| v.1 < 0 || (v.1 == 0 && v.0 < 0);
+                    half(a).cmp(&half(b)).then((b.0 * a.1 - a.0 * b.1).cmp(&0))
+                });
+                q.dedup();
+                q
+            };
+            let v: Vec<[f64; 2]> = ring.iter().map(|&(x, y)| [x as f64, y as f64]).collect();
+            if let Ok(p) = Polygon::new(&v) {
+                out.push(p);
+            }
+        }
+        out
+    }
+
+    fn hull(mut pts: Vec<(i64, i64)>) -> Vec<(i64, i64)> {
+        pts.sort_unstable();
+        pts.dedup();
+        if pts.len() < 3 {
+            return pts;
+        }
+        let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
+            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+        };
+        let mut h: Vec<(i64, i64)> = Vec::new();
+        for pass in 0..2 {
+            let start = h.len();
+            let iter: Box<dyn Iterator<Item = &(i64, i64)>> = if pass == 0 {
+                Box::new(pts.iter())
+            } else {
+                Box::new(pts.iter().rev())
+            };
+            for &q in iter {
+                while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
+                    h.pop();
+                }
+                h.push(q);
+            }
+            h.pop();
+        }
+        h
+    }
+
+    #[test]
+    fn small_continuation_test_equals_tarjan() {
+        let mut polys = lattice_polygons(3000, 11);
+        for n in 3..=16 {
+            for seed in 0..100 {
+                let v = crate::random::random_convex_polygon(n, seed).unwrap();
+                polys.push(Polygon::new(&v).unwrap());
+            }
+        }
+        let mut cyclic = 0;
+        for p in &polys {
+            let pairs = strict_pairs_of(p).unwrap();
+            let ordered = ordered_pairs(&pairs);
+            if ordered.is_empty() || ordered.len() > SMALL_GRAPH {
+                continue;
+            }
+            let (cout, cto) = continuation_graph(p, &ordered);
+            let (comp, sizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
+            let acyclic = (0..ordered.len()).all(|v| sizes[comp[v] as usize] <= 1);
+            assert_eq!(
+                small_continuation_acyclic(p, &ordered),
+                (acyclic, cto.len())
+            );
+            cyclic += usize::from(!acyclic);
+        }
+        assert!(cyclic > 100, "{cyclic}");
+    }
+
+    #[test]
+    fn filtered_det_and_dot_signs_are_exact() {
+        use crate::cycle::quantity::{det_sign, dot_sgn};
+        use crate::predicates::{cross_sign, dot_sign};
+        let mut polys = lattice_polygons(500, 5);
+        // nearly parallel and nearly perpendicular edges one ulp off exact ties
+        let e = f64::EPSILON;
+        for v in [
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0 + e, 1.0], [0.0, 1.0 - e]],
+            vec![[0.0, 0.0], [3.0, 1.0 + 2.0 * e], [3.0, 4.0], [0.1, 0.3]],
+            vec![[1e-3, 0.0], [1.0, 1e-3 + e], [1.0, 1.0], [1e-3 + e, 1.0]],
+        ] {
+            polys.push(Polygon::new(&v).unwrap());
+        }
+        for p in &polys {
+            for a in 0..p.n() {
+                for b in 0..p.n() {
+                    let (a0, a1) = p.edge(a);
+                    let (b0, b1) = p.edge(b);
+                    assert_eq!(det_sign(p, a, b), cross_sign(a0, a1, b0, b1));
+                    assert_eq!(dot_sgn(p, a, b), dot_sign(a0, a1, b0, b1));
+                }
+            }
+        }
     }
 
     #[test]

@@ -582,6 +582,23 @@ fn try_arc(
 /// assert!(n02.rho_lower_open && (n02.rho_interval.1 - 5.385164807134504).abs() < 1e-12);
 /// ```
 pub fn step_graph(p: &Polygon) -> Result<StepGraph> {
+    // far from scale 1: the exactly rescaled copy (the same graph; accurate metrics)
+    if let Some((q, k)) = crate::analysis::rescaled(p) {
+        let mut g = step_graph_scaled(&q)?;
+        let f = |x: f64| crate::analysis::scale_pow2(x, -k);
+        for nd in &mut g.nodes {
+            nd.apex = Point::new(f(nd.apex.x), f(nd.apex.y));
+            nd.rho_interval = (f(nd.rho_interval.0), f(nd.rho_interval.1));
+        }
+        for a in &mut g.arcs {
+            a.landing_range = (f(a.landing_range.0), f(a.landing_range.1));
+        }
+        return Ok(g);
+    }
+    step_graph_scaled(p)
+}
+
+fn step_graph_scaled(p: &Polygon) -> Result<StepGraph> {
     let ctx = Ctx::new(p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
     let pairs = strict_pairs_of(p)?;
     let g = build_graph(&ctx, &pairs);
