@@ -22,6 +22,7 @@ from click.testing import CliRunner
 
 import fingertrack as ft
 from fingertrack.cli import BATCH_FIELDS, FIELDS, main
+from fingertrack.io import read_polygons
 
 TRI = [[0, 0], [6, 0], [2, 5]]  # TV1: rotatable, cycle (0, 2, 1)
 SQUARE = [[0, 0], [4, 0], [4, 4], [0, 4]]  # not rotatable
@@ -418,3 +419,30 @@ def test_batch_unwritable_output_is_a_usage_error(tmp_path: Path) -> None:
     f.write_text(json.dumps(TRI))
     code, _, err = run("batch", str(f), "-o", str(tmp_path / "no" / "such" / "o.jsonl"))
     assert code == 2 and "cannot write" in err
+
+
+def test_batch_memory_does_not_grow_with_the_input(tmp_path: Path) -> None:
+    """Streaming: the peak of Python allocations is the same for 400 and 2000 polygons (all
+    2000 items read at once take several times more)."""
+    import tracemalloc
+
+    lines = [ft.random_convex_polygon(8, seed=s).to_wkt() for s in range(50)]
+    peaks = {}
+    for n in (100, 400, 2000):  # the first run warms up (imports, caches)
+        f = tmp_path / f"m{n}.wkt"
+        f.write_text("".join(lines[k % 50] + "\n" for k in range(n)))
+        tracemalloc.start()
+        try:
+            code = run("batch", str(f), "-o", str(tmp_path / f"m{n}.jsonl"), "--chunk", "100")[0]
+            peaks[n] = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert code == 0
+    tracemalloc.start()
+    try:
+        everything = read_polygons(tmp_path / "m2000.wkt")
+        loaded = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert len(everything) == 2000 and len(read_rows(tmp_path / "m2000.jsonl")) == 2000
+    assert peaks[2000] < 1.5 * peaks[400] and peaks[2000] < loaded / 3, (peaks, loaded)
