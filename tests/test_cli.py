@@ -281,3 +281,30 @@ def test_docs_cli_covers_every_command_option_field_and_status() -> None:
     for cls in ("TooFewVerticesError", "SelfIntersectionError", "InternalError"):
         code = getattr(ft.errors, cls).code
         assert f"| {code} | `{cls}`" in sections["Errors"], cls
+
+
+@pytest.mark.parametrize(
+    ("text", "ids"),
+    [
+        ("\n" + json.dumps([TRI, TRI]), ["<stdin>:0", "<stdin>:1"]),
+        ("id,x,y\na,0,0\na,6,0\na,2,5\n", ["a"]),
+        ("POLYGON ((0 0, 6 0, 2 5, 0 0))\nPOLYGON ((0 0, 1 x))\n", ["<stdin>:0", "<stdin>:1"]),
+        ("[[0, 0], [1,", ["<stdin>"]),
+        ("", []),
+    ],
+)
+def test_standard_input(text: str, ids: list[str], tmp_path: Path) -> None:
+    """``-`` reads the standard input, its format sniffed: ``random | analyze -`` works."""
+    result = CliRunner().invoke(main, ["analyze", "-", "--format", "jsonl"], input=text)
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["id"] for r in rows] == ids and all(r["source"] == "<stdin>" for r in rows)
+    assert result.exit_code == (1 if any(r["error"] for r in rows) else 0)
+    if ids and ids[0] != "<stdin>":
+        assert rows[0]["verdict"] == "rotatable"
+    out = tmp_path / "o.jsonl"
+    result = CliRunner().invoke(main, ["batch", "-", "-o", str(out)], input=text)
+    assert [r["id"] for r in map(json.loads, out.read_text().splitlines())] == ids
+    piped = CliRunner().invoke(main, ["random", "--n", "9", "--seed", "3"]).stdout
+    result = CliRunner().invoke(main, ["analyze", "-", "--format", "json"], input=piped)
+    row = json.loads(result.stdout)[0]
+    assert row["n"] == 9 and row["verdict"] == ft.analyze(json.loads(piped)).verdict

@@ -46,8 +46,10 @@ Examples
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import re
+import sys
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -439,13 +441,47 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
 def _sniff(path: Path) -> str:
     """The format of a file with an unknown extension, from its first bytes."""
     with path.open("rb") as f:
-        head = f.read(4096).lstrip()
-    if head[:1] in (b"[", b"{"):
+        return _sniff_text(f.read(4096).decode("utf-8", errors="replace"))
+
+
+def _sniff_text(head: str) -> str:
+    """JSON if the text starts with ``[`` or ``{``; CSV if its first line has a comma and
+    ``id``; else WKT."""
+    head = head.lstrip().removeprefix("\ufeff")
+    if head[:1] in ("[", "{"):
         return "json"
-    first = head.split(b"\n", 1)[0].lower()
-    if b"," in first and b"id" in first and not _WKT_KEYWORD.match(first.decode("latin-1")):
+    first = head.split("\n", 1)[0].lower()
+    if "," in first and "id" in first and not _WKT_KEYWORD.match(first):
         return "csv"
     return "wkt"
+
+
+def _iter_stdin(id_field: str, fmt: str | None) -> Iterator[Item]:
+    """The polygons of the standard input (``-``), its format sniffed from its first line."""
+    src = "<stdin>"
+    stream = sys.stdin
+    first = ""
+    while not first.strip():  # blank lines before the data
+        line = stream.readline()
+        if not line:
+            return
+        first += line
+    fmt = fmt or _sniff_text(first)
+    lines = itertools.chain([first], stream)
+    if fmt == "json":
+        text = "".join(lines)
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as e:
+            loc = f"{src}:{e.lineno}"
+            reason = f"invalid JSON: {e.msg} (column {e.colno})"
+            yield Item(src, src, error=_located("InvalidInputError", loc, reason), location=loc)
+            return
+        yield from iter_geojson(data, src, id_field)
+    elif fmt == "csv":
+        yield from iter_csv(lines, src)
+    else:
+        yield from iter_wkt(lines, src)
 
 
 def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) -> Iterator[Item]:
@@ -456,7 +492,7 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
     Parameters
     ----------
     path : path-like
-        The file.
+        The file; ``-`` reads the standard input (source ``<stdin>``, format sniffed).
     id_field : str, default "id"
         GeoJSON property naming a feature that has no ``id``.
     fmt : {"json", "wkt", "csv"}, optional
@@ -466,6 +502,9 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
     ------
     Item
     """
+    if str(path) == "-":
+        yield from _iter_stdin(id_field, fmt)
+        return
     path = Path(path)
     src = str(path)
     try:
