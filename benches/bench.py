@@ -316,7 +316,18 @@ def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
         ts: list[float] = []
         for n in ns:
             P = make(n)
-            tm = measure(lambda P=P: ft.analyze(P), min_time=cfg.min_time, repeats=cfg.repeats)
+            coords = np.ascontiguousarray(P.vertices)
+            both = measure_group(
+                {"analyze": lambda P=P: ft.analyze(P), "read": coords.sum},
+                min_time=cfg.min_time,
+                repeats=cfg.repeats,
+            )
+            tm, read = both["analyze"], both["read"]
+            local = (
+                f"{math.log10(tm.best / ts[-1]) / math.log10(n / ns[len(ts) - 1]):.2f}"
+                if ts
+                else ""
+            )
             ts.append(tm.best)
             rows.append(
                 [
@@ -326,9 +337,11 @@ def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
                     fmt_time(tm.median),
                     f"{tm.noise:.0%}",
                     fmt_time(tm.best / n),
+                    f"{tm.best / read.best:.0f}",
+                    local,
                 ]
             )
-            del P
+            del P, coords
         if len(ns) >= 2:
             slope = float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
         else:
@@ -338,7 +351,19 @@ def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
         f"`ft.analyze(P)` on prebuilt polygons, n = {', '.join(fmt_n(n) for n in ns)}; slope of "
         "log(min time) against log n by least squares.",
         "",
-        *table(["family", "n", "min", "median", "noise", "per vertex"], rows),
+        *table(
+            [
+                "family",
+                "n",
+                "min",
+                "median",
+                "noise",
+                "per vertex",
+                "x read pass",
+                "exponent from the previous n",
+            ],
+            rows,
+        ),
         "",
         *table(["family", "growth exponent"], [[k, f"{v:.3f}"] for k, v in slopes.items()]),
     ]
@@ -468,11 +493,15 @@ def reference_all_pairs(
 
 def figure_all_pairs(rep: Report, n: int, check_n: int, budget: float, cfg: Config) -> None:
     """4. all_pairs against the pure-Python reference."""
-    # correctness of the reference first, on a smaller polygon, in full
-    Q = ft.random_convex_polygon(check_n, seed=SEED)
-    ref_pairs = set(reference_all_pairs(Q.vertices))
-    core_pairs = set(ft.pairing_table(Q, method="all_pairs").pairs())
-    agree = ref_pairs == core_pairs
+    # correctness of the reference first, in full, on smaller polygons of each family
+    checks = [ft.random_convex_polygon(check_n, seed=s) for s in range(3)]
+    checks += [ft.arc_over_long_edge(check_n // 2), ft.pizza_slice(check_n // 2)]
+    ref_count = 0
+    agree = True
+    for Q in checks:
+        ref_pairs = reference_all_pairs(Q.vertices)
+        agree &= ref_pairs == ft.pairing_table(Q, method="all_pairs").pairs()
+        ref_count += len(ref_pairs)
     P = ft.random_convex_polygon(n, seed=SEED)
     core = measure(
         lambda: ft.pairing_table(P, method="all_pairs"), min_time=cfg.min_time, repeats=cfg.repeats
@@ -503,8 +532,9 @@ def figure_all_pairs(rep: Report, n: int, check_n: int, budget: float, cfg: Conf
     )
     lines = [
         f"Random convex {fmt_n(n)}-gon; {how}. The reference (`reference_strict` in this script) "
-        f"is SPEC 5's strict rule in floats with plain loops; on a {check_n}-gon it lists "
-        f"{len(ref_pairs)} strict pairs, {'the same as' if agree else 'NOT the same as'} "
+        "is SPEC 5's strict rule in floats with plain loops; on three random convex "
+        f"{check_n}-gons, an arc over a long edge and a pizza slice of {check_n // 2} it lists "
+        f"{ref_count} strict pairs in all, {'the same as' if agree else 'NOT the same as'} "
         '`ft.pairing_table(method="all_pairs")`.',
         "",
         *table(
@@ -536,7 +566,7 @@ def figure_all_pairs(rep: Report, n: int, check_n: int, budget: float, cfg: Conf
     )
     rep.goals.append(
         Goal(
-            f"pure-Python reference agrees with all_pairs ({check_n}-gon)",
+            f"pure-Python reference agrees with all_pairs ({len(checks)} polygons)",
             "yes" if agree else "no",
             "yes",
             agree,
