@@ -19,6 +19,8 @@ from typing import Any
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import fingertrack as ft
 from fingertrack.cli import BATCH_FIELDS, FIELDS, main
@@ -446,3 +448,77 @@ def test_batch_memory_does_not_grow_with_the_input(tmp_path: Path) -> None:
         tracemalloc.stop()
     assert len(everything) == 2000 and len(read_rows(tmp_path / "m2000.jsonl")) == 2000
     assert peaks[2000] < 1.5 * peaks[400] and peaks[2000] < loaded / 3, (peaks, loaded)
+
+
+# ---------------------------------------------------------------------------- property
+_point = st.tuples(st.integers(-3, 3), st.integers(-3, 3)).map(list)
+_junk = st.lists(_point, min_size=3, max_size=6)
+_convex = st.builds(lambda n, s: _rand(n, s), st.integers(3, 12), st.integers(0, 10**6))
+_records = st.lists(
+    st.tuples(st.one_of(_convex, _junk), st.sampled_from(["json", "wkt", "csv", "geojson"])),
+    min_size=1,
+    max_size=12,
+)
+
+
+@settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(_records, st.integers(1, 5), st.sampled_from(["1", "2"]))
+def test_batch_rows_equal_analyze_on_random_inputs(
+    tmp_path_factory: pytest.TempPathFactory,
+    records: list[tuple[list[list[int]], str]],
+    chunk: int,
+    workers: str,
+) -> None:
+    """Random valid and junk rings, spread over the four formats: each row is
+    ``ft.analyze`` of the ring as written (a closed ring for WKT and GeoJSON)."""
+    root = tmp_path_factory.mktemp("random")
+    by_format: dict[str, list[list[list[int]]]] = {}
+    for ring, fmt in records:
+        by_format.setdefault(fmt, []).append(ring)
+    expected: dict[str, Any] = {}
+    for fmt, rings in by_format.items():
+        f = root / f"p.{fmt}"
+        if fmt == "json":
+            f.write_text(json.dumps(rings))
+            keys = [f"{f}|{f}:{k}" for k in range(len(rings))]
+            written = rings
+        elif fmt == "wkt":
+            f.write_text("".join(_wkt(r) + "\n" for r in rings))
+            keys = [f"{f}|{f}:{k}" for k in range(len(rings))]
+            written = [_closed(r) for r in rings]
+        elif fmt == "geojson":
+            feats = [
+                {"type": "Feature", "id": f"f{k}", "properties": {}, "geometry": _geom(r)}
+                for k, r in enumerate(rings)
+            ]
+            f.write_text(json.dumps({"type": "FeatureCollection", "features": feats}))
+            keys = [f"{f}|f{k}" for k in range(len(rings))]
+            written = [_closed(r) for r in rings]
+        else:
+            rows = [f"c{k},{x},{y}\n" for k, r in enumerate(rings) for x, y in r]
+            f.write_text("id,x,y\n" + "".join(rows))
+            keys = [f"{f}|c{k}" for k in range(len(rings))]
+            written = rings
+        expected.update(zip(keys, written, strict=True))
+    out = root / "out.jsonl"
+    code, _, _ = run(
+        "batch", str(root), "-o", str(out), "--chunk", str(chunk), "--workers", workers
+    )
+    rows = {f"{r['source']}|{r['id']}": r for r in read_rows(out)}
+    assert set(rows) == set(expected)
+    failed = False
+    for key, ring in expected.items():
+        row = rows[key]
+        try:
+            a = ft.analyze(ring)
+        except ft.errors.FingertrackError as e:
+            failed = True
+            assert row["error"] is not None and row["error"].startswith(type(e).__name__ + ": ")
+            assert row["verdict"] is None
+            continue
+        assert row["error"] is None, (key, row["error"])
+        assert row["verdict"] == a.verdict and row["n_pairs"] == a.n_pairs
+        assert row["cycle"] == (list(a.cycle.edges) if a.cycle is not None else None)
+    assert code == (1 if failed else 0)
