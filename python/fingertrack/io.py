@@ -8,7 +8,8 @@ it becomes an item whose ``error`` names the class of the error, where it is and
     InvalidInputError: parts.wkt:7: malformed WKT point 2: '1 x' (expected 'x y')
     InvalidInputError: parts.geojson#feature 3: GeoJSON Feature has no geometry
 
-Formats (the file's extension chooses; other extensions are sniffed from the first bytes):
+Formats (the file's extension chooses; other extensions, and the standard input given as
+``-``, are sniffed from the first bytes):
 
 ``.json``
     One ring ``[[x, y], ...]``, a list of rings, or any GeoJSON object (below). Items are
