@@ -120,7 +120,7 @@ def test_wkt_records_lines_and_collections() -> None:
         "   6 0, 2 5, 0 0))",
         "GEOMETRYCOLLECTION EMPTY",
         f"GEOMETRYCOLLECTION ({P.to_wkt()}, POLYGON ((0 0, 6 0, 2 5, 0 0)))",
-        "MULTIPOLYGON (((0 0, 1 0, 0 1, 0 0)))",
+        "MULTIPOLYGON (((0 0, 1 0, 0 1, 0 0)), ((5 5, 6 5, 5 6, 5 5)))",
         "POLYGON ((0 0, 1 0, 0 1, 0 0)))",
         "GEOMETRYCOLLECTION Z (POLYGON Z ((0 0 0, 1 0 0, 0 1 0, 0 0 0)))",
         "POLYGON ((0 0, 1 0, 0 1, 0 0), (0.1 0.1, 0.2 0.1, 0.1 0.2, 0.1 0.1))",
@@ -132,7 +132,8 @@ def test_wkt_records_lines_and_collections() -> None:
     assert ft.Polygon(items[2].data) == P and items[3].data == [*TRI, TRI[0]]
     errors = [i.error for i in items[4:]]
     assert errors[0] == (
-        "InvalidInputError: t.wkt:7: expected a WKT POLYGON, got 'MULTIPOLYGON (((0 0, 1 0, 0 1,'"
+        "InvalidInputError: t.wkt:7: a MULTIPOLYGON of 2 parts: fingertrack needs one polygon"
+        " per record"
     )
     assert errors[1] is not None and errors[1].startswith(
         "InvalidInputError: t.wkt:8: unbalanced parentheses (too many ')')"
@@ -169,8 +170,8 @@ def test_geojson_ids_and_kinds() -> None:
     assert [i.location for i in items] == [f"f#feature {k}" for k in range(5)]
     assert items[0].data == [*TRI, TRI[0]]
     assert items[3].error == (
-        "InvalidInputError: f#feature 3: expected a GeoJSON Polygon geometry or a Feature of"
-        " one, got type 'MultiPolygon'"
+        "InvalidInputError: f#feature 3: a MultiPolygon of 0 parts: fingertrack needs one"
+        " polygon per record"
     )
     assert items[4].error == (
         "InvalidInputError: f#feature 4: a GeoJSON object must be a JSON object, got int"
@@ -184,6 +185,23 @@ def test_geojson_ids_and_kinds() -> None:
     bad = list(iter_geojson({"type": "FeatureCollection"}, "e"))
     assert bad[0].error == "InvalidInputError: e: a FeatureCollection needs a 'features' list"
     assert [i.id for i in iter_geojson([g, g], "l")] == ["l:0", "l:1"]
+
+
+def test_single_part_multipolygons_are_their_polygon() -> None:
+    ring = [*TRI, TRI[0]]
+    multi = {"type": "MultiPolygon", "coordinates": [[ring]]}
+    feature = {"type": "Feature", "id": "m", "geometry": multi}
+    assert [(i.id, i.data) for i in iter_geojson(feature, "f")] == [("m", ring)]
+    two = {"type": "Feature", "geometry": {"type": "MultiPolygon", "coordinates": [[ring]] * 2}}
+    (item,) = iter_geojson(two, "f")
+    assert item.error is not None and "a MultiPolygon of 2 parts" in item.error
+    holed = {"type": "MultiPolygon", "coordinates": [[ring, ring]]}
+    (item,) = iter_geojson(holed, "f")
+    assert item.error is not None and "interior ring" in item.error
+    (item,) = iter_wkt(["MULTIPOLYGON (((0 0, 6 0, 2 5, 0 0)))"], "w")
+    assert item.data == ring
+    (item,) = iter_wkt(["MULTIPOLYGON (((0 0, 6 0, 2 5, 0 0), (1 1, 2 1, 1 2, 1 1)))"], "w")
+    assert item.error is not None and "interior ring" in item.error
 
 
 def test_json_rings() -> None:

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fingertrack.errors import FingertrackError
+from fingertrack.errors import FingertrackError, InvalidInputError
 from fingertrack.geometry import _exterior_of_geojson, _parse_wkt
 
 __all__ = [
@@ -208,6 +208,15 @@ def _geojson_item(source: str, k: int, obj: Any, id_field: str, what: str) -> It
         props = obj.get("properties")
         if isinstance(props, Mapping) and props.get(id_field) is not None:
             ident = str(props[id_field])
+    geometry = obj.get("geometry") if obj.get("type") == "Feature" else obj
+    if isinstance(geometry, Mapping) and geometry.get("type") == "MultiPolygon":
+        parts = geometry.get("coordinates")
+        if not (isinstance(parts, list) and len(parts) == 1):
+            count = len(parts) if isinstance(parts, list) else 0
+            reason = f"a MultiPolygon of {count} parts: fingertrack needs one polygon per record"
+            error = _located("InvalidInputError", location, reason)
+            return Item(ident, source, error=error, location=location)
+        obj = {"type": "Polygon", "coordinates": parts[0]}  # one part: that polygon
     try:
         return Item(ident, source, data=_exterior_of_geojson(obj), location=location)
     except FingertrackError as e:
@@ -238,6 +247,23 @@ def _split_members(inner: str) -> list[str]:
             start = i + 1
     members.append(inner[start:])
     return [m.strip() for m in members]
+
+
+_WKT_MULTI = re.compile(r"^\s*MULTIPOLYGON\s*\((?P<inner>.*)\)\s*$", re.I | re.S)
+
+
+def _single_part(text: str) -> str:
+    """A ``MULTIPOLYGON`` of one part as that ``POLYGON`` (others are left as they are,
+    except a MULTIPOLYGON of several parts, an error)."""
+    m = _WKT_MULTI.match(text)
+    if m is None:
+        return text
+    parts = _split_members(m.group("inner"))
+    if len(parts) != 1:
+        raise InvalidInputError(
+            f"a MULTIPOLYGON of {len(parts)} parts: fingertrack needs one polygon per record"
+        )
+    return "POLYGON " + parts[0]
 
 
 def _wkt_records(lines: Iterable[str]) -> Iterator[tuple[int, str, str | None]]:
@@ -327,7 +353,7 @@ def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             ]
         for where, member in members:
             try:
-                data = _parse_wkt(member)
+                data = _parse_wkt(_single_part(member))
             except FingertrackError as e:
                 yield Item(f"{source}:{k}", source, error=_error_text(e, where), location=location)
             else:
