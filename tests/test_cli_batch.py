@@ -385,8 +385,10 @@ def test_batch_progress_bar_on_a_terminal(tmp_path: Path, monkeypatch: pytest.Mo
     f = tmp_path / "t.json"
     f.write_text(json.dumps([TRI, SQUARE, [[0, 0], [1, 1]]]))
     out = tmp_path / "o.jsonl"
-    code, _, err = run("batch", str(f), "-o", str(out))
-    assert code == 1 and "3 polygons" in err and "failed=1" in err
+    g = tmp_path / "t.wkt"
+    g.write_text(_wkt(TRI) + "\n")
+    code, _, err = run("batch", str(f), str(g), "-o", str(out))
+    assert code == 1 and "4 polygons" in err and "failed=1" in err and "file 2/2" in err
     code, _, err = run("batch", str(f), "-o", str(out), "--quiet")
     assert code == 1 and err == ""
 

@@ -334,9 +334,14 @@ def batch(
         return True
 
     target = output.resolve()
-    files = (p for p in expand_inputs(inputs) if p.resolve() != target)  # never read OUTPUT
-    items = (item for path in files for item in iter_file(path, id_field))
-    chunks = _chunks(items, skip, chunk)
+    files = [p for p in expand_inputs(inputs) if p.resolve() != target]  # never read OUTPUT
+
+    def items() -> Iterator[Item]:
+        for k, path in enumerate(files, start=1):
+            counts["file"] = k
+            yield from iter_file(path, id_field)
+
+    chunks = _chunks(items(), skip, chunk)
     if scheduler is None:
         results = _local_results(chunks, workers, max_length, budget)
     else:
@@ -350,7 +355,7 @@ def batch(
     with out:
         write = _writer(out, suffix, header=mode == "w" or output.stat().st_size == 0)
         try:
-            _run(results, write, out, counts, show_bar)
+            _run(results, write, out, counts, show_bar, len(files))
         except KeyboardInterrupt:
             out.flush()
             click.echo(
@@ -402,6 +407,7 @@ def _run(
     out: IO[str],
     counts: Counter[str],
     show_bar: bool,
+    n_files: int,
 ) -> None:
     from tqdm import tqdm
 
@@ -420,6 +426,8 @@ def _run(
                 counts["failed"] += row["error"] is not None
             out.flush()
             counts["rows"] += len(rows)
-            bar.update(len(rows))
+            if n_files > 1:
+                bar.set_description_str(f"file {counts['file']}/{n_files}", refresh=False)
             if counts["failed"]:
                 bar.set_postfix(failed=counts["failed"], refresh=False)
+            bar.update(len(rows))
