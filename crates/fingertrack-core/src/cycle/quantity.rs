@@ -248,12 +248,6 @@ impl Form {
         Form { terms: Vec::new() }
     }
 
-    pub(crate) fn prim(p: &Polygon, prim: Prim, mult: i64) -> Self {
-        let mut f = Form::zero();
-        f.add_prim(prim, mult, prim_iv(p, prim));
-        f
-    }
-
     pub(crate) fn add_prim(&mut self, prim: Prim, mult: i64, iv: Interval) {
         if mult == 0 {
             return;
@@ -277,16 +271,25 @@ impl Form {
 
     /// `a * self + b * other`.
     pub(crate) fn combine(&self, a: i64, other: &Form, b: i64) -> Form {
-        let mut f = Form::zero();
+        let mut f = Form {
+            terms: Vec::with_capacity(self.terms.len() + other.terms.len()),
+        };
         f.add_form(self, a);
         f.add_form(other, b);
         f
     }
 
     pub(crate) fn scaled(&self, k: i64) -> Form {
-        let mut f = Form::zero();
-        f.add_form(self, k);
-        f
+        if k == 0 {
+            return Form::zero();
+        }
+        Form {
+            terms: self
+                .terms
+                .iter()
+                .map(|&(prim, m, iv)| (prim, m * k, iv))
+                .collect(),
+        }
     }
 
     pub(crate) fn is_empty(&self) -> bool {
@@ -297,7 +300,11 @@ impl Form {
     pub(crate) fn iv(&self) -> Interval {
         let mut acc = Interval::point(0.0);
         for &(_, m, iv) in &self.terms {
-            acc = acc + Interval::point(m as f64) * iv;
+            acc = match m {
+                1 => acc + iv,
+                -1 => acc - iv,
+                _ => acc + Interval::point(m as f64) * iv,
+            };
         }
         acc
     }
@@ -324,7 +331,12 @@ pub(crate) struct Ctx<'a> {
     scale: Cell<f64>,
     coeffs: RefCell<HashMap<Prim, Rational>>,
     radicands: RefCell<HashMap<u32, Rational>>,
+    /// Enclosures of the prims used so far (at most [`IV_CACHE`]).
+    ivs: RefCell<Vec<(Prim, Interval)>>,
 }
+
+/// Prim enclosures [`Ctx::form`] remembers.
+const IV_CACHE: usize = 64;
 
 impl<'a> Ctx<'a> {
     pub(crate) fn new(p: &'a Polygon, exact_budget: u64) -> Self {
@@ -335,6 +347,7 @@ impl<'a> Ctx<'a> {
             scale: Cell::new(f64::NAN),
             coeffs: RefCell::new(HashMap::new()),
             radicands: RefCell::new(HashMap::new()),
+            ivs: RefCell::new(Vec::new()),
         }
     }
 
@@ -342,8 +355,29 @@ impl<'a> Ctx<'a> {
         self.stats.get()
     }
 
+    /// The form `mult * prim`; the prim's enclosure is computed once per context (a short
+    /// list searched linearly: a search touches few prims per walk).
     pub(crate) fn form(&self, prim: Prim, mult: i64) -> Form {
-        Form::prim(self.p, prim, mult)
+        if mult == 0 {
+            return Form::zero();
+        }
+        let iv = {
+            let cached = self.ivs.borrow().iter().find(|c| c.0 == prim).map(|c| c.1);
+            match cached {
+                Some(iv) => iv,
+                None => {
+                    let iv = prim_iv(self.p, prim);
+                    let mut c = self.ivs.borrow_mut();
+                    if c.len() < IV_CACHE {
+                        c.push((prim, iv));
+                    }
+                    iv
+                }
+            }
+        };
+        Form {
+            terms: vec![(prim, mult, iv)],
+        }
     }
 
     fn exact_coeff(&self, prim: Prim) -> Rational {

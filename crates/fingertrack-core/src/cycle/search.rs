@@ -30,7 +30,7 @@ use super::step_graph::{
     build_graph, continuation_graph, ordered_pairs, shift_form, shift_iv, step_set, step_set_enc,
     strict_pairs_of, Graph,
 };
-use super::walk::{check, insert, Found};
+use super::walk::{check_graph_walk, insert, Found};
 use crate::error::{Error, Result};
 use crate::numeric::Interval;
 use crate::polygon::Polygon;
@@ -938,6 +938,7 @@ fn dfs(
     }
     let convex_skip = opts.prune_convex_lengths && p.is_convex();
     let mut path: Vec<usize> = Vec::with_capacity(max_len);
+    let mut node_path: Vec<super::step_graph::NodeData> = Vec::with_capacity(max_len);
     let mut expansions = 0u64;
     'starts: for v0 in 0..g.nodes.len() {
         if fp.z[v0].is_empty() {
@@ -1003,7 +1004,9 @@ fn dfs(
             if close_ok && moved.may_close() && canonical_and_primitive(&path) {
                 // a candidate: decide it exactly (and build its certificate)
                 res.stats.walks_closed += 1;
-                match check(ctx, &path) {
+                node_path.clear();
+                node_path.extend(stack.iter().map(|f| g.nodes[f.v]));
+                match check_graph_walk(ctx, &path, &node_path) {
                     Ok(f) => found.push(f),
                     Err(super::walk::WalkFailure::Unknown) => res.exact_incomplete = true,
                     Err(_) => {}

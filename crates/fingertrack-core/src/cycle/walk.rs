@@ -360,9 +360,18 @@ pub(crate) fn evaluate(
     edges: &[usize],
     with_tracker: bool,
 ) -> std::result::Result<(Vec<StepEval>, WalkState, Closure), WalkFailure> {
-    let p = ctx.p;
-    let nodes = structural(p, edges)?;
-    let m = edges.len();
+    let nodes = structural(ctx.p, edges)?;
+    evaluate_nodes(ctx, &nodes, with_tracker)
+}
+
+/// [`evaluate`] on the walk's step nodes, already known to be strict pairs of one sense
+/// without backtracking (the step graph's nodes along a closed walk of it).
+fn evaluate_nodes(
+    ctx: &Ctx,
+    nodes: &[NodeData],
+    with_tracker: bool,
+) -> std::result::Result<(Vec<StepEval>, WalkState, Closure), WalkFailure> {
+    let m = nodes.len();
     let mut steps = Vec::with_capacity(m);
     let mut st = WalkState::start();
     for k in 0..m {
@@ -419,6 +428,25 @@ pub(crate) fn check(ctx: &Ctx, edges: &[usize]) -> std::result::Result<Found, Wa
         Closure::Drift => Err(WalkFailure::Drift {
             per_lap: ctx.value(&st.c),
         }),
+        Closure::NoFixedPoint => Err(WalkFailure::Tracker),
+        Closure::Unknown => Err(WalkFailure::Unknown),
+    }
+}
+
+/// The decision of [`check`] for a closed walk of the step graph (its nodes in order):
+/// feasible with its certificate, or not. Only the failure's class may differ from
+/// [`check`]'s (the fixed fingers' conditions are not evaluated alone first: with the
+/// tracker's conditions added the feasible set only shrinks, so the feasibility is the
+/// same); `Err(WalkFailure::Unknown)` when an exact sign ran out of budget.
+pub(crate) fn check_graph_walk(
+    ctx: &Ctx,
+    edges: &[usize],
+    nodes: &[NodeData],
+) -> std::result::Result<Found, WalkFailure> {
+    let (steps, st, closure) = evaluate_nodes(ctx, nodes, true)?;
+    match closure {
+        Closure::Feasible { lap, rho0x2 } => certify(ctx, edges, &steps, &st, lap, &rho0x2),
+        Closure::Drift => Err(WalkFailure::Drift { per_lap: f64::NAN }),
         Closure::NoFixedPoint => Err(WalkFailure::Tracker),
         Closure::Unknown => Err(WalkFailure::Unknown),
     }
