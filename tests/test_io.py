@@ -295,3 +295,25 @@ def test_shapely_input() -> None:
         ft.Polygon(shapely.MultiPolygon([shapely.Polygon(TRI)]))
     with pytest.raises(ft.errors.InvalidInputTypeError, match="expected a shapely geometry"):
         ft.Polygon.from_shapely(np.array(TRI))
+
+
+_token = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(-(10**20), 10**20).map(str),
+    st.sampled_from(["1_0", "x", "", "nan", "-inf", "Infinity", "1e", ".5", "+.5e-3", "٣", "0x1"]),
+)
+
+
+@given(st.lists(st.lists(_token, min_size=1, max_size=3), min_size=1, max_size=6))
+def test_fast_wkt_ring_agrees_with_the_full_parser(points: list[list[str]]) -> None:
+    from fingertrack.geometry import _parse_wkt
+    from fingertrack.io import _fast_ring
+
+    text = "POLYGON ((" + ", ".join(" ".join(p) for p in points) + "))"
+    fast = _fast_ring(text)
+    try:
+        full = _parse_wkt(text)
+    except InvalidInputError:
+        assert fast is None
+        return
+    assert fast is None or np.array_equal(np.array(fast), np.array(full), equal_nan=True)

@@ -249,6 +249,28 @@ def _split_members(inner: str) -> list[str]:
     return [m.strip() for m in members]
 
 
+_WKT_SIMPLE = re.compile(r"^\s*POLYGON\s*\(\s*\(([^()]*)\)\s*\)\s*$", re.I)
+
+
+def _fast_ring(text: str) -> list[list[float]] | None:
+    """The ring of a plain ``POLYGON ((x y, ...))`` of ASCII numbers, read fast; None for
+    anything else (then the full parser reads it, or names what is wrong)."""
+    m = _WKT_SIMPLE.match(text)
+    if m is None:
+        return None
+    body = m.group(1)
+    if not body.isascii() or "_" in body:  # float() would take 1_0 and non-ASCII digits
+        return None
+    points = []
+    try:
+        for point in body.split(","):
+            x, y = point.split()
+            points.append([float(x), float(y)])
+    except ValueError:
+        return None
+    return points
+
+
 _WKT_MULTI = re.compile(r"^\s*MULTIPOLYGON\s*\((?P<inner>.*)\)\s*$", re.I | re.S)
 
 
@@ -273,7 +295,6 @@ def _wkt_records(lines: Iterable[str]) -> Iterator[tuple[int, str, str | None]]:
     text: list[str] = []
     start = depth = 0
     opened = False
-    line_no = 0
     for line_no, line in enumerate(lines, start=1):
         stripped = line.strip()
         if not text and (not stripped or stripped.startswith("#")):
@@ -284,14 +305,9 @@ def _wkt_records(lines: Iterable[str]) -> Iterator[tuple[int, str, str | None]]:
         if not text:
             start, depth, opened = line_no, 0, False
         text.append(stripped)
-        for ch in stripped:
-            if ch == "(":
-                depth += 1
-                opened = True
-            elif ch == ")":
-                depth -= 1
-                if depth < 0:
-                    break
+        opens = stripped.count("(")
+        depth += opens - stripped.count(")")
+        opened = opened or opens > 0
         if depth < 0:
             yield start, " ".join(text), "unbalanced parentheses (too many ')')"
             text = []
@@ -353,7 +369,7 @@ def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             ]
         for where, member in members:
             try:
-                data = _parse_wkt(_single_part(member))
+                data = _fast_ring(member) or _parse_wkt(_single_part(member))
             except FingertrackError as e:
                 yield Item(f"{source}:{k}", source, error=_error_text(e, where), location=location)
             else:
