@@ -194,6 +194,239 @@ def test_pinwheel_star_cycles_and_the_plain_regular_polygons() -> None:
         assert list(cycles[0].edges) == want
         assert cycles[0].rotation_per_lap == pytest.approx(math.pi, abs=1e-12)
         assert cycles[0].fingers == 4
-        regular = [[round(1000 * math.cos(a)), round(1000 * math.sin(a))] for a in
-                   (2 * math.pi * (j + 0.5) / k for j in range(k))]
+        regular = [
+            [round(1000 * math.cos(a)), round(1000 * math.sin(a))]
+            for a in (2 * math.pi * (j + 0.5) / k for j in range(k))
+        ]
         assert not [c for c in ft.find_robust_cycles(regular, max_length=9) if len(c.edges) > 3]
+
+
+# --------------------------------------------------------------------------------------
+# (a) an independent world-frame re-simulation of the robust protocol (SPEC 3)
+# --------------------------------------------------------------------------------------
+
+
+def _solve2(a11: Any, a12: Any, a21: Any, a22: Any, b1: Any, b2: Any) -> tuple[Any, Any]:
+    det = a11 * a22 - a12 * a21
+    return (b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det
+
+
+class World:
+    """Finger kinematics in the world frame, from SPEC 3's definitions only.
+
+    Two fingers are fixed world points P (on e_i) and Q (on e_j). At rotation phi the
+    pose ``x_world = rot(phi) x_obj + t`` keeps P on the world image of line e_i and Q on
+    that of line e_j (two linear equations in t); the grip centre G is where the world
+    inward normals at P and Q meet; the tracker sits at the foot of G on e_k."""
+
+    def __init__(self, vertices: Any) -> None:
+        self.V = np.asarray(vertices, float)
+        self.n = len(self.V)
+        d = self.V[:, None, :] - self.V[None, :, :]
+        self.diam = float(np.sqrt((d**2).sum(-1)).max())
+
+    def edge(self, e: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        a, b = self.V[e % self.n], self.V[(e + 1) % self.n]
+        length = float(np.hypot(*(b - a)))
+        t = (b - a) / length
+        return a, t, np.array([-t[1], t[0]]), length
+
+    def margin(self, x: np.ndarray, e: int) -> np.ndarray:
+        """Distance of the feet of object-frame points x (N, 2) on line e from the ends of
+        edge e (negative: off the closed edge)."""
+        a, t, _, length = self.edge(e)
+        s = (x - a) @ t
+        return np.minimum(s, length - s)
+
+    def offset(self, x: np.ndarray, e: int) -> np.ndarray:
+        a, _, nrm, _ = self.edge(e)
+        return (x - a) @ nrm
+
+    def apex(self, ei: int, ej: int) -> np.ndarray:
+        ai, ti, _, _ = self.edge(ei)
+        aj, tj, _, _ = self.edge(ej)
+        s, _ = _solve2(ti[0], -tj[0], ti[1], -tj[1], *(aj - ai))
+        return ai + s * ti
+
+    def states(
+        self, phi: np.ndarray, P: np.ndarray, Q: np.ndarray, ei: int, ej: int, ek: int
+    ) -> dict[str, np.ndarray]:
+        phi = np.atleast_1d(np.asarray(phi, float))
+        c, s = np.cos(phi), np.sin(phi)
+
+        def rot(v: np.ndarray) -> np.ndarray:  # rot(phi) v, rows
+            v = np.broadcast_to(v, (len(phi), 2))
+            return np.stack([c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]], -1)
+
+        def unrot(x: np.ndarray) -> np.ndarray:  # rot(-phi) x, rows
+            return np.stack([c * x[:, 0] + s * x[:, 1], -s * x[:, 0] + c * x[:, 1]], -1)
+
+        ai, _, ni, _ = self.edge(ei)
+        aj, _, nj, _ = self.edge(ej)
+        ak, tk, _, _ = self.edge(ek)
+        wi, wj = rot(ni), rot(nj)
+        # P on the world line i: wi . (P - t) = ni . ai (and Q on the world line j)
+        tx, ty = _solve2(wi[:, 0], wi[:, 1], wj[:, 0], wj[:, 1], wi @ P - ni @ ai, wj @ Q - nj @ aj)
+        t = np.stack([tx, ty], -1)
+        # the grip centre: P + lam wi = Q + mu wj
+        lam, mu = _solve2(wi[:, 0], -wj[:, 0], wi[:, 1], -wj[:, 1], *(Q - P))
+        G = P + lam[:, None] * wi
+        g = unrot(G - t)
+        foot = ak + ((g - ak) @ tk)[:, None] * tk
+        return {
+            "t": t,
+            "G": G,
+            "mu": mu,
+            "p": unrot(P - t),
+            "q": unrot(Q - t),
+            "g": g,
+            "tracker": rot(np.zeros(2))
+            + np.stack([c * foot[:, 0] - s * foot[:, 1], s * foot[:, 0] + c * foot[:, 1]], -1)
+            + t,
+            "apex": rot(self.apex(ei, ej)) + t,
+        }
+
+    def run(
+        self, edges: list[int], sense: int, F0: Any, laps: int = 1, samples: int = 257
+    ) -> list[dict[str, Any]]:
+        """The robust protocol from the grip centre at F0 on E_0 (pose 0): each step keeps
+        the fingers on E_k, E_{k+1} fixed in the world and turns the part in the direction
+        `sense` until the grip centre reaches the finger on E_{k+1} (the first root of mu);
+        then that finger and the tracker (now fixed) grip, the finger on E_k is released
+        and a finger is placed at the foot of the grip centre on E_{k+3}."""
+        m = len(edges)
+        phi, t = 0.0, np.zeros(2)
+        P = np.asarray(F0, float)
+        out = []
+        for b in range(m * laps):
+            ei, ej, ek = edges[b % m], edges[(b + 1) % m], edges[(b + 2) % m]
+            c, s = math.cos(phi), math.sin(phi)
+            R = np.array([[c, -s], [s, c]])
+            aj, tj, _, _ = self.edge(ej)
+            p_obj = R.T @ (P - t)
+            Q = R @ (aj + ((p_obj - aj) @ tj) * tj) + t
+            grid = np.linspace(0.0, math.pi / 2, 1025)
+            mu = self.states(phi + sense * grid, P, Q, ei, ej, ek)["mu"]
+            assert abs(mu[0]) > 1e-9 * self.diam  # the grip centre starts at P, not at Q
+            change = np.nonzero(np.sign(mu[1:]) != np.sign(mu[0]))[0]
+            assert len(change), f"step {b}: the grip centre never reaches the leading finger"
+            # mu = 0 iff the world normal at P passes through Q: rot(phi) n_i parallel to Q - P
+            _, _, ni, _ = self.edge(ei)
+            d = Q - P
+            alpha = math.atan2(ni[0] * d[1] - ni[1] * d[0], ni @ d)
+            roots = [sense * (alpha + j * math.pi - phi) for j in range(-40, 41)]
+            end = min(r for r in roots if r > 1e-12)
+            assert grid[change[0]] <= end <= grid[change[0] + 1]
+            assert (
+                abs(self.states(phi + sense * end, P, Q, ei, ej, ek)["mu"][0]) <= 1e-9 * self.diam
+            )
+            ds = np.linspace(0.0, end, samples)
+            st = self.states(phi + sense * ds, P, Q, ei, ej, ek)
+            centre = 0.5 * (st["apex"] + st["G"])  # the circle of Prop 2.1 (VG a diameter)
+            out.append(
+                {
+                    "edges": (ei, ej, ek),
+                    "phi": phi + sense * ds,
+                    "angle": end,
+                    "states": st,
+                    "start": st["g"][0],
+                    "land": st["q"][-1],
+                    "margin": min(
+                        self.margin(st["p"], ei).min(),
+                        self.margin(st["q"], ej).min(),
+                        self.margin(st["g"], ek).min(),
+                    ),
+                    "circle_drift": float(np.ptp(centre, axis=0).max()),
+                    "P": P,
+                    "Q": Q,
+                }
+            )
+            # next grip: Q stays, the tracker (at the foot of G = Q) becomes fixed
+            P, phi, t = Q, phi + sense * end, st["t"][-1]
+        return out
+
+
+def _positively_span(normals: list[tuple[int, int]]) -> bool:
+    d = [
+        normals[x][0] * normals[(x + 1) % 3][1] - normals[x][1] * normals[(x + 1) % 3][0]
+        for x in range(3)
+    ]
+    return all(x > 0 for x in d) or all(x < 0 for x in d)
+
+
+@pytest.fixture(scope="module")
+def simulated(certified: list[Any]) -> list[tuple[str, ft.Polygon, Any, World, list[Any]]]:
+    out = []
+    for name, P, c in certified:
+        W = World(P.vertices)
+        sense = 1 if c.direction == "ccw" else -1
+        out.append((name, P, c, W, W.run(list(c.edges), sense, c.grip_centres[0], laps=2)))
+    return out
+
+
+def test_certificates_resimulated_in_the_world_frame(simulated: list[Any]) -> None:
+    assert len(simulated) == 28
+    for name, P, c, W, steps in simulated:
+        tol = 1e-9 * W.diam
+        m = len(c.edges)
+        F = np.asarray(c.grip_centres, float)
+        assert len(steps) == 2 * m
+        V = [tuple(map(int, v)) for v in P.vertices]
+        for b, st in enumerate(steps):
+            k = b % m
+            ei, ej, ek = st["edges"]
+            # the step starts with the grip centre at F_k on E_k and lands at F_{k+1}
+            np.testing.assert_allclose(st["start"], F[k], atol=tol)
+            assert abs(W.offset(F[k][None], ei)[0]) <= tol
+            np.testing.assert_allclose(st["land"], F[(k + 1) % m], atol=1e-8 * W.diam)
+            # every finger on its closed edge during the whole step
+            assert st["margin"] >= -tol, (name, c.edges, b, st["margin"])
+            # the rotation is the certified step angle; the world circle stays put
+            assert st["angle"] == pytest.approx(c.step_angles[k], abs=1e-9)
+            assert st["circle_drift"] <= tol
+            # the landing distance x_{k+1} = |V_k F_{k+1}| and the apex
+            apex = W.apex(ei, ej)
+            np.testing.assert_allclose(apex, c.apexes[k], atol=tol)
+            assert np.linalg.norm(F[(k + 1) % m] - apex) == pytest.approx(
+                c.landing_distances[(k + 1) % m], abs=tol
+            )
+            assert np.linalg.norm(F[k] - apex) == pytest.approx(c.apex_distances[k], abs=tol)
+            # the tracker can balance the fixed fingers (exact, integer coordinates)
+            nrm = [
+                (V[e][1] - V[(e + 1) % P.n][1], V[(e + 1) % P.n][0] - V[e][0]) for e in (ei, ej, ek)
+            ]
+            assert _positively_span(nrm)
+        total = sum(st["angle"] for st in steps[:m])
+        assert total == pytest.approx(c.rotation_per_lap, abs=1e-9)
+        assert total == pytest.approx(sum(c.step_angles), abs=1e-12)
+        # the lap closes: after m steps the grip centre is back at F_0 (and lap 2 repeats)
+        np.testing.assert_allclose(steps[m - 1]["land"], F[0], atol=1e-8 * W.diam)
+        np.testing.assert_allclose(steps[-1]["land"], F[0], atol=1e-8 * W.diam)
+        # Sum theta_k = m pi - 2 pi w with w the whole turns of the inward normals
+        w = (m * math.pi - total) / (2 * math.pi)
+        assert w == pytest.approx(round(w), abs=1e-9) and 1 <= round(w) < m / 2
+
+
+def test_certificates_against_replay(simulated: list[Any]) -> None:
+    for _name, P, c, W, steps2 in simulated:
+        tol = 1e-8 * W.diam
+        m = len(c.edges)
+        k = 9
+        T = ft.replay(P, c, laps=1, samples_per_step=k)
+        steps = steps2[:m]
+        assert T.step.tolist() == [b for b in range(m) for _ in range(k)]
+        assert T.phi[0] == 0.0 and np.allclose(T.t[0], 0.0)
+        for b, st in enumerate(steps):
+            sl = slice(b * k, (b + 1) * k)
+            assert T.contact_edges[sl].tolist() == [list(st["edges"])] * k
+            mine = W.states(T.phi[sl], st["P"], st["Q"], *st["edges"])
+            np.testing.assert_allclose(
+                T.contacts[sl, 0], np.broadcast_to(st["P"], (k, 2)), atol=tol
+            )
+            np.testing.assert_allclose(
+                T.contacts[sl, 1], np.broadcast_to(st["Q"], (k, 2)), atol=tol
+            )
+            np.testing.assert_allclose(T.contacts[sl, 2], mine["tracker"], atol=tol)
+            np.testing.assert_allclose(T.t[sl], mine["t"], atol=tol)
+            np.testing.assert_allclose(T.grip_centre[sl], mine["G"], atol=tol)
+            assert T.phi[sl][-1] == pytest.approx(st["phi"][-1], abs=1e-9)
