@@ -262,7 +262,7 @@ def test_readme_quick_start_is_two_lines() -> None:
 def test_docs_cli_covers_every_command_option_field_and_status() -> None:
     import click
 
-    from fingertrack.cli import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE
+    from fingertrack.cli import EXIT_ABORTED, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE
 
     text = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
     sections = {s.split("\n", 1)[0].strip(): s for s in text.split("\n## ")[1:]}
@@ -276,7 +276,7 @@ def test_docs_cli_covers_every_command_option_field_and_status() -> None:
                     )
     for field in set(FIELDS) | set(BATCH_FIELDS):
         assert f"`{field}`" in text, field
-    for status in (EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED):
+    for status in (EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_ABORTED, EXIT_INTERRUPTED):
         assert f"| {status} |" in sections["Exit statuses"], status
     for cls in ("TooFewVerticesError", "SelfIntersectionError", "InternalError"):
         code = getattr(ft.errors, cls).code

@@ -524,3 +524,45 @@ def test_batch_rows_equal_analyze_on_random_inputs(
         assert row["verdict"] == a.verdict and row["n_pairs"] == a.n_pairs
         assert row["cycle"] == (list(a.cycle.edges) if a.cycle is not None else None)
     assert code == (1 if failed else 0)
+
+
+def test_batch_stopped_by_the_environment_exits_3_and_resumes(
+    mixed: tuple[Path, dict[str, Any], dict[str, str]],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    batch_module = importlib.import_module("fingertrack.cli.batch")
+    real_results, real_writer = batch_module._local_results, batch_module._writer
+
+    def failing(*args: Any) -> Any:  # e.g. a dask scheduler that goes away
+        for k, rows in enumerate(real_results(*args)):
+            if k == 1:
+                raise TimeoutError("Timed out trying to connect to tcp://127.0.0.1:1")
+            yield rows
+
+    monkeypatch.setattr(batch_module, "_local_results", failing)
+    root, good, bad = mixed
+    out = tmp_path / "o.jsonl"
+    code, _, err = run("batch", str(root), "-o", str(out), "--chunk", "4")
+    assert code == 3 and "the analysis stopped: TimeoutError: Timed out" in err
+    assert "4 new row(s) written are complete" in err and len(read_rows(out)) == 4
+    monkeypatch.setattr(batch_module, "_local_results", real_results)
+
+    def full_disk(out_: Any, suffix: str, header: bool) -> Any:
+        write = real_writer(out_, suffix, header)
+        written = []
+
+        def write_some(row: dict[str, Any]) -> None:
+            if len(written) == 3:
+                raise OSError(28, "No space left on device")
+            written.append(row)
+            write(row)
+
+        return write_some
+
+    monkeypatch.setattr(batch_module, "_writer", full_disk)
+    code, _, err = run("batch", str(root), "-o", str(out), "--resume", "--chunk", "4")
+    assert code == 3 and "cannot write the output: [Errno 28] No space left" in err
+    monkeypatch.setattr(batch_module, "_writer", real_writer)
+    assert run("batch", str(root), "-o", str(out), "--resume")[0] == 1
+    check_rows(read_rows(out), good, bad)

@@ -14,7 +14,8 @@ Commands (every option in ``docs/cli.md``)
     The same at scale: streamed, in parallel, one row per polygon written to ``OUT``.
 
 Exit status: 0 when every polygon was analysed, 1 when some polygon (or file) failed, 2 for
-a usage error (130 when ``batch`` is interrupted). Bad data never gives a traceback: it gives
+a usage error (3 when ``batch`` stops for another reason than the data, 130 when it is
+interrupted). Bad data never gives a traceback: it gives
 a row with its error, ``"ClassName: FILE:LINE: reason"`` (or ``FILE#feature K``).
 """
 
@@ -30,7 +31,7 @@ from fingertrack.cli._common import (
     render_table,
 )
 from fingertrack.cli.analyze import analyze_command
-from fingertrack.cli.batch import EXIT_INTERRUPTED, batch
+from fingertrack.cli.batch import EXIT_ABORTED, EXIT_INTERRUPTED, batch
 from fingertrack.cli.demo import DEMO_PARTS, demo
 from fingertrack.cli.figures import animate_command, draw_command, random_command
 from fingertrack.io import read_polygons
@@ -38,6 +39,7 @@ from fingertrack.io import read_polygons
 __all__ = [
     "BATCH_FIELDS",
     "DEMO_PARTS",
+    "EXIT_ABORTED",
     "EXIT_FAILED",
     "EXIT_INTERRUPTED",
     "EXIT_OK",
@@ -62,7 +64,7 @@ def main() -> None:
     """fingertrack: can a polygon be rotated robustly forever by finger tracking?
 
     Exit status: 0 all polygons analysed, 1 some failed (their rows carry the error), 2 usage
-    error, 130 interrupted.
+    error, 3 batch stopped (output unwritable, scheduler failed), 130 interrupted.
     """
 
 

@@ -34,15 +34,23 @@ from fingertrack.errors import FingertrackError
 from fingertrack.geometry import Polygon, as_coordinates
 from fingertrack.io import Item, _error_text, expand_inputs, iter_file
 
-__all__ = ["CHUNK_VERTICES", "EXIT_INTERRUPTED", "batch"]
+__all__ = ["CHUNK_VERTICES", "EXIT_ABORTED", "EXIT_INTERRUPTED", "batch"]
 
 #: The most vertices of one chunk (a polygon bigger than this is a chunk of its own).
 CHUNK_VERTICES = 1_000_000
+
+#: Exit status when the run stops before the end for a reason other than the data (the
+#: output cannot be written, the dask scheduler fails): the rows written are complete.
+EXIT_ABORTED = 3
 
 #: Exit status after Ctrl-C (the rows written so far are complete; ``--resume`` continues).
 EXIT_INTERRUPTED = 130
 
 _Key = tuple[str, str]
+
+
+class _Aborted(Exception):
+    """The run cannot go on (not because of the data)."""
 
 
 @dataclass
@@ -313,7 +321,8 @@ def batch(
 
     A bad polygon never stops the batch: its row carries the error, naming the file and the
     line or feature. Exit status 0 when every polygon was analysed, 1 when some failed, 2
-    for a usage error, 130 when interrupted (rerun with --resume to finish).
+    for a usage error, 3 when the run stopped (output unwritable, scheduler failed), 130 when
+    interrupted (rerun with --resume to finish).
     """
     suffix = output.suffix.lower()
     if suffix not in (".jsonl", ".csv"):
@@ -364,11 +373,14 @@ def batch(
                 err=True,
             )
             sys.exit(EXIT_INTERRUPTED)
-        except OSError as e:  # e.g. the disk is full
-            raise click.ClickException(
-                f"cannot write {output} after {counts['rows']} row(s): {e}; free some space"
-                " and run the same command with --resume"
-            ) from None
+        except _Aborted as e:
+            out.flush()
+            click.echo(
+                f"error: {e}; the {counts['rows']} new row(s) written are complete: run the"
+                " same command with --resume to finish",
+                err=True,
+            )
+            sys.exit(EXIT_ABORTED)
     failed = counts["failed"] + counts["failed_before"]
     total = counts["rows"] + counts["skipped"]
     if not quiet:
@@ -420,11 +432,23 @@ def _run(
         ncols=max(size.columns, 20),
         nrows=max(size.lines, 2),
     ) as bar:
-        for rows in results:
-            for row in rows:
-                write(row)
-                counts["failed"] += row["error"] is not None
-            out.flush()
+        chunks = iter(results)
+        while True:
+            try:
+                rows = next(chunks)
+            except StopIteration:
+                break
+            except (KeyboardInterrupt, click.ClickException):
+                raise
+            except Exception as e:  # e.g. the dask scheduler is gone; never bad data
+                raise _Aborted(f"the analysis stopped: {type(e).__name__}: {e}") from e
+            try:
+                for row in rows:
+                    write(row)
+                    counts["failed"] += row["error"] is not None
+                out.flush()
+            except OSError as e:  # e.g. the disk is full
+                raise _Aborted(f"cannot write the output: {e}") from e
             counts["rows"] += len(rows)
             if n_files > 1:
                 bar.set_description_str(f"file {counts['file']}/{n_files}", refresh=False)
