@@ -26,7 +26,6 @@ closed walks of length at most 6 with an independent feasibility test.
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 from fractions import Fraction
@@ -34,7 +33,6 @@ from pathlib import Path
 from typing import Any
 
 import mpmath
-import networkx as nx
 import numpy as np
 import pytest
 
@@ -430,3 +428,232 @@ def test_certificates_against_replay(simulated: list[Any]) -> None:
             np.testing.assert_allclose(T.t[sl], mine["t"], atol=tol)
             np.testing.assert_allclose(T.grip_centre[sl], mine["G"], atol=tol)
             assert T.phi[sl][-1] == pytest.approx(st["phi"][-1], abs=1e-9)
+
+
+# --------------------------------------------------------------------------------------
+# (c) Theorem 3.7 in its exact form (SPEC 6, errata 11.12)
+# --------------------------------------------------------------------------------------
+
+
+def _isqrt_exact(q: int) -> int | None:
+    r = math.isqrt(q)
+    return r if r * r == q else None
+
+
+class ExactGeometry:
+    """Edge lines of an integer polygon with exact apexes (Fractions). Lengths are exact
+    Fractions when every edge has an integer length (then every unit direction is
+    rational), else 60-digit mpmath numbers."""
+
+    def __init__(self, vertices: Any) -> None:
+        self.V = [(Fraction(int(x)), Fraction(int(y))) for x, y in vertices]
+        assert all(float(a) == v[0] and float(b) == v[1] for (a, b), v in zip(self.V, vertices))
+        self.n = len(self.V)
+        lens = [_isqrt_exact(int(self.d(e)[0] ** 2 + self.d(e)[1] ** 2)) for e in range(self.n)]
+        self.exact = all(x is not None for x in lens)
+
+    def num(self, q: Fraction) -> Any:
+        return q if self.exact else mpmath.mpf(q.numerator) / q.denominator
+
+    def sqrt(self, q: Fraction) -> Any:
+        if self.exact:
+            r = (_isqrt_exact(q.numerator), _isqrt_exact(q.denominator))
+            assert r[0] is not None and r[1] is not None
+            return Fraction(r[0], r[1])
+        return mpmath.sqrt(self.num(q))
+
+    def d(self, e: int) -> Vec:
+        a, b = self.V[e % self.n], self.V[(e + 1) % self.n]
+        return b[0] - a[0], b[1] - a[1]
+
+    def apex(self, i: int, j: int) -> Vec:
+        (a, di), (b, dj) = (self.V[i], self.d(i)), (self.V[j], self.d(j))
+        det = di[0] * dj[1] - di[1] * dj[0]
+        s = ((b[0] - a[0]) * dj[1] - (b[1] - a[1]) * dj[0]) / det
+        return a[0] + s * di[0], a[1] + s * di[1]
+
+    def ray(self, V: Vec, e: int) -> tuple[Any, Any]:
+        """Unit direction from V along line e toward edge e (the edge on the closed ray)."""
+        a, b, d = self.V[e], self.V[(e + 1) % self.n], self.d(e)
+        sa = (a[0] - V[0]) * d[0] + (a[1] - V[1]) * d[1]
+        sb = (b[0] - V[0]) * d[0] + (b[1] - V[1]) * d[1]
+        assert (sa >= 0 and sb >= 0) or (sa <= 0 and sb <= 0), "edge straddles the apex"
+        sign = 1 if sa + sb > 0 else -1
+        length = self.sqrt(d[0] ** 2 + d[1] ** 2)
+        return sign * self.num(d[0]) / length, sign * self.num(d[1]) / length
+
+    def along(self, V: Vec, u: tuple[Any, Any], x: Vec) -> Any:
+        return self.num(x[0] - V[0]) * u[0] + self.num(x[1] - V[1]) * u[1]
+
+    def dist(self, p: Vec, q: Vec) -> Any:
+        return self.sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
+
+
+def theorem_3_7(geo: ExactGeometry, edges: list[int]) -> dict[str, Any]:
+    """The landing distances of a closed walk by Theorem 3.7 (exact) and every feasibility
+    condition of SPEC 6 at them, as margins (exact, or 60 digits)."""
+    m = len(edges)
+    V = [geo.apex(edges[k], edges[(k + 1) % m]) for k in range(m)]
+    ls = []
+    for k in range(m):
+        # on line E_k: V_{k-1} and V_k, the edge between their rays pointing at each other
+        u_prev = geo.ray(V[k - 1], edges[k])
+        u_here = geo.ray(V[k], edges[k])
+        assert u_prev[0] * u_here[0] + u_prev[1] * u_here[1] == -1 or not geo.exact
+        lk = geo.dist(V[k - 1], V[k])
+        assert (
+            geo.along(V[k], u_here, V[k - 1]) == pytest.approx(lk)
+            if not geo.exact
+            else (geo.along(V[k], u_here, V[k - 1]) == lk)
+        )
+        ls.append(lk)
+    alt = sum((-1) ** i * ls[i] for i in range(m))
+    out: dict[str, Any] = {"l": ls, "alternating_sum": alt, "apexes": V}
+    if m % 2 == 1:
+        x = [sum((-1) ** i * ls[(j + i) % m] for i in range(m)) / 2 for j in range(m)]
+        for k in range(m):  # x_k + x_{k+1} = l_k
+            assert x[k] + x[(k + 1) % m] - ls[k] == 0 or abs(x[k] + x[(k + 1) % m] - ls[k]) < 1e-50
+        out["x"] = x
+    return out
+
+
+def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dict[str, Any]]:
+    """SPEC 6's conditions for step k at rho_k = x_{k+1}: rho_k in I_k (both fixed fingers
+    on their edges for the whole step), rho_k > 0, and the tracker's foot on E_{k+2} at
+    both ends of the step and where the rotating ray is parallel to E_{k+2}."""
+    m = len(edges)
+    out = []
+    for k in range(m):
+        ei, ej, ek = edges[k], edges[(k + 1) % m], edges[(k + 2) % m]
+        Vk = geo.apex(ei, ej)
+        ui, uj = geo.ray(Vk, ei), geo.ray(Vk, ej)
+        cos = ui[0] * uj[0] + ui[1] * uj[1]
+        assert cos > 0  # theta_k < pi / 2
+        end = lambda e, u: sorted(  # noqa: E731
+            geo.along(Vk, u, geo.V[q % geo.n]) for q in (e, e + 1)
+        )
+        (ai, bi), (aj, bj) = end(ei, ui), end(ej, uj)
+        rho = x[(k + 1) % m]
+        lower = max(ai, aj) / cos
+        # the tracker: coordinate of the foot of G along E_k+2 from its start vertex
+        a = geo.V[ek]
+        dk = geo.d(ek)
+        length = geo.sqrt(dk[0] ** 2 + dk[1] ** 2)
+        tk = (geo.num(dk[0]) / length, geo.num(dk[1]) / length)
+
+        def foot(w: tuple[Any, Any]) -> Any:
+            gx = geo.num(Vk[0]) + rho * w[0] - geo.num(a[0])
+            gy = geo.num(Vk[1]) + rho * w[1] - geo.num(a[1])
+            return gx * tk[0] + gy * tk[1]
+
+        dirs = [ui, uj]
+        cross = ui[0] * uj[1] - ui[1] * uj[0]
+        for w in (tk, (-tk[0], -tk[1])):
+            c1 = ui[0] * w[1] - ui[1] * w[0]
+            c2 = w[0] * uj[1] - w[1] * uj[0]
+            if (
+                c1 * cross > 0
+                and c2 * cross > 0
+                and w[0] * (ui[0] + uj[0]) + w[1] * (ui[1] + uj[1]) > 0
+            ):
+                dirs.append(w)
+        feet = [foot(w) for w in dirs]
+        out.append(
+            {
+                "rho": rho,
+                "fixed_lower": rho - lower,
+                "fixed_upper": min(bi, bj) - rho,
+                "tracker": min(min(feet), length - max(feet)),
+            }
+        )
+    return out
+
+
+def test_theorem_3_7_linear_system_on_tv6(vectors: dict[str, Any] | None = None) -> None:
+    tv = json.loads((Path(__file__).parent / "fixtures" / "test_vectors.json").read_text())
+    tv6 = tv["TV6_linear_system"]
+    for key in ("odd", "odd5"):
+        ls = [Fraction(v) for v in tv6[key]["l"]]
+        m = len(ls)
+        x = [sum((-1) ** i * ls[(j + i) % m] for i in range(m)) / 2 for j in range(m)]
+        assert x == [Fraction(v) for v in tv6[key]["x"]]
+    ls = [Fraction(v) for v in tv6["even_unsolvable"]["l"]]
+    assert sum((-1) ** i * v for i, v in enumerate(ls)) == tv6["even_unsolvable"]["alternating_sum"]
+
+
+def test_certificates_satisfy_theorem_3_7_exactly(certified: list[Any]) -> None:
+    n_exact = n_even = 0
+    for name, P, c in certified:
+        geo = ExactGeometry(P.vertices)
+        edges = list(c.edges)
+        m = len(edges)
+        th = theorem_3_7(geo, edges)
+        for k in range(m):
+            np.testing.assert_allclose(
+                [float(q) for q in th["apexes"][k]], c.apexes[k], rtol=1e-13, atol=1e-12
+            )
+        if m % 2 == 1:
+            assert c.lap_map == "reflection"
+            x = th["x"]
+        else:
+            # even m: solvable only with alternating sum exactly 0; then a one-parameter
+            # family x_{k+1} = l_k - x_k from the free x_0 (the midpoint of its range)
+            assert c.lap_map == "identity"
+            assert geo.exact and th["alternating_sum"] == 0, name
+            lo, hi = c.free_range
+            assert lo < c.landing_distances[0] < hi
+            assert c.landing_distances[0] == pytest.approx(0.5 * (lo + hi), rel=1e-12)
+            n_even += 1
+            x0 = Fraction(c.landing_distances[0])
+            x = [x0]
+            for k in range(m - 1):
+                x.append(th["l"][k] - x[-1])
+            assert th["l"][m - 1] - x[-1] == x0
+            # both ends of the free range are feasible (closed), just beyond them not
+            for q, ok in (
+                (lo, True),
+                (hi, True),
+                (lo * (1 - 1e-9), False),
+                (hi * (1 + 1e-9), False),
+            ):
+                xs = [Fraction(q)]
+                for k in range(m - 1):
+                    xs.append(th["l"][k] - xs[-1])
+                worst = min(min(s.values()) for s in step_margins(geo, edges, xs))
+                assert (worst >= -1e-9 * P.diameter) if ok else (worst < 0), (name, q)
+        np.testing.assert_allclose([float(v) for v in x], c.landing_distances, rtol=1e-12)
+        margins = step_margins(geo, edges, x)
+        worst = min(min(s.values()) for s in margins)
+        assert worst >= 0, (name, edges, margins)
+        # the certificate's slack is its smallest margin (library margins are apex distances)
+        lib = float(np.min(np.asarray(c.margins)[:, :2]))
+        mine = min(min(float(s["fixed_lower"]), float(s["fixed_upper"])) for s in margins)
+        assert mine == pytest.approx(lib, rel=1e-9, abs=1e-9 * P.diameter)
+        n_exact += geo.exact
+    assert n_exact >= 10 and n_even == 2
+
+
+def test_the_checks_reject_the_regular_pentagons_star_cycle() -> None:
+    # FINDINGS 8: the star cycle of the regular pentagon meets every interval condition
+    # and all x_j > 0, yet its tracker leaves the edge: both independent checks see it
+    v = [
+        [round(1000 * math.cos(a)), round(1000 * math.sin(a))]
+        for a in (2 * math.pi * j / 5 for j in range(5))
+    ]
+    P = ft.Polygon(v)
+    edges = [0, 3, 1, 4, 2]
+    geo = ExactGeometry(P.vertices)
+    x = theorem_3_7(geo, edges)["x"]
+    assert all(q > 0 for q in x)
+    margins = step_margins(geo, edges, x)
+    assert all(s["fixed_lower"] >= 0 and s["fixed_upper"] >= 0 for s in margins)
+    assert all(s["tracker"] < -0.05 * P.diameter for s in margins)
+    W = World(P.vertices)
+    apex = W.apex(2, 0)
+    u = (W.V[0] - apex) / np.linalg.norm(W.V[0] - apex)
+    F0 = apex + float(x[0]) * u
+    steps = W.run(edges, 1, F0)
+    assert len(steps) == 5 and all(st["margin"] < -0.05 * W.diam for st in steps)
+    np.testing.assert_allclose(steps[-1]["land"], F0, atol=1e-8 * W.diam)
+    assert sum(st["angle"] for st in steps) == pytest.approx(math.pi, abs=1e-9)
+    assert ft.find_robust_cycles(P, max_length=9) == []
