@@ -447,7 +447,10 @@ class ExactGeometry:
 
     def __init__(self, vertices: Any) -> None:
         self.V = [(Fraction(int(x)), Fraction(int(y))) for x, y in vertices]
-        assert all(float(a) == v[0] and float(b) == v[1] for (a, b), v in zip(self.V, vertices))
+        assert all(
+            float(a) == v[0] and float(b) == v[1]
+            for (a, b), v in zip(self.V, vertices, strict=True)
+        )
         self.n = len(self.V)
         lens = [_isqrt_exact(int(self.d(e)[0] ** 2 + self.d(e)[1] ** 2)) for e in range(self.n)]
         self.exact = all(x is not None for x in lens)
@@ -529,10 +532,8 @@ def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dic
         ui, uj = geo.ray(Vk, ei), geo.ray(Vk, ej)
         cos = ui[0] * uj[0] + ui[1] * uj[1]
         assert cos > 0  # theta_k < pi / 2
-        end = lambda e, u: sorted(  # noqa: E731
-            geo.along(Vk, u, geo.V[q % geo.n]) for q in (e, e + 1)
-        )
-        (ai, bi), (aj, bj) = end(ei, ui), end(ej, uj)
+        ai, bi = sorted(geo.along(Vk, ui, geo.V[q % geo.n]) for q in (ei, ei + 1))
+        aj, bj = sorted(geo.along(Vk, uj, geo.V[q % geo.n]) for q in (ej, ej + 1))
         rho = x[(k + 1) % m]
         lower = max(ai, aj) / cos
         # the tracker: coordinate of the foot of G along E_k+2 from its start vertex
@@ -540,11 +541,6 @@ def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dic
         dk = geo.d(ek)
         length = geo.sqrt(dk[0] ** 2 + dk[1] ** 2)
         tk = (geo.num(dk[0]) / length, geo.num(dk[1]) / length)
-
-        def foot(w: tuple[Any, Any]) -> Any:
-            gx = geo.num(Vk[0]) + rho * w[0] - geo.num(a[0])
-            gy = geo.num(Vk[1]) + rho * w[1] - geo.num(a[1])
-            return gx * tk[0] + gy * tk[1]
 
         dirs = [ui, uj]
         cross = ui[0] * uj[1] - ui[1] * uj[0]
@@ -557,7 +553,9 @@ def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dic
                 and w[0] * (ui[0] + uj[0]) + w[1] * (ui[1] + uj[1]) > 0
             ):
                 dirs.append(w)
-        feet = [foot(w) for w in dirs]
+        # G = V_k + rho w; its foot's coordinate along E_{k+2}
+        gx0, gy0 = geo.num(Vk[0] - a[0]), geo.num(Vk[1] - a[1])
+        feet = [(gx0 + rho * w[0]) * tk[0] + (gy0 + rho * w[1]) * tk[1] for w in dirs]
         out.append(
             {
                 "rho": rho,
@@ -569,7 +567,7 @@ def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dic
     return out
 
 
-def test_theorem_3_7_linear_system_on_tv6(vectors: dict[str, Any] | None = None) -> None:
+def test_theorem_3_7_linear_system_on_tv6() -> None:
     tv = json.loads((Path(__file__).parent / "fixtures" / "test_vectors.json").read_text())
     tv6 = tv["TV6_linear_system"]
     for key in ("odd", "odd5"):
