@@ -26,6 +26,7 @@ closed walks of length at most 6 with an independent feasibility test.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from fractions import Fraction
@@ -33,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 import mpmath
+import networkx as nx
 import numpy as np
 import pytest
 
@@ -655,3 +657,308 @@ def test_the_checks_reject_the_regular_pentagons_star_cycle() -> None:
     np.testing.assert_allclose(steps[-1]["land"], F0, atol=1e-8 * W.diam)
     assert sum(st["angle"] for st in steps) == pytest.approx(math.pi, abs=1e-9)
     assert ft.find_robust_cycles(P, max_length=9) == []
+
+
+# --------------------------------------------------------------------------------------
+# 3. the negative side: pairs, step graph, proofs, brute-force walks
+# --------------------------------------------------------------------------------------
+
+
+def strict_pairs(V: list[tuple[int, int]]) -> dict[tuple[int, int], dict[str, Any]]:
+    """SPEC 5's strict rule by brute force in exact rationals: non-parallel, theta < pi/2,
+    each edge on its closed ray of the wedge, max(a) <= min(b) cos(theta) (squared)."""
+    n = len(V)
+    d = [(V[(e + 1) % n][0] - V[e][0], V[(e + 1) % n][1] - V[e][1]) for e in range(n)]
+    out = {}
+    for i, j in itertools.combinations(range(n), 2):
+        di, dj = d[i], d[j]
+        det = di[0] * dj[1] - di[1] * dj[0]
+        dot = di[0] * dj[0] + di[1] * dj[1]
+        if det == 0 or dot >= 0:  # parallel, or theta >= pi/2 (n_i . n_j = d_i . d_j)
+            continue
+        s = Fraction((V[j][0] - V[i][0]) * dj[1] - (V[j][1] - V[i][1]) * dj[0], det)
+        apex = (V[i][0] + s * di[0], V[i][1] + s * di[1])
+        cos2 = Fraction(dot * dot, (di[0] ** 2 + di[1] ** 2) * (dj[0] ** 2 + dj[1] ** 2))
+        ranges, rays, ok = [], {}, True
+        for e, other in ((i, dj), (j, di)):
+            de = d[e]
+            # the ray of the wedge on line e: the side where the other inner half-plane is
+            sigma = 1 if (-other[1] * de[0] + other[0] * de[1]) > 0 else -1
+            alpha = [
+                sigma * ((V[q % n][0] - apex[0]) * de[0] + (V[q % n][1] - apex[1]) * de[1])
+                for q in (e, e + 1)
+            ]
+            if min(alpha) < 0:
+                ok = False
+                break
+            sq = de[0] ** 2 + de[1] ** 2
+            ranges.append((min(alpha) ** 2 / sq, max(alpha) ** 2 / sq))  # a^2, b^2
+            rays[e] = (sigma * de[0], sigma * de[1])
+        if not ok:
+            continue
+        if max(r[0] for r in ranges) <= min(r[1] for r in ranges) * cos2:
+            ui, uj = rays[i], rays[j]
+            out[(i, j)] = {
+                "apex": apex,
+                "rays": rays,
+                "a2b2": ranges,
+                "cos2": cos2,
+                "sense_ij": 1 if ui[0] * uj[1] - ui[1] * uj[0] > 0 else -1,
+            }
+    return out
+
+
+def _mp(q: Fraction) -> Any:
+    return mpmath.mpf(q.numerator) / q.denominator
+
+
+def own_step_graph(V: list[tuple[int, int]]) -> tuple[nx.DiGraph, set[Any]]:
+    """SPEC 6's step graph from :func:`strict_pairs`: a node (i, j) per ordered strict pair
+    with the sense sign det(u_i, u_j); an arc (i, j) -> (j, k) for k != i, the same sense
+    and Def 3.5's compatibility (a point of e_j at an apex distance in I_ij from V_ij and
+    in I_jk from V_jk; 60 digits; a lower end rho = 0 is open). Returns the graph and the
+    arcs that only touch (compatible by the closed ends, but decided in 60 digits only)."""
+    n = len(V)
+    pairs = strict_pairs(V)
+    G = nx.DiGraph()
+    segs = {}
+    for (i, j), p in pairs.items():
+        for a, b in ((i, j), (j, i)):
+            G.add_node((a, b), sense=p["sense_ij"] if a == i else -p["sense_ij"])
+            # the landing range of (a, b) on line b and the take-off range on line a, as
+            # coordinates along the edge from its start vertex
+            a2 = max(r[0] for r in p["a2b2"])
+            lo = mpmath.sqrt(_mp(a2 / p["cos2"]))
+            hi = mpmath.sqrt(_mp(min(r[1] for r in p["a2b2"])))
+            for e in (a, b):
+                u = p["rays"][e]
+                de = (V[(e + 1) % n][0] - V[e][0], V[(e + 1) % n][1] - V[e][1])
+                ln = mpmath.sqrt(de[0] ** 2 + de[1] ** 2)
+                s0 = _mp((p["apex"][0] - V[e][0]) * de[0] + (p["apex"][1] - V[e][1]) * de[1]) / ln
+                sg = 1 if u[0] * de[0] + u[1] * de[1] > 0 else -1
+                ends = sorted([s0 + sg * lo, s0 + sg * hi])
+                # where the lower end is rho = 0 (the apex is a vertex) it is open
+                segs[((a, b), e)] = (*ends, s0 if a2 == 0 else None)
+    ties = set()
+    for i, j in list(G.nodes):
+        for j2, k in list(G.nodes):
+            if j2 != j or k == i or G.nodes[(i, j)]["sense"] != G.nodes[(j, k)]["sense"]:
+                continue
+            s1, s2 = segs[((i, j), j)], segs[((j, k), j)]
+            gap = min(s1[1], s2[1]) - max(s1[0], s2[0])
+            eps = mpmath.mpf(10) ** -40
+            if abs(gap) < eps:
+                # the ranges touch at one point: compatible unless it is an open end
+                touch = max(s1[0], s2[0])
+                if any(s[2] is not None and abs(s[2] - touch) < eps for s in (s1, s2)):
+                    continue
+                ties.add(((i, j), (j, k)))
+            if gap >= 0 or abs(gap) < eps:
+                G.add_edge((i, j), (j, k), tracker=k)
+    return G, ties
+
+
+def walk_margin(W: World, edges: list[int]) -> float | None:
+    """An independent feasibility test of a closed walk (reduced model, SPEC 3 and 6): the
+    grip centre turns about each apex from its edge to the next at a constant distance; one
+    lap maps the start (its apex distance on E_0) affinely; at the periodic start (fixed
+    point of a reflection lap, or the best of a scan of a zero-drift lap) the smallest
+    margin of every foot on its closed edge over every step, sampled (None: no periodic
+    start, i.e. drift)."""
+    m = len(edges)
+    apex = [W.apex(edges[k], edges[(k + 1) % m]) for k in range(m)]
+
+    def ray(V: np.ndarray, e: int) -> np.ndarray:
+        a, t, _, length = W.edge(e)
+        return t if (a + 0.5 * length * t - V) @ t > 0 else -t
+
+    rays = [(ray(apex[k], edges[k]), ray(apex[k], edges[(k + 1) % m])) for k in range(m)]
+
+    def lap(r0: float) -> float:
+        r = r0
+        for k in range(m):
+            land = apex[k] + r * rays[k][1]
+            r = float((land - apex[(k + 1) % m]) @ rays[(k + 1) % m][0])
+        return r
+
+    def margin(r0: float) -> float:
+        worst, r = math.inf, r0
+        for k in range(m):
+            ui, uj = rays[k]
+            worst = min(worst, r)
+            ang = math.atan2(ui[0] * uj[1] - ui[1] * uj[0], ui @ uj)
+            psi = np.linspace(0.0, ang, 97)
+            _, tk, _, _ = W.edge(edges[(k + 2) % m])
+            for w in (tk, -tk):  # where the rotating ray is parallel to the tracker edge
+                a = math.atan2(ui[0] * w[1] - ui[1] * w[0], ui @ w)
+                if 0 < a / ang < 1:
+                    psi = np.append(psi, a)
+            c, s = np.cos(psi), np.sin(psi)
+            g = apex[k] + r * np.stack([c * ui[0] - s * ui[1], s * ui[0] + c * ui[1]], -1)
+            for e in (edges[k], edges[(k + 1) % m], edges[(k + 2) % m]):
+                worst = min(worst, float(W.margin(g, e).min()))
+            land = apex[k] + r * uj
+            r = float((land - apex[(k + 1) % m]) @ rays[(k + 1) % m][0])
+        return worst
+
+    b = lap(0.0)
+    slope = lap(1.0) - b
+    if slope < 0:
+        return margin(b / (1 - slope))
+    if abs(b) > 1e-9 * W.diam:
+        return None
+    return max(margin(r) for r in np.linspace(0, 2 * W.diam, 401)[1:])
+
+
+def closed_walks(G: nx.DiGraph, max_length: int) -> list[tuple[int, ...]]:
+    """Closed walks of the step graph as edge sequences, smallest edge first, canonical
+    rotation, primitive (not a power of a shorter walk)."""
+    out = set()
+
+    def rec(path: list[tuple[int, int]]) -> None:
+        if len(path) >= 3 and G.has_edge(path[-1], path[0]) and path[0][1] == path[1][0]:
+            seq = tuple(node[0] for node in path)
+            m = len(seq)
+            rots = [seq[r:] + seq[:r] for r in range(m)]
+            primitive = all(rots[q] != seq for q in range(1, m))
+            if primitive and seq == min(rots):
+                out.add(seq)
+        if len(path) == max_length:
+            return
+        for nxt in G.successors(path[-1]):
+            if nxt[1] >= path[0][0] or nxt[0] == path[0][0]:
+                rec([*path, nxt])
+
+    for node in G.nodes:
+        rec([node])
+    return sorted(out)
+
+
+def _random_lattice_polygons(count: int, seed: int, max_n: int) -> list[ft.Polygon]:
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        n = int(rng.integers(3, max_n + 1))
+        if len(out) % 3 == 0:
+            v = ft.random_convex_polygon(n, seed=int(rng.integers(1 << 30))).vertices
+        else:  # star-shaped about the origin, mostly not convex
+            ang = np.sort(rng.uniform(0, 2 * math.pi, n))
+            rad = rng.uniform(0.3, 1.0, n) * 60
+            v = np.round(np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1))
+        try:
+            out.append(ft.Polygon(v))
+        except ft.errors.InvalidPolygonError:
+            continue
+    return out
+
+
+def _two_triangle_quadrilaterals(count: int, seed: int) -> list[ft.Polygon]:
+    """Convex quadrilaterals whose normals a = 0, b in (95, 150) degrees and c, d in the
+    window (b + 90, 270) let both triangles (a, b, c) and (a, b, d) be acute: two 3-cycles
+    on the shared pair (a, b) and their compositions (6-walks drift, 9-walks reflect)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        g = rng.uniform(95, 150)
+        angs = np.radians([0.0, g, *np.sort(g + 90 + rng.uniform(0, 180 - g, 2))])
+        offs = 1 + rng.uniform(-0.3, 0.3, 4)
+        nrm = np.stack([np.cos(angs), np.sin(angs)], 1)
+        # vertex i: the lines i - 1 and i (n . x = -off, inward normal n)
+        v = [np.linalg.solve(nrm[[i - 1, i]], -offs[[i - 1, i]]) for i in range(4)]
+        try:
+            P = ft.Polygon(np.round(np.array(v) * 1000))
+        except ft.errors.InvalidPolygonError:
+            continue
+        if P.n == 4 and P.is_convex:
+            out.append(P)
+    return out
+
+
+def _ints(P: ft.Polygon) -> list[tuple[int, int]]:
+    V = [(int(x), int(y)) for x, y in P.vertices]
+    assert np.array_equal(np.array(V, float), P.vertices)
+    return V
+
+
+def test_strict_pairs_and_step_graph_equal_a_brute_force() -> None:
+    n_arcs = 0
+    for P in _random_lattice_polygons(250, 11, 8):
+        V = _ints(P)
+        mine = strict_pairs(V)
+        assert set(mine) == {tuple(sorted(e)) for e in ft.pairing_graph(P).edges}, V
+        G, _ = own_step_graph(V)
+        L = ft.step_graph(P)
+        assert set(G.nodes) == set(L.nodes), V
+        for node in G.nodes:
+            assert G.nodes[node]["sense"] == L.nodes[node]["sense"], (V, node)
+        assert set(G.edges) == set(L.edges), V
+        for arc in G.edges:
+            assert L.edges[arc]["tracker"] == arc[1][1]
+        n_arcs += G.number_of_edges()
+    assert n_arcs > 300
+
+
+def test_compatibility_that_touches_only_at_an_open_end() -> None:
+    # e_7's landing range of the step (6, 7) (apex: vertex 7, rho > 0) and the take-off
+    # range of (7, 5) meet only at vertex 7 itself (rho = 0, excluded): not compatible, so
+    # the step graph is acyclic; with rho = 0 admitted it would hold two 3-cycles
+    V = [(41, 15), (31, 38), (30, 46), (-29, 27), (-51, 26), (-17, 9), (-21, 8), (-11, -15)]
+    P = ft.Polygon(V)
+    G, _ = own_step_graph(V)
+    L = ft.step_graph(P)
+    assert ((6, 7), (7, 5)) not in L.edges and ((6, 7), (7, 5)) not in G.edges
+    assert set(G.edges) == set(L.edges) and nx.is_directed_acyclic_graph(G)
+    a = ft.analyze(P)
+    assert (a.verdict, a.reason) == ("not_rotatable", "acyclic_step_graph")
+
+
+def _brute_force_check(P: ft.Polygon, max_length: int = 6) -> dict[str, int]:
+    """The one-sided cross-check of the search and the verdict on one polygon."""
+    V = _ints(P)
+    W = World(P.vertices)
+    G, _ = own_step_graph(V)
+    walks = closed_walks(G, max_length)
+    lib = {(c.edges, c.direction) for c in ft.find_robust_cycles(P, max_length=max_length)}
+    a = ft.analyze(P, max_length=9)
+    counts = {"walks": len(walks), "feasible": 0}
+    if a.reason == "no_strict_pairs":
+        assert not strict_pairs(V), V
+    if a.reason == "acyclic_step_graph":
+        assert nx.is_directed_acyclic_graph(G), V
+    for w in walks:
+        mg = walk_margin(W, list(w))
+        d = "ccw" if G.nodes[(w[0], w[1])]["sense"] > 0 else "cw"
+        if mg is not None and mg > 1e-6 * W.diam:
+            # a walk feasible with margin must be found, and the verdict must say so
+            assert (w, d) in lib, ("missed", V, w, d, mg)
+            assert a.verdict == "rotatable", (V, w, a.reason)
+            counts["feasible"] += 1
+        if (w, d) in lib:
+            assert mg is not None and mg >= -1e-9 * W.diam, ("infeasible", V, w, mg)
+    assert {e for e, _ in lib} <= set(walks), V
+    if a.verdict == "not_rotatable":
+        assert not lib
+    return counts
+
+
+def test_search_and_verdicts_against_brute_force_walks() -> None:
+    total = {"walks": 0, "feasible": 0}
+    reasons: dict[str, int] = {}
+    for P in _random_lattice_polygons(900, 12, 11) + _two_triangle_quadrilaterals(60, 5):
+        for k, v in _brute_force_check(P).items():
+            total[k] += v
+        r = ft.analyze(P).reason
+        reasons[r] = reasons.get(r, 0) + 1
+    assert total["walks"] > 400 and total["feasible"] > 150, total
+    for r in ("acyclic_step_graph", "empty_fixed_point", "cycle_found"):
+        assert reasons.get(r, 0) > 10, reasons
+
+
+def test_fixture_polygons_against_brute_force_walks(fixture: dict[str, Any]) -> None:
+    seen = {}
+    for name, rec in fixture.items():
+        c = _brute_force_check(ft.Polygon(rec["vertices"]))
+        seen[name] = c["feasible"]
+    # m <= 6 here: the pinwheel's 5-cycle, the 3-cycles and the tangential 6-walks
+    assert seen["pinwheel5"] == 1 and seen["pinwheel5_mirrored"] == 1
+    assert seen["tangential_quad"] == 6 and seen["two_triangle_quad"] == 4
