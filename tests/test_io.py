@@ -20,6 +20,7 @@ from fingertrack.io import (
     iter_csv,
     iter_file,
     iter_geojson,
+    iter_json_lines,
     iter_polygons,
     iter_wkt,
     read_polygons,
@@ -317,3 +318,42 @@ def test_fast_wkt_ring_agrees_with_the_full_parser(points: list[list[str]]) -> N
         assert fast is None
         return
     assert fast is None or np.array_equal(np.array(fast), np.array(full), equal_nan=True)
+
+
+def test_json_lines_files(tmp_path: Path) -> None:
+    g = ft.Polygon(TRI).to_geojson()
+    lines = [
+        json.dumps({"type": "Feature", "id": "a", "properties": {}, "geometry": g}),
+        "",
+        "\x1e" + json.dumps({"type": "Feature", "properties": {"name": "n"}, "geometry": g}),
+        json.dumps(TRI),
+        '{"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}}',
+        "[[0, 0], [6, 0],",
+    ]
+    for suffix in (".ndjson", ".geojsonl", ".geojsons"):
+        f = tmp_path / f"s{suffix}"
+        f.write_text("\n".join(lines) + "\n")
+        items = list(iter_file(f, id_field="name"))
+        assert [i.id for i in items] == ["a", "n", f"{f}:2", f"{f}:3", f"{f}:4"]
+        assert [i.location for i in items] == [f"{f}:{n}" for n in (1, 3, 4, 5, 6)]
+        assert items[0].data == [*TRI, TRI[0]] and items[2].data == TRI
+        assert items[3].error is not None and items[3].error.startswith(
+            f"InvalidInputError: {f}:5: expected a GeoJSON Polygon"
+        )
+        assert items[4].error is not None and items[4].error.startswith(
+            f"InvalidInputError: {f}:6: invalid JSON"
+        )
+    lazy = Lines([json.dumps(TRI) + "\n"] * 1000)
+    assert next(iter(iter_json_lines(lazy, "s"))).data == TRI and lazy.read == 1
+
+
+def test_ewkt_srid_prefix_is_dropped() -> None:
+    lines = [
+        "SRID=4326;POLYGON ((0 0, 6 0, 2 5, 0 0))",
+        "srid = 3857 ; GEOMETRYCOLLECTION (POLYGON ((0 0, 6 0, 2 5, 0 0)))",
+        "SRID=4326;POLYGON ((0 0,",
+        "SRID=4326;POLYGON ((0 0, 6 0, 2 5, 0 0))",
+    ]
+    items = list(iter_wkt(lines, "e"))
+    assert [i.data == [*TRI, TRI[0]] for i in items] == [True, True, False, True]
+    assert items[2].error is not None and "cut short" in items[2].error

@@ -18,9 +18,13 @@ Formats (the file's extension chooses; other extensions, and the standard input 
     A Polygon geometry, a Feature, a FeatureCollection or a GeometryCollection (only Polygon
     geometries; holes are an error). Ids come from ``Feature.id``, else from the property
     named by `id_field`, else ``FILE:K``; items are located ``FILE#feature K``.
+``.ndjson``, ``.geojsonl``, ``.geojsons``
+    JSON lines: one ring, Polygon geometry or Feature per line (GeoJSON Text Sequences
+    too), read line by line; named as GeoJSON (else ``FILE:K``), located ``FILE:LINE``.
 ``.wkt`` (also ``.txt``)
     One ``POLYGON`` per record, a record being a line (or several lines, while its
-    parentheses are open); a ``GEOMETRYCOLLECTION`` of polygons gives one item per member.
+    parentheses are open); a ``GEOMETRYCOLLECTION`` of polygons gives one item per member,
+    a ``MULTIPOLYGON`` of one part is its polygon, a PostGIS ``SRID=...;`` prefix is dropped.
     Blank lines and lines starting with ``#`` are skipped. Items are named ``FILE:K`` (``K``
     counts the polygons of the file from 0) and located ``FILE:LINE`` (1-based).
 ``.csv``
@@ -66,6 +70,7 @@ __all__ = [
     "iter_csv",
     "iter_file",
     "iter_geojson",
+    "iter_json_lines",
     "iter_polygons",
     "iter_wkt",
     "read_polygons",
@@ -75,6 +80,9 @@ __all__ = [
 SUFFIXES: dict[str, str] = {
     ".json": "json",
     ".geojson": "json",
+    ".ndjson": "jsonseq",
+    ".geojsonl": "jsonseq",
+    ".geojsons": "jsonseq",
     ".wkt": "wkt",
     ".txt": "wkt",
     ".csv": "csv",
@@ -225,7 +233,8 @@ def _geojson_item(source: str, k: int, obj: Any, id_field: str, what: str) -> It
 
 # ---------------------------------------------------------------------------- WKT
 _WKT_KEYWORD = re.compile(
-    r"^\s*(POLYGON|MULTIPOLYGON|GEOMETRYCOLLECTION|POINT|MULTIPOINT|LINESTRING|"
+    r"^\s*(?:SRID\s*=\s*\d+\s*;\s*)?"
+    r"(POLYGON|MULTIPOLYGON|GEOMETRYCOLLECTION|POINT|MULTIPOINT|LINESTRING|"
     r"MULTILINESTRING|LINEARRING|TRIANGLE|TIN|POLYHEDRALSURFACE)\b",
     re.I,
 )
@@ -249,6 +258,7 @@ def _split_members(inner: str) -> list[str]:
     return [m.strip() for m in members]
 
 
+_EWKT_SRID = re.compile(r"^\s*SRID\s*=\s*\d+\s*;", re.I)
 _WKT_SIMPLE = re.compile(r"^\s*POLYGON\s*\(\s*\(([^()]*)\)\s*\)\s*$", re.I)
 
 
@@ -349,6 +359,7 @@ def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             yield Item(f"{source}:{k}", source, error=error, location=location)
             k += 1
             continue
+        text = _EWKT_SRID.sub("", text, count=1)  # PostGIS EWKT: SRID=4326;POLYGON ...
         m = _WKT_COLLECTION.match(text)
         if m is None:
             members: list[tuple[str, str]] = [(location, text)]
@@ -375,6 +386,51 @@ def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             else:
                 yield Item(f"{source}:{k}", source, data=data, location=location)
             k += 1
+
+
+# ---------------------------------------------------------------------------- JSON lines
+def iter_json_lines(
+    lines: Iterable[str], source: str = "<data>", id_field: str = "id"
+) -> Iterator[Item]:
+    """The polygons of JSON text sequences, one JSON value per line (newline-delimited JSON,
+    GeoJSON Text Sequences: a leading record separator is dropped), read line by line.
+
+    Each line is a ring ``[[x, y], ...]``, a GeoJSON Polygon geometry or a Feature; items
+    are named by the Feature's id (or `id_field` property), else ``SOURCE:K`` (``K`` counts
+    the records from 0), and located ``SOURCE:LINE``.
+
+    Examples
+    --------
+    >>> lines = ['[[0, 0], [6, 0], [2, 5]]', "",
+    ...          '{"type": "Feature", "id": "b", "geometry": null}', '[[0, 0], [6, 0],']
+    >>> for it in iter_json_lines(lines, "s.ndjson"):
+    ...     print(it.id, it.data, it.error)
+    s.ndjson:0 [[0, 0], [6, 0], [2, 5]] None
+    b None InvalidInputError: s.ndjson:3: GeoJSON Feature has no geometry
+    s.ndjson:2 None InvalidInputError: s.ndjson:4: invalid JSON: Expecting value (column 17)
+    """
+    k = 0
+    for line_no, line in enumerate(lines, start=1):
+        text = line.strip().lstrip("\x1e").strip()
+        if not text:
+            continue
+        location = f"{source}:{line_no}"
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError as e:
+            reason = f"invalid JSON: {e.msg} (column {e.colno})"
+            error = _located("InvalidInputError", location, reason)
+            yield Item(f"{source}:{k}", source, error=error, location=location)
+        else:
+            if isinstance(value, Mapping):
+                item = _geojson_item(source, k, value, id_field, "feature")
+                item.location = location
+                if item.error is not None:  # name the line, not the record's index
+                    item.error = item.error.replace(f"{source}#feature {k}", location, 1)
+                yield item
+            else:
+                yield Item(f"{source}:{k}", source, data=value, location=location)
+        k += 1
 
 
 # ---------------------------------------------------------------------------- CSV
@@ -523,6 +579,8 @@ def _iter_stdin(id_field: str, fmt: str | None) -> Iterator[Item]:
         yield from iter_geojson(data, src, id_field)
     elif fmt == "csv":
         yield from iter_csv(lines, src)
+    elif fmt == "jsonseq":
+        yield from iter_json_lines(lines, src, id_field)
     else:
         yield from iter_wkt(lines, src)
 
@@ -578,7 +636,12 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         yield from iter_geojson(data, src, id_field)
         return
     with handle:
-        reader = iter_csv(handle, src) if fmt == "csv" else iter_wkt(handle, src)
+        if fmt == "csv":
+            reader = iter_csv(handle, src)
+        elif fmt == "jsonseq":
+            reader = iter_json_lines(handle, src, id_field)
+        else:
+            reader = iter_wkt(handle, src)
         try:
             yield from reader
         except OSError as e:
