@@ -46,7 +46,8 @@ def _rand(n: int, seed: int) -> list[list[float]]:
 
 
 def make_directory(root: Path) -> tuple[dict[str, Any], dict[str, str]]:
-    """Write the mixed directory; return the expected polygons (key -> coordinates) and the
+    """Write the mixed directory (GeoJSON, WKT, CSV, JSON, JSON lines, a subdirectory);
+    return the expected polygons (key -> coordinates) and the
     expected errors (key -> prefix: class and location). Keys are ``source|id``."""
     good: dict[str, Any] = {}
     bad: dict[str, str] = {}
@@ -119,6 +120,19 @@ def make_directory(root: Path) -> tuple[dict[str, Any], dict[str, str]]:
     broken = root / "e.json"
     broken.write_text('[[0, 0], [1, 0],\n  [1, "')
     bad[f"{broken}|{broken}"] = f"InvalidInputError: {broken}:2: invalid JSON"
+
+    seq = root / "g.geojsonl"  # JSON lines: a Feature or a ring per line
+    seq.write_text(
+        json.dumps({"type": "Feature", "id": "L1", "properties": {}, "geometry": _geom(TV4)})
+        + "\n"
+        + '{"type": "Feature", "id": "L2", "geometry": {"type": "Polygon", "coordinates": [[['
+        + "\n"
+        + json.dumps(OBTUSE)
+        + "\n"
+    )
+    good[f"{seq}|L1"] = TV4
+    bad[f"{seq}|{seq}:1"] = f"InvalidInputError: {seq}:2: invalid JSON"
+    good[f"{seq}|{seq}:2"] = OBTUSE
 
     (root / "sub").mkdir()
     single = root / "sub" / "f.json"
