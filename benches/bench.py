@@ -705,6 +705,19 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         res[label] = (min(samples), statistics.median(samples))
     labels = [label for label, _ in cases]
     raw, wrapped, raw_poly, poly, incl, incl_list = (res[label][0] for label in labels)
+    # the work itself, without any per-call cost: a batch of squares, per ring
+    squares = 10_000 if cfg.quick else 100_000
+    sq_coords = np.ascontiguousarray(np.tile(sq, (squares, 1)))
+    sq_offsets = np.arange(0, 4 * squares + 1, 4, dtype=np.int64)
+    work = (
+        measure(
+            lambda: ft.analyze_batch(sq_coords, sq_offsets, workers=1),
+            min_time=cfg.min_time,
+            repeats=cfg.repeats,
+        ).best
+        / squares
+    )
+    over_work = incl - work
     over = wrapped - raw
     over_incl = incl - raw - raw_poly
     bases = [
@@ -735,8 +748,22 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         "",
         f"Overhead of `ft.analyze(P)`: {fmt_time(over)}; of `ft.analyze(sq)` above the raw "
         f"Polygon + raw analyze: {fmt_time(over_incl)}.",
+        "",
+        f"The work itself, without per-call costs: `ft.analyze_batch` of {squares:,} squares "
+        f"(validation and verdict, one worker) takes {fmt_time(work)} per square, so a call "
+        f"`ft.analyze(sq)` costs {fmt_time(over_work)} above the work (the raw binding's own "
+        f"cost, {fmt_time(raw + raw_poly - work)}, included).",
     ]
     rep.section("6. per-call overhead (unit square)", lines)
+    rep.goals.append(
+        Goal(
+            "ft.analyze(sq) above the work (analyze_batch per square)",
+            fmt_time(over_work),
+            "<= 1 µs",
+            over_work <= 1e-6,
+            "SPEC's wording",
+        )
+    )
     rep.goals.append(
         Goal(
             "ft.analyze(P) above the raw binding (square)", fmt_time(over), "<= 1 µs", over <= 1e-6
