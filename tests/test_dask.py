@@ -290,21 +290,30 @@ def test_analyze_dataframe_equals_analyze_batch(client: Any, encoding: str) -> N
         fdask.analyze_dataframe(ddf, "nope")
 
 
-def write_geoparquet(path: Path, geoms: list[Any], encoding: str) -> None:
+def write_geoparquet(path: Path, geoms: list[Any], layout: str) -> None:
     pa = pytest.importorskip("pyarrow")
     pq = pytest.importorskip("pyarrow.parquet")
-    if encoding == "WKB":
+    encoding = "WKB" if layout == "WKB" else "polygon"
+    if layout == "WKB":
         col = pa.array([None if g is None else shapely.to_wkb(g) for g in geoms], pa.binary())
-    else:  # GeoArrow polygon: list<list<struct<x, y>>>
-        point = pa.struct([("x", pa.float64()), ("y", pa.float64())])
-        values = []
+    else:  # GeoArrow polygon: list<list<struct<x, y>>> or list<list<fixed_size_list<2>>>
+        struct = layout == "polygon-struct"
+        point = (
+            pa.struct([("x", pa.float64()), ("y", pa.float64())])
+            if struct
+            else pa.list_(pa.float64(), 2)
+        )
+        values: list[Any] = []
         for g in geoms:
             if g is None or g.geom_type != "Polygon":
                 values.append(None if g is None else [])
                 continue
             parts = [g.exterior, *g.interiors]
             values.append(
-                [[{"x": x, "y": y} for x, y in shapely.get_coordinates(r)] for r in parts]
+                [
+                    [{"x": x, "y": y} if struct else [x, y] for x, y in shapely.get_coordinates(r)]
+                    for r in parts
+                ]
             )
         col = pa.array(values, pa.list_(pa.list_(point)))
     geo = {
@@ -317,10 +326,10 @@ def write_geoparquet(path: Path, geoms: list[Any], encoding: str) -> None:
 
 
 @pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")
-@pytest.mark.parametrize("encoding", ["WKB", "polygon"])
+@pytest.mark.parametrize("encoding", ["WKB", "polygon-struct", "polygon-interleaved"])
 def test_analyze_geoparquet(client: Any, tmp_path: Path, encoding: str) -> None:
     geoms, expect = geometry_rows()
-    if encoding == "polygon":  # a GeoArrow polygon column holds polygons only
+    if encoding != "WKB":  # a GeoArrow polygon column holds polygons only
         keep = [k for k, g in enumerate(geoms) if g is None or g.geom_type == "Polygon"]
         geoms, expect = [geoms[k] for k in keep], [expect[k] for k in keep]
     path = tmp_path / "parts.parquet"
