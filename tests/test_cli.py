@@ -290,6 +290,7 @@ def test_docs_cli_covers_every_command_option_field_and_status() -> None:
         ("id,x,y\na,0,0\na,6,0\na,2,5\n", ["a"]),
         ("POLYGON ((0 0, 6 0, 2 5, 0 0))\nPOLYGON ((0 0, 1 x))\n", ["<stdin>:0", "<stdin>:1"]),
         ("[[0, 0], [1,", ["<stdin>"]),
+        (json.dumps(TRI) + "\n" + json.dumps(TRI) + "\n", ["<stdin>:0", "<stdin>:1"]),
         ("", []),
     ],
 )

@@ -235,6 +235,12 @@ def test_files_sniffing_and_directories(tmp_path: Path) -> None:
     assert [i.id for i in iter_file(tmp_path / "y.dat")] == ["k"]
     assert [i.id for i in iter_file(tmp_path / "z.dat")] == [f"{tmp_path / 'z.dat'}:0"]
     assert next(i.id for i in iter_file(tmp_path / "x.dat", fmt="wkt")).endswith(":0")
+    w = tmp_path / "w.dat"  # JSON lines: a whole value on the first line, another after it
+    w.write_text(json.dumps(TRI) + "\n" + json.dumps(TRI) + "\n")
+    assert [(i.data, i.location) for i in iter_file(w)] == [(TRI, f"{w}:1"), (TRI, f"{w}:2")]
+    v = tmp_path / "v.dat"  # one JSON value over several lines
+    v.write_text(json.dumps([TRI, TRI], indent=1))
+    assert [i.location for i in iter_file(v)] == [f"{v}#ring 0", f"{v}#ring 1"]
 
 
 def test_unreadable_files_are_items(tmp_path: Path) -> None:

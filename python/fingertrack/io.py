@@ -544,10 +544,18 @@ def _sniff(path: Path) -> str:
 
 
 def _sniff_text(head: str) -> str:
-    """JSON if the text starts with ``[`` or ``{``; CSV if its first line has a comma and
-    ``id``; else WKT."""
-    head = head.lstrip().removeprefix("\ufeff")
+    """JSON if the text starts with ``[`` or ``{`` (JSON lines if its first line is a whole
+    JSON value and another follows); CSV if its first line has a comma and ``id``; else
+    WKT."""
+    head = head.lstrip().removeprefix("\ufeff").lstrip("\x1e")
     if head[:1] in ("[", "{"):
+        first, _, rest = head.partition("\n")
+        if rest.lstrip().lstrip("\x1e")[:1] in ("[", "{"):
+            try:
+                json.loads(first)
+            except ValueError:
+                return "json"  # a value over several lines
+            return "jsonseq"  # a whole value on the first line, another after it
         return "json"
     first = head.split("\n", 1)[0].lower()
     if "," in first and "id" in first and not _WKT_KEYWORD.match(first):
@@ -556,17 +564,22 @@ def _sniff_text(head: str) -> str:
 
 
 def _iter_stdin(id_field: str, fmt: str | None) -> Iterator[Item]:
-    """The polygons of the standard input (``-``), its format sniffed from its first line."""
+    """The polygons of the standard input (``-``), its format sniffed from its first two
+    lines that are not blank."""
     src = "<stdin>"
     stream = sys.stdin
-    first = ""
-    while not first.strip():  # blank lines before the data
+    head: list[str] = []
+    filled = 0
+    while filled < 2:
         line = stream.readline()
         if not line:
-            return
-        first += line
-    fmt = fmt or _sniff_text(first)
-    lines = itertools.chain([first], stream)
+            break
+        head.append(line)
+        filled += bool(line.strip())
+    if not filled:
+        return
+    fmt = fmt or _sniff_text("".join(head))
+    lines = itertools.chain(head, stream)
     if fmt == "json":
         text = "".join(lines)
         try:
