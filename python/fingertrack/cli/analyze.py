@@ -48,7 +48,8 @@ __all__ = ["analyze_command"]
 def analyze_command(
     files: tuple[Path, ...], fmt: str, id_field: str, max_length: int, budget: int | None
 ) -> None:
-    """Analyse the polygons in FILE... (JSON, GeoJSON, WKT or CSV files, or directories).
+    """Analyse the polygons in FILE... (JSON, GeoJSON, JSON lines, WKT or CSV files,
+    directories, or - for the standard input).
 
     One row per polygon, with its verdict and certificate, or its error (naming the file
     and the line or feature). Exit status 0 when every polygon was analysed, 1 when some

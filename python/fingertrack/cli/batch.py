@@ -316,8 +316,8 @@ def batch(
     scheduler: str | None,
     quiet: bool,
 ) -> None:
-    """Analyse every polygon of INPUT... (files or directories) at scale; stream one row per
-    polygon to OUTPUT.
+    """Analyse every polygon of INPUT... (files, directories, or - for the standard input)
+    at scale; stream one row per polygon to OUTPUT.
 
     A bad polygon never stops the batch: its row carries the error, naming the file and the
     line or feature. Exit status 0 when every polygon was analysed, 1 when some failed, 2
