@@ -18,6 +18,12 @@ use crate::errors::{guard, invalid_input};
 /// The batch error code of `fingertrack.errors.InternalError` (after the core's codes).
 const INTERNAL_ERROR_CODE: u8 = 10;
 
+/// Largest number of worker threads (as `fingertrack.analysis.MAX_WORKERS`).
+const MAX_WORKERS: i64 = 4096;
+
+/// Rings per rayon task at least (the per-task overhead is comparable to a small ring).
+const MIN_RINGS_PER_TASK: usize = 64;
+
 /// One analysed ring.
 struct Row {
     n: i64,
@@ -95,7 +101,7 @@ fn analyze_batch<'py>(
     offsets: &Bound<'py, PyAny>,
     max_length: usize,
     budget: Option<u64>,
-    workers: Option<usize>,
+    workers: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         let xy = convert::coords(coords, "coords")?;
@@ -125,15 +131,27 @@ fn analyze_batch<'py>(
                 "max_length must be at most 64, got {max_length}"
             )));
         }
-        if workers == Some(0) {
-            return Err(invalid_input("workers must be at least 1"));
-        }
+        let workers = match workers {
+            Some(w) if w < 1 => {
+                return Err(invalid_input(format!(
+                    "workers must be at least 1, got {w}"
+                )))
+            }
+            Some(w) if w > MAX_WORKERS => {
+                return Err(invalid_input(format!(
+                    "workers must be at most {MAX_WORKERS}, got {w}"
+                )))
+            }
+            w => w.map(|w| w as usize),
+        };
         let opts = AnalysisOptions { max_length, budget };
         let rings = off.len() - 1;
         let rows: Vec<Row> = py.detach(|| -> PyResult<Vec<Row>> {
             let work = || -> Vec<Row> {
+                // rings are small: chunks of them per task, not one task per ring
                 (0..rings)
                     .into_par_iter()
+                    .with_min_len(MIN_RINGS_PER_TASK)
                     .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts))
                     .collect()
             };
