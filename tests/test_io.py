@@ -363,3 +363,21 @@ def test_ewkt_srid_prefix_is_dropped() -> None:
     items = list(iter_wkt(lines, "e"))
     assert [i.data == [*TRI, TRI[0]] for i in items] == [True, True, False, True]
     assert items[2].error is not None and "cut short" in items[2].error
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [
+        ("[" * 100_000 + "]" * 100_000, "invalid JSON: maximum recursion depth exceeded"),
+        ("[[" + "1" * 5000 + ", 0]]", "invalid JSON: Exceeds the limit"),
+    ],
+)
+def test_json_that_python_cannot_load_is_an_error_item(
+    text: str, reason: str, tmp_path: Path
+) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(text)
+    (item,) = iter_file(f)
+    assert item.error is not None and item.error.startswith(f"InvalidInputError: {f}: {reason}")
+    (item,) = iter_json_lines([text], "s")
+    assert item.error is not None and item.error.startswith(f"InvalidInputError: s:1: {reason}")

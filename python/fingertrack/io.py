@@ -388,6 +388,23 @@ def iter_wkt(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
             k += 1
 
 
+def _parse_json(text: str | bytes, source: str, line: int | None = None) -> tuple[Any, str | None]:
+    """``(value, None)``, or ``(None, error)`` for text that is not JSON (also too deep a
+    nesting, an integer too long to convert, bytes that are not UTF-8), naming the line:
+    the error's own, or `line` for the text of one line."""
+    where = source if line is None else f"{source}:{line}"
+    try:
+        return json.loads(text), None
+    except json.JSONDecodeError as e:
+        where = f"{source}:{(line or 1) - 1 + e.lineno}"
+        reason = f"invalid JSON: {e.msg} (column {e.colno})"
+    except UnicodeDecodeError as e:
+        reason = f"not UTF-8: {e}"
+    except (ValueError, RecursionError) as e:
+        reason = f"invalid JSON: {e}"
+    return None, _located("InvalidInputError", where, reason)
+
+
 # ---------------------------------------------------------------------------- JSON lines
 def iter_json_lines(
     lines: Iterable[str], source: str = "<data>", id_field: str = "id"
@@ -415,11 +432,8 @@ def iter_json_lines(
         if not text:
             continue
         location = f"{source}:{line_no}"
-        try:
-            value = json.loads(text)
-        except json.JSONDecodeError as e:
-            reason = f"invalid JSON: {e.msg} (column {e.colno})"
-            error = _located("InvalidInputError", location, reason)
+        value, error = _parse_json(text, source, line_no)
+        if error is not None:
             yield Item(f"{source}:{k}", source, error=error, location=location)
         else:
             if isinstance(value, Mapping):
@@ -581,13 +595,9 @@ def _iter_stdin(id_field: str, fmt: str | None) -> Iterator[Item]:
     fmt = fmt or _sniff_text("".join(head))
     lines = itertools.chain(head, stream)
     if fmt == "json":
-        text = "".join(lines)
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as e:
-            loc = f"{src}:{e.lineno}"
-            reason = f"invalid JSON: {e.msg} (column {e.colno})"
-            yield Item(src, src, error=_located("InvalidInputError", loc, reason), location=loc)
+        data, error = _parse_json("".join(lines), src)
+        if error is not None:
+            yield Item(src, src, error=error, location=src)
             return
         yield from iter_geojson(data, src, id_field)
     elif fmt == "csv":
@@ -635,16 +645,9 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         yield Item(src, src, error=error, location=src)
         return
     if fmt == "json":
-        try:
-            data = json.loads(raw)
-        except json.JSONDecodeError as e:
-            loc = f"{src}:{e.lineno}"
-            reason = f"invalid JSON: {e.msg} (column {e.colno})"
-            yield Item(src, src, error=_located("InvalidInputError", loc, reason), location=loc)
-            return
-        except UnicodeDecodeError as e:
-            error = _located("InvalidInputError", src, f"not UTF-8: {e}")
-            yield Item(src, src, error=error, location=src)
+        data, problem = _parse_json(raw, src)
+        if problem is not None:
+            yield Item(src, src, error=problem, location=src)
             return
         yield from iter_geojson(data, src, id_field)
         return
