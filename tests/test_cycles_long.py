@@ -9,7 +9,8 @@ The polygons (``tests/fixtures/cycles_long.json``, rebuilt by :func:`build_famil
   leaves its edge), which is why the sides must be longer than the k-gon's;
 - a tangential quadrilateral with rational touch points (every length, cosine and bound of
   its cycles is rational): four 3-cycles, two 6-walks with an identity lap (even m: the
-  alternating sum of the l_k is exactly 0) and four 9-walks;
+  alternating sum of the l_k is exactly 0) and four 9-walks; the same with a reflex dent
+  at a vertex the cycles do not use (even m in a non-convex polygon);
 - a generic convex quadrilateral with two 3-cycles on a shared pair of edges, and a
   non-convex lattice pentagon: 9-walks made of three 3-cycle laps (reflection laps).
 
@@ -94,6 +95,17 @@ def build_families() -> dict[str, list[list[int]]]:
         "tangential_quad": tangential_polygon(
             [Fraction(-2, 3), Fraction(1, 4), Fraction(2), Fraction(-2)]
         ),
+        # the same lines, vertex 0 replaced by a reflex dent (edges 0-3 keep their lines and
+        # the parts the cycles use; the dent edges have integer lengths too): even m in a
+        # non-convex polygon, still all rational
+        "dented_tangential_hexagon": [
+            [-310, -30],
+            [-30, -240],
+            [294, -105],
+            [70, 315],
+            [-310, 30],
+            [-270, 0],
+        ],
         "two_triangle_quad": [[-903, -978], [1185, -764], [642, 974], [-903, 978]],
         "lattice_pentagon": [[695, 426], [-473, 112], [-156, -982], [114, -400], [867, -314]],
     }
@@ -175,7 +187,7 @@ def test_cycles_of_length_5_6_7_9_are_found(fixture: dict[str, Any]) -> None:
             tuple(rec["cycles"][0]["edges"]),
             rec["cycles"][0]["direction"],
         )
-    for key in [(5, False), (7, False), (9, False), (3, True), (6, True), (9, True)]:
+    for key in [(5, False), (6, False), (7, False), (9, False), (3, True), (6, True), (9, True)]:
         assert lengths.get(key, 0) > 0, (key, lengths)
     # never m = 4 (the normals turn by pi - theta_k in (pi/2, pi) per step, so 4 steps
     # cannot close a whole number of turns), never m = 5 or 7 in a convex polygon here
@@ -365,7 +377,7 @@ def simulated(certified: list[Any]) -> list[tuple[str, ft.Polygon, Any, World, l
 
 
 def test_certificates_resimulated_in_the_world_frame(simulated: list[Any]) -> None:
-    assert len(simulated) == 28
+    assert len(simulated) == 38
     for name, P, c, W, steps in simulated:
         tol = 1e-9 * W.diam
         m = len(c.edges)
@@ -630,7 +642,7 @@ def test_certificates_satisfy_theorem_3_7_exactly(certified: list[Any]) -> None:
         mine = min(min(float(s["fixed_lower"]), float(s["fixed_upper"])) for s in margins)
         assert mine == pytest.approx(lib, rel=1e-9, abs=1e-9 * P.diameter)
         n_exact += geo.exact
-    assert n_exact >= 10 and n_even == 2
+    assert n_exact == 20 and n_even == 4
 
 
 def test_the_checks_reject_the_regular_pentagons_star_cycle() -> None:
@@ -961,4 +973,5 @@ def test_fixture_polygons_against_brute_force_walks(fixture: dict[str, Any]) -> 
         seen[name] = c["feasible"]
     # m <= 6 here: the pinwheel's 5-cycle, the 3-cycles and the tangential 6-walks
     assert seen["pinwheel5"] == 1 and seen["pinwheel5_mirrored"] == 1
-    assert seen["tangential_quad"] == 6 and seen["two_triangle_quad"] == 4
+    assert seen["tangential_quad"] == 6 and seen["dented_tangential_hexagon"] == 6
+    assert seen["two_triangle_quad"] == 4

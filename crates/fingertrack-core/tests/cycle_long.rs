@@ -1,8 +1,8 @@
 //! Robust cycles longer than triangles (m = 5, 6, 7, 9) through `fingertrack_core`: the
 //! polygons of `tests/fixtures/cycles_long.json` (pinwheels with star cycles {5/2}, {7/3},
-//! {9/4}; a rational tangential quadrilateral with identity 6-walks; quadrilaterals and a
-//! lattice pentagon with 9-walks made of three triangle laps), whose cycles the Python tests
-//! (`tests/test_cycles_long.py`) verify independently (world-frame re-simulation, replay,
+//! {9/4}; a rational tangential quadrilateral and a non-convex dented copy, with identity
+//! 6-walks; quadrilaterals and a lattice pentagon with 9-walks made of three triangle laps),
+//! whose cycles the Python tests (`tests/test_cycles_long.py`) verify independently (world-frame re-simulation, replay,
 //! Theorem 3.7 in exact arithmetic). Here: the search and `analysis::analyze` give the same
 //! list as recorded there, every certificate is internally consistent (recomputed with
 //! plain f64 code from the vertices), `check_walk` agrees on every rotation of each walk,
@@ -250,7 +250,7 @@ fn check_certificate(p: &Polygon, c: &RobustCycle) {
 fn search_and_analyze_give_the_recorded_cycles() {
     let mut lengths = [0usize; 10];
     let cases = fixture();
-    assert_eq!(cases.len(), 7);
+    assert_eq!(cases.len(), 8);
     for case in &cases {
         let p = Polygon::new(&case.vertices).unwrap();
         assert_eq!(p.is_convex(), case.convex, "{}", case.name);
@@ -287,7 +287,7 @@ fn search_and_analyze_give_the_recorded_cycles() {
     }
     assert_eq!(
         lengths,
-        [0, 0, 0, 12, 0, 2, 2, 1, 0, 11],
+        [0, 0, 0, 16, 0, 2, 4, 1, 0, 15],
         "m = 3..9 as recorded by the Python tests"
     );
 }
@@ -389,7 +389,7 @@ fn four_step_walks_and_drifting_compositions_are_never_cycles() {
                 };
                 let walk: Vec<usize> = [from(a), from(b)].concat();
                 let res = check_walk(&p, &walk).unwrap();
-                if case.name == "tangential_quad" {
+                if case.name.contains("tangential") {
                     // a common incircle: the drift is exactly 0, an identity lap
                     let WalkCheck::Feasible(d) = res else {
                         panic!("{walk:?}: {res:?}")
