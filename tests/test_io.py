@@ -381,3 +381,11 @@ def test_json_that_python_cannot_load_is_an_error_item(
     assert item.error is not None and item.error.startswith(f"InvalidInputError: {f}: {reason}")
     (item,) = iter_json_lines([text], "s")
     assert item.error is not None and item.error.startswith(f"InvalidInputError: s:1: {reason}")
+
+
+def test_csv_id_column_chosen_by_id_field() -> None:
+    text = ["part,id,x,y\n", "p,1,0,0\n", "p,2,6,0\n", "p,3,2,5\n"]
+    assert [(i.id, i.data) for i in iter_csv(text, "t", id_field="part")] == [("p", TRI)]
+    assert [i.id for i in iter_csv(text, "t", id_field="Part ")] == ["p"]
+    assert [i.id for i in iter_csv(text, "t")] == ["1", "2", "3"]
+    assert [i.id for i in iter_csv(text, "t", id_field="name")] == ["1", "2", "3"]  # no such

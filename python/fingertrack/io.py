@@ -448,7 +448,7 @@ def iter_json_lines(
 
 
 # ---------------------------------------------------------------------------- CSV
-def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
+def iter_csv(lines: Iterable[str], source: str = "<data>", id_field: str = "id") -> Iterator[Item]:
     """The polygons of CSV text (columns ``id``, ``x``, ``y``), read row by row.
 
     The rows of one polygon must be contiguous; an id that comes back after another id is
@@ -460,6 +460,8 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
         The text's lines, e.g. a file opened with ``newline=""`` (read lazily).
     source : str
         The name of the input, used in locations and errors.
+    id_field : str, default "id"
+        The column of the ids, when the header has it (else ``id``).
 
     Yields
     ------
@@ -471,8 +473,9 @@ def iter_csv(lines: Iterable[str], source: str = "<data>") -> Iterator[Item]:
     except StopIteration:
         return
     names = [h.strip().lower() for h in header]
+    key = id_field.strip().lower() if id_field.strip().lower() in names else "id"
     try:
-        col = [names.index(c) for c in ("id", "x", "y")]
+        col = [names.index(c) for c in (key, "x", "y")]
     except ValueError:
         reason = f"the CSV header must have the columns id, x, y; got {header}"
         yield Item(source, source, error=_located("InvalidInputError", f"{source}:1", reason))
@@ -601,7 +604,7 @@ def _iter_stdin(id_field: str, fmt: str | None) -> Iterator[Item]:
             return
         yield from iter_geojson(data, src, id_field)
     elif fmt == "csv":
-        yield from iter_csv(lines, src)
+        yield from iter_csv(lines, src, id_field)
     elif fmt == "jsonseq":
         yield from iter_json_lines(lines, src, id_field)
     else:
@@ -653,7 +656,7 @@ def iter_file(path: Path | str, id_field: str = "id", fmt: str | None = None) ->
         return
     with handle:
         if fmt == "csv":
-            reader = iter_csv(handle, src)
+            reader = iter_csv(handle, src, id_field)
         elif fmt == "jsonseq":
             reader = iter_json_lines(handle, src, id_field)
         else:

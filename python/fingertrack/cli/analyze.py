@@ -30,7 +30,7 @@ __all__ = ["analyze_command"]
     "--id-field",
     default="id",
     show_default=True,
-    help="GeoJSON property naming a feature that has no id.",
+    help="GeoJSON property naming a feature that has no id (also a CSV id column).",
 )
 @click.option(
     "--max-length",

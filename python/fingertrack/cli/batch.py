@@ -271,7 +271,12 @@ def _keys(lines: Iterator[str], output: Path, suffix: str) -> Iterator[tuple[_Ke
     default=None,
     help="Threads of the batch engine [default: all cores].",
 )
-@click.option("--id-field", default="id", show_default=True, help="GeoJSON id property.")
+@click.option(
+    "--id-field",
+    default="id",
+    show_default=True,
+    help="GeoJSON property naming a feature that has no id (also a CSV id column).",
+)
 @click.option(
     "--max-length",
     type=click.IntRange(min=1),
