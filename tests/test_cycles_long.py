@@ -975,3 +975,68 @@ def test_fixture_polygons_against_brute_force_walks(fixture: dict[str, Any]) -> 
     assert seen["pinwheel5"] == 1 and seen["pinwheel5_mirrored"] == 1
     assert seen["tangential_quad"] == 6 and seen["dented_tangential_hexagon"] == 6
     assert seen["two_triangle_quad"] == 4
+
+
+def _exact_verdict(P: ft.Polygon, edges: list[int]) -> float | None:
+    """Theorem 3.7 + SPEC 6 at x* (odd m), to 60 digits: the smallest margin of every
+    condition, or None if the walk is not even a walk of same-sense strict pairs (or too
+    close to call)."""
+    geo = ExactGeometry(P.vertices)
+    m = len(edges)
+    V = _ints(P)
+    try:
+        x = theorem_3_7(geo, edges)["x"]
+        margins = step_margins(geo, edges, x)
+    except (AssertionError, ZeroDivisionError):
+        return None
+    for k in range(m):
+        nrm = [
+            (V[e][1] - V[(e + 1) % P.n][1], V[(e + 1) % P.n][0] - V[e][0])
+            for e in (edges[k], edges[(k + 1) % m], edges[(k + 2) % m])
+        ]
+        if not _positively_span(nrm):
+            return -math.inf
+    worst = min(min(s.values()) for s in margins)
+    return None if abs(worst) < 1e-30 else float(worst)
+
+
+def test_star_walks_across_the_feasibility_boundary() -> None:
+    # sweep the pinwheels' side lengths across the boundary of feasibility: the library
+    # lists the star walk exactly when Theorem 3.7's x* meets every condition (60 digits)
+    seen = {True: 0, False: 0}
+    for k, step, b0, g0 in [(5, 3, 1.05, 0.7), (7, 4, 0.85, 0.45), (9, 5, 0.7, 0.35)]:
+        walk = [(2 * step * i) % (2 * k) for i in range(k)]
+        top = math.tan(math.pi / k)
+        for beta in np.linspace(0.6 * b0, 1.4 * b0, 9):
+            for gamma in np.linspace(0.6 * g0, 0.995 * top, 7):
+                P = ft.Polygon(pinwheel(k, float(beta), float(gamma)))
+                mine = _exact_verdict(P, walk)
+                got = tuple(walk) in {c.edges for c in ft.find_robust_cycles(P, max_length=9)}
+                if mine is None:
+                    assert not got or _exact_verdict(P, walk) is None
+                    continue
+                assert got == (mine >= 0), (k, beta, gamma, mine)
+                seen[got] += 1
+    assert seen[True] > 20 and seen[False] > 40, seen
+
+
+def test_jittered_pinwheels_and_length_9_walks_against_brute_force() -> None:
+    # the one-sided brute force with walks up to 9 (the star cycles 7 and 9, the 9-walks
+    # of the two-triangle quadrilaterals) on perturbed copies of the families
+    rng = np.random.default_rng(21)
+    polys = _two_triangle_quadrilaterals(40, 8)
+    while len(polys) < 100:
+        k = int(rng.choice([5, 7, 9]))
+        b0, g0 = {5: (1.05, 0.7), 7: (0.85, 0.45), 9: (0.7, 0.35)}[k]
+        gamma = min(g0 * rng.uniform(0.85, 1.1), 0.99 * math.tan(math.pi / k))
+        v = np.array(pinwheel(k, b0 * rng.uniform(0.85, 1.15), gamma), float)
+        v += np.round(rng.normal(0.0, 4.0, v.shape))
+        try:
+            polys.append(ft.Polygon(v))
+        except ft.errors.InvalidPolygonError:
+            continue
+    total = {"walks": 0, "feasible": 0}
+    for P in polys:
+        for key, val in _brute_force_check(P, 9).items():
+            total[key] += val
+    assert total["walks"] > 200 and total["feasible"] > 40, total
