@@ -391,6 +391,8 @@ def test_budget_option_matches_analyze(
         assert batch_rows[key]["verdict"] == analyze_rows[key]["verdict"] == verdict, key
     bad = run("batch", str(root), "-o", str(out), "--budget", "1", "--scheduler", "synchronous")
     assert bad[0] == 2
+    bad = run("batch", str(root), "-o", str(out), "--workers", "2", "--scheduler", "synchronous")
+    assert bad[0] == 2 and "--workers" in bad[2]
 
 
 def test_batch_progress_bar_on_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

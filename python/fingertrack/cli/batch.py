@@ -334,6 +334,11 @@ def batch(
         raise click.UsageError(f"the output must end in .jsonl or .csv, got {output.name!r}")
     if scheduler is not None and budget is not None:
         raise click.UsageError("--budget is not available with --scheduler")
+    if scheduler is not None and workers is not None:
+        raise click.UsageError(
+            "--workers sets the local engine's threads; with --scheduler the cluster's"
+            " workers give the parallelism"
+        )
     if scheduler is not None:
         _dask_map_batch()  # a usage error now if dask is missing, before any output
     previous = _previous_rows(output, suffix) if resume else {}
