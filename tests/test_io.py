@@ -389,3 +389,17 @@ def test_csv_id_column_chosen_by_id_field() -> None:
     assert [i.id for i in iter_csv(text, "t", id_field="Part ")] == ["p"]
     assert [i.id for i in iter_csv(text, "t")] == ["1", "2", "3"]
     assert [i.id for i in iter_csv(text, "t", id_field="name")] == ["1", "2", "3"]  # no such
+
+
+def test_iter_geojson_reads_geo_interfaces() -> None:
+    shapely = pytest.importorskip("shapely")
+    good = shapely.Polygon(TRI)
+    holed = shapely.Polygon([[0, 0], [9, 0], [0, 9]], holes=[[[1, 1], [2, 1], [1, 2]]])
+    items = list(iter_geojson([good, holed, ft.Polygon(TRI)], "shapes"))
+    assert [i.id for i in items] == ["shapes:0", "shapes:1", "shapes:2"]
+    assert ft.Polygon(items[0].data) == ft.Polygon(TRI) == ft.Polygon(items[2].data)
+    assert items[1].error is not None and items[1].error.startswith(
+        "InvalidInputError: shapes#feature 1: polygon has 1 interior ring(s) (holes)"
+    )
+    (one,) = iter_geojson(good, "g")
+    assert ft.Polygon(one.data) == ft.Polygon(TRI)

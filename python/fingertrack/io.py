@@ -142,9 +142,11 @@ def iter_geojson(obj: Any, source: str = "<data>", id_field: str = "id") -> Iter
 
     Parameters
     ----------
-    obj : dict or list
+    obj : dict, list, or an object with ``__geo_interface__``
         A GeoJSON Polygon geometry, Feature, FeatureCollection or GeometryCollection; one
-        ring ``[[x, y], ...]``; a list of rings; or a list of GeoJSON objects.
+        ring ``[[x, y], ...]``; a list of rings; a list of GeoJSON objects; or anything with
+        a ``__geo_interface__`` (a shapely geometry, a fingertrack Polygon, a geopandas
+        GeoDataFrame, which gives a FeatureCollection).
     source : str
         The name of the input, used in ids, locations and errors.
     id_field : str, default "id"
@@ -166,6 +168,11 @@ def iter_geojson(obj: Any, source: str = "<data>", id_field: str = "id") -> Iter
     >>> [it.id for it in iter_geojson([ring, ring], "r.json")]
     ['r.json:0', 'r.json:1']
     """
+    geo = getattr(obj, "__geo_interface__", None)
+    if isinstance(geo, Mapping):
+        obj = geo
+    elif isinstance(obj, list) and obj and hasattr(obj[0], "__geo_interface__"):
+        obj = [getattr(m, "__geo_interface__", m) for m in obj]
     if isinstance(obj, Mapping):
         kind = obj.get("type")
         if kind in ("FeatureCollection", "GeometryCollection"):
