@@ -404,9 +404,12 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
         .collect();
     // arcs: per middle edge j, sweep the landing intervals (in-nodes (i, j)) against the
     // start intervals (out-nodes (j, k)) along line j, per sense; exact check of candidates
-    let mut arc_lists: Vec<Vec<ArcData>> = vec![Vec::new(); nodes.len()];
+    // arcs as (from, arc), sorted into CSR at the end (one buffer, not one per node)
+    let mut arc_list: Vec<(u32, ArcData)> = Vec::new();
     let mut exact_compat = 0u64;
     let mut events: Vec<(f64, u8, u32)> = Vec::new();
+    let mut act_in: Vec<u32> = Vec::new();
+    let mut act_out: Vec<u32> = Vec::new();
     let mut o1 = 0usize;
     while o1 < nodes.len() {
         // the out-nodes (j, k) of one edge j: a run of the sorted list
@@ -438,20 +441,20 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
             }
             // starts before ends at equal coordinates (closed intervals); NaN sorts last
             events.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-            let mut act_in: Vec<u32> = Vec::new();
-            let mut act_out: Vec<u32> = Vec::new();
+            act_in.clear();
+            act_out.clear();
             for &(_, kind, tag) in &events {
                 let id = tag / 2;
                 let is_out = tag % 2 == 1;
                 if kind == 0 {
                     if is_out {
                         for &a in &act_in {
-                            try_arc(ctx, &nodes, a, id, &mut arc_lists, &mut exact_compat);
+                            try_arc(ctx, &nodes, a, id, &mut arc_list, &mut exact_compat);
                         }
                         act_out.push(id);
                     } else {
                         for &b in &act_out {
-                            try_arc(ctx, &nodes, id, b, &mut arc_lists, &mut exact_compat);
+                            try_arc(ctx, &nodes, id, b, &mut arc_list, &mut exact_compat);
                         }
                         act_in.push(id);
                     }
@@ -464,13 +467,15 @@ pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
             }
         }
     }
+    arc_list.sort_unstable_by_key(|&(from, a)| (from, a.to));
     let mut out = vec![0u32; nodes.len() + 1];
-    let mut arcs = Vec::new();
-    for (v, mut list) in arc_lists.into_iter().enumerate() {
-        list.sort_unstable_by_key(|a| a.to);
-        arcs.extend(list);
-        out[v + 1] = arcs.len() as u32;
+    for &(from, _) in &arc_list {
+        out[from as usize + 1] += 1;
     }
+    for v in 0..nodes.len() {
+        out[v + 1] += out[v];
+    }
+    let arcs: Vec<ArcData> = arc_list.into_iter().map(|(_, a)| a).collect();
     Graph {
         nodes,
         out,
@@ -548,7 +553,7 @@ fn try_arc(
     nodes: &[NodeData],
     a: u32,
     b: u32,
-    lists: &mut [Vec<ArcData>],
+    list: &mut Vec<(u32, ArcData)>,
     exact: &mut u64,
 ) {
     let (na, nb) = (&nodes[a as usize], &nodes[b as usize]);
@@ -556,10 +561,13 @@ fn try_arc(
         return;
     }
     if compatible(ctx, na, nb, exact) {
-        lists[a as usize].push(ArcData {
-            to: b,
-            sigma: na.sig_j * nb.sig_i,
-        });
+        list.push((
+            a,
+            ArcData {
+                to: b,
+                sigma: na.sig_j * nb.sig_i,
+            },
+        ));
     }
 }
 
