@@ -456,17 +456,19 @@ def _isqrt_exact(q: int) -> int | None:
 
 class ExactGeometry:
     """Edge lines of an integer polygon with exact apexes (Fractions). Lengths are exact
-    Fractions when every edge has an integer length (then every unit direction is
-    rational), else 60-digit mpmath numbers."""
+    Fractions when every edge used (`edges`, default all) has an integer length (then its
+    unit direction is rational), else 60-digit mpmath numbers."""
 
-    def __init__(self, vertices: Any) -> None:
+    def __init__(self, vertices: Any, edges: Any = None) -> None:
         self.V = [(Fraction(int(x)), Fraction(int(y))) for x, y in vertices]
         assert all(
             float(a) == v[0] and float(b) == v[1]
             for (a, b), v in zip(self.V, vertices, strict=True)
         )
         self.n = len(self.V)
-        lens = [_isqrt_exact(int(self.d(e)[0] ** 2 + self.d(e)[1] ** 2)) for e in range(self.n)]
+        # exact when the edges used (default: all) have integer lengths
+        used = range(self.n) if edges is None else edges
+        lens = [_isqrt_exact(int(self.d(e)[0] ** 2 + self.d(e)[1] ** 2)) for e in used]
         self.exact = all(x is not None for x in lens)
 
     def num(self, q: Fraction) -> Any:
@@ -1040,3 +1042,65 @@ def test_jittered_pinwheels_and_length_9_walks_against_brute_force() -> None:
         for key, val in _brute_force_check(P, 9).items():
             total[key] += val
     assert total["walks"] > 200 and total["feasible"] > 40, total
+
+
+#: Rational points of the unit circle near 0, 72, 144, 216 and 288 degrees: their tangent
+#: lines have rational unit directions, so every quantity of the star walk is rational.
+_CIRCLE5 = [
+    (Fraction(1), Fraction(0)),
+    (Fraction(12, 37), Fraction(35, 37)),
+    (Fraction(-4, 5), Fraction(3, 5)),
+    (Fraction(-4, 5), Fraction(-3, 5)),
+    (Fraction(12, 37), Fraction(-35, 37)),
+]
+#: Side starts making the tracker's foot reach exactly the start vertex of its edge in
+#: every step (found by solving the exact tracker margin for beta_j).
+_TIGHT_BETA = [
+    Fraction(35, 37),
+    Fraction(35, 37),
+    Fraction(176, 185),
+    Fraction(24, 25),
+    Fraction(176, 185),
+]
+
+
+def rational_pinwheel(beta: list[Fraction], gamma: Fraction) -> list[list[int]]:
+    """The pinwheel on the tangents at `_CIRCLE5`, side j from T_j - beta_j d_j to
+    T_j + gamma d_j, scaled exactly to integers."""
+    V = []
+    for (px, py), b in zip(_CIRCLE5, beta, strict=True):
+        dx, dy = -py, px
+        V += [(px - b * dx, py - b * dy), (px + gamma * dx, py + gamma * dy)]
+    scale = math.lcm(*(c.denominator for v in V for c in v))
+    return [[int(c * scale) for c in v] for v in V]
+
+
+def test_star_cycle_with_exact_tracker_ties() -> None:
+    walk = [0, 6, 2, 8, 4]
+    P = ft.Polygon(rational_pinwheel(_TIGHT_BETA, Fraction(7, 10)))
+    assert np.abs(P.vertices).max() < 2**53
+    geo = ExactGeometry(P.vertices, walk)
+    assert geo.exact
+    margins = step_margins(geo, walk, theorem_3_7(geo, walk)["x"])
+    # exactly 0 at every step (the closed end), every other condition with room
+    assert [s["tracker"] for s in margins] == [0] * 5
+    assert all(s["fixed_lower"] > 0 and s["fixed_upper"] > 0 for s in margins)
+    cycles = ft.find_robust_cycles(P, max_length=9)
+    assert [c.edges for c in cycles] == [tuple(walk)]
+    assert cycles[0].slack == 0.0 and cycles[0].min_margin == 0.0
+    W = World(P.vertices)
+    steps = W.run(walk, 1, cycles[0].grip_centres[0], laps=1)
+    assert all(-1e-9 * W.diam <= st["margin"] <= 1e-6 * W.diam for st in steps)
+    a = ft.analyze(P)
+    assert a.verdict == "rotatable" and a.cost["exact_fallbacks"] > 0
+    # one side start 1e-8 (of the radius) shorter: that step's tracker leaves its edge
+    for j in range(5):
+        beta = list(_TIGHT_BETA)
+        beta[j] -= Fraction(1, 10**8)
+        Q = ft.Polygon(rational_pinwheel(beta, Fraction(7, 10)))
+        assert np.abs(Q.vertices).max() < 2**53
+        geo = ExactGeometry(Q.vertices, walk)
+        tr = [s["tracker"] for s in step_margins(geo, walk, theorem_3_7(geo, walk)["x"])]
+        assert sorted(x < 0 for x in tr) == [False] * 4 + [True], tr
+        assert ft.find_robust_cycles(Q, max_length=9) == []
+        assert ft.analyze(Q).verdict == "not_rotatable"
