@@ -219,14 +219,46 @@ pub fn wedge_geometry(p: &Polygon, i: usize, j: usize) -> Option<WedgeGeometry> 
     let (c, _) = p.edge(j);
     let di = p.edge_vector(i);
     let dj = p.edge_vector(j);
-    let apex = line_intersection(a, &di, c, &dj).unwrap_or_else(|| exact_apex_f64(p, i, j));
-    let u_i = di.normalize() * f64::from(w.sigma_i);
-    let u_j = dj.normalize() * f64::from(w.sigma_j);
-    let theta = crate::geometry::det(&u_i, &u_j).abs().atan2(u_i.dot(&u_j));
-    let range = |e: usize, u: &Vector| {
+    // the exact apex rounded once where the f64 intersection fails or overflows (NaN)
+    let apex = line_intersection(a, &di, c, &dj)
+        .filter(|v| v.x.is_finite() && v.y.is_finite())
+        .unwrap_or_else(|| exact_apex_f64(p, i, j));
+    // unit directions scaled by the largest component first (`normalize` gives NaN on a
+    // subnormal edge such as (5e-324, 0)); halved when the difference overflows
+    let unit = |e: usize| {
         let (x0, x1) = p.edge(e);
-        let r0 = (x0 - apex).dot(u);
-        let r1 = (x1 - apex).dot(u);
+        let mut v = x1 - x0;
+        if !(v.x.is_finite() && v.y.is_finite()) {
+            v = x1.coords * 0.5 - x0.coords * 0.5;
+        }
+        let w: Vector = v / v.x.abs().max(v.y.abs());
+        w / w.x.hypot(w.y)
+    };
+    let u_i = unit(i) * f64::from(w.sigma_i);
+    let u_j = unit(j) * f64::from(w.sigma_j);
+    // a non-parallel pair has 0 < theta < pi exactly: keep the f64 inside that open range
+    // (it underflows to 0 for edges within 1e-308 of parallel: then sin(theta) * inf = NaN)
+    let theta = crate::geometry::det(&u_i, &u_j)
+        .abs()
+        .atan2(u_i.dot(&u_j))
+        .clamp(f64::from_bits(1), std::f64::consts::PI.next_down());
+    // tau: the apex's parameter on each line (V = start + tau d); used when the apex
+    // overflows f64 (then (x - V).u is inf - inf = NaN, while the distances are +-inf)
+    let den = crate::geometry::det(&di, &dj);
+    let ca = c - a;
+    let tau = [
+        crate::geometry::det(&ca, &dj) / den,
+        crate::geometry::det(&ca, &di) / den,
+    ];
+    let range = |e: usize, u: &Vector, tau: f64| {
+        let (x0, x1) = p.edge(e);
+        let mut r0 = (x0 - apex).dot(u);
+        let mut r1 = (x1 - apex).dot(u);
+        if r0.is_nan() || r1.is_nan() {
+            let du = (x1 - x0).dot(u);
+            r0 = -tau * du;
+            r1 = (1.0 - tau) * du;
+        }
         (r0.min(r1), r0.max(r1))
     };
     Some(WedgeGeometry {
@@ -234,8 +266,8 @@ pub fn wedge_geometry(p: &Polygon, i: usize, j: usize) -> Option<WedgeGeometry> 
         theta,
         u_i,
         u_j,
-        range_i: range(i, &u_i),
-        range_j: range(j, &u_j),
+        range_i: range(i, &u_i, tau[0]),
+        range_j: range(j, &u_j, tau[1]),
     })
 }
 

@@ -92,3 +92,184 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Bugs the fuzz targets (crates/fingertrack-fuzz, fuzz/) found, kept as regression tests.
+
+use fingertrack_core::grip::GripOptions;
+use fingertrack_core::pairing::{Method, Rule};
+use num_rational::BigRational;
+use num_traits::{FromPrimitive, Signed};
+use std::sync::Arc;
+
+fn q(x: f64) -> BigRational {
+    BigRational::from_f64(x).unwrap()
+}
+
+/// A subnormal vertex: exactly, edges 1 and 2 of the canonical triangle meet at the acute
+/// vertex (5e-324, 0) (the dot product of the two edge vectors leaving it is 2^-2148 > 0),
+/// so (1, 2) is a strict pair. `pairing_graph` dropped it: its f64 `theta` was NaN (the
+/// unit vector of the edge (5e-324, 0) by `normalize` is 0/0), and `theta >= min_theta`
+/// fails for NaN.
+#[test]
+fn subnormal_vertex_keeps_its_strict_pair() {
+    let p = Polygon::new(&[[0.0, 1.0], [5e-324, 0.0], [0.0, 0.0]]).unwrap();
+    let v = p.vertices();
+    // exact: at v_2 = (5e-324, 0) the edges to v_1 = (0, 0) and v_0 = (0, 1)
+    let (ax, ay) = (q(v[1].x) - q(v[2].x), q(v[1].y) - q(v[2].y));
+    let (bx, by) = (q(v[0].x) - q(v[2].x), q(v[0].y) - q(v[2].y));
+    let dot = ax * bx + ay * by;
+    assert!(dot.is_positive(), "the vertex is acute exactly");
+    let g = pairing_graph(&p, &PairingOptions::default()).unwrap();
+    let ids: Vec<(usize, usize)> = g.iter().map(|q| (q.i, q.j)).collect();
+    assert_eq!(ids, vec![(0, 2), (1, 2)]);
+    assert_eq!(ids, strict_pairs(&p).unwrap());
+    for pair in &g {
+        // exactly in (0, pi/2); the f64 FRAC_PI_2 is itself below pi/2
+        let t = pair.theta.unwrap();
+        assert!(t > 0.0 && t <= std::f64::consts::FRAC_PI_2, "{pair:?}");
+        assert!(no_nan_pair(pair), "{pair:?}");
+    }
+    let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+    assert_eq!(a.n_pairs, 2);
+}
+
+fn no_nan_pair(p: &fingertrack_core::pairing::Pair) -> bool {
+    let mut v = vec![];
+    if let Some(a) = p.apex {
+        v.extend([a.x, a.y]);
+    }
+    v.extend(p.theta);
+    for r in [p.range_i, p.range_j, p.rho_interval, p.length_interval]
+        .into_iter()
+        .flatten()
+    {
+        v.extend([r.0, r.1]);
+    }
+    v.iter().all(|x| !x.is_nan())
+}
+
+/// Fuzz finding (pairing, 1224 runs): nearly parallel edges with an apex beyond f64
+/// (`line_intersection` gave (NaN, -inf) and the ranges inf - inf = NaN), and a strict
+/// pair whose f64 theta underflowed to 0 (then `length_interval = inf * sin 0 = NaN`).
+/// Metric outputs may overflow to inf, never become NaN (SPEC 8, 9e).
+#[test]
+fn far_apex_and_underflowing_theta_give_no_nan() {
+    // the decoded fuzz inputs (fuzz/corpus/pairing/regress_theta_underflow and a square
+    // with a subnormal nudge)
+    let cases: [&[[f64; 2]]; 2] = [
+        &[[0.0, 5e-324], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+        &[
+            [-7e-300, 0.0],
+            [-7e-300, -2.0215873059760976e126],
+            [1e-300, -1e-300],
+            [1e-300, 1e-300],
+        ],
+    ];
+    for c in cases {
+        let Ok(p) = Polygon::new(c) else { continue };
+        for rule in [Rule::Strict, Rule::Literal] {
+            for method in [Method::AllPairs, Method::Auto] {
+                let opts = PairingOptions {
+                    rule,
+                    method,
+                    ..PairingOptions::default()
+                };
+                let g = pairing_graph(&p, &opts).unwrap();
+                for pair in &g {
+                    assert!(no_nan_pair(pair), "{c:?}: {pair:?}");
+                    if let Some(t) = pair.theta {
+                        assert!(t > 0.0 && t < std::f64::consts::PI);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// With `on_edge_tol = 0` a contact is accepted only exactly on its closed edge. The f64
+/// squared distance of (3, 1e-170) from edge [(0,0), (6,0)] underflows to 0, and the
+/// contact was accepted; now the (exact) on-segment test decides, and distances are hypot.
+#[test]
+fn zero_tolerance_rejects_an_underflowing_offset() {
+    let t = Arc::new(Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap());
+    let zero = GripOptions {
+        on_edge_tol: 0.0,
+        ..GripOptions::default()
+    };
+    for y in [1e-170, 1e-200, 5e-324, -5e-324] {
+        let fixed = [(0, Point::new(3.0, y)), (1, Point::new(4.0, 2.5))];
+        let e = Grip::with_options(t.clone(), fixed, 2, zero).unwrap_err();
+        assert!(e.to_string().contains("off edge 0"), "{e}");
+        // the default tolerance projects it onto the edge
+        let g = Grip::with_options(t.clone(), fixed, 2, GripOptions::default()).unwrap();
+        assert_eq!(g.fixed()[0].point, Point::new(3.0, 0.0));
+    }
+    let on = [(0, Point::new(3.0, 0.0)), (1, Point::new(4.0, 2.5))];
+    assert!(Grip::with_options(t, on, 2, zero).is_ok());
+}
+
+/// Prop 2.5's `c` with a fixed contact at the apex (q2 = 0: a singular system) was NaN;
+/// it is `G - A` (the grip is valid: G = (-1, 0), A = (0, 0)).
+#[test]
+fn prop25_c_with_a_contact_at_the_apex() {
+    let p = Polygon::new(&[[-1.0, 0.0], [0.0, 0.0], [0.0, 1.0]]).unwrap();
+    let g = Grip::new(
+        &p,
+        [(0, Point::new(-1.0, 0.0)), (1, Point::new(0.0, 0.0))],
+        2,
+    )
+    .unwrap();
+    let c = g.prop25_c();
+    assert_eq!((c.x, c.y), (-1.0, 0.0));
+    let w = g.centre() - g.apex();
+    assert_eq!((w.x, w.y), (c.x, c.y));
+}
+
+/// Fuzz finding (grip, 156 runs): at coordinates near 1e271 the blocking angle was NaN
+/// (products of the raw edge vectors overflow); grips are scale-invariant (powers of two
+/// scale every angle exactly the same), so the angles at 2^k equal those at scale 1, and
+/// rho, the circle, the limits and Prop 2.5 stay finite also at 2^-1000 (squares underflow).
+#[test]
+fn grips_are_scale_invariant_from_2_pow_minus_1000_to_2_pow_900() {
+    let base = [[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]];
+    let at = |s: f64| {
+        let v: Vec<[f64; 2]> = base.iter().map(|[x, y]| [x * s, y * s]).collect();
+        let p = Polygon::new(&v).unwrap();
+        let g = Grip::new(
+            &p,
+            [
+                (0, Point::new(2.5 * s, 0.0)),
+                (2, Point::new(1.0 * s, 2.5 * s)),
+            ],
+            1,
+        )
+        .unwrap();
+        let angles = [
+            g.apex_angle(),
+            g.limit(Direction::Ccw).angle,
+            g.limit(Direction::Cw).angle,
+            g.block_angle(Direction::Ccw).map_or(-1.0, |b| b.angle),
+            g.block_angle(Direction::Cw).map_or(-1.0, |b| b.angle),
+        ];
+        let c = g.prop25_c();
+        assert!(g.rho() > 0.0 && g.rho().is_finite(), "rho at {s:e}");
+        assert!(c.x.is_finite() && c.y.is_finite(), "prop25_c at {s:e}");
+        (angles, g.rho() / s)
+    };
+    let (one, rho1) = at(1.0);
+    for k in [-1000, -540, -300, 300, 540, 900] {
+        let s = 2f64.powi(k);
+        let (a, rho) = at(s);
+        for (x, y) in a.iter().zip(&one) {
+            assert!(
+                (x - y).abs() <= 1e-12 * y.abs().max(1.0),
+                "2^{k}: {a:?} vs {one:?}"
+            );
+        }
+        assert!(
+            (rho - rho1).abs() <= 1e-12 * rho1,
+            "2^{k}: rho {rho} vs {rho1}"
+        );
+    }
+}

@@ -32,7 +32,9 @@ impl Grip {
             return true;
         }
         let c = &self.fixed()[role.index()];
-        (self.centre() - c.point).norm()
+        (self.centre() - c.point)
+            .x
+            .hypot((self.centre() - c.point).y)
             <= self.options().on_edge_tol * self.polygon().edge_length(c.edge)
     }
 
@@ -47,7 +49,9 @@ impl Grip {
             }
             let s = self.sign_of(Query::Rate(role.which()));
             let e = self.edge_of(role);
-            let d = self.dir(e);
+            // the unit direction: only the ratio of the two terms matters, and the products
+            // with the raw edge vector overflow at coordinates near 1e160 (NaN angles)
+            let d = super::unit(&self.dir(e));
             // det(G - V, d) = det(G - F, d): small and accurate even for a far apex
             let rate = crate::geometry::det(&(self.centre() - self.contact0(role)), &d);
             // the unsigned angle from G - V to the line of d, towards +d or towards -d; each

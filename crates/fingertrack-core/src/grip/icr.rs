@@ -25,6 +25,21 @@ impl Grip {
 
     /// Prop 2.5's vector `c = G - A` at pose 0, from its convention-free definition: the
     /// solution of `c . q_m = |q_m|^2` with `q_m = F_m - V` (FINDINGS 3).
+    ///
+    /// When a fixed contact is the apex itself (`q_m = 0`) the system is singular: its
+    /// equation `c . 0 = 0` holds for every `c` and the other one leaves a line of
+    /// solutions, of which `G - A` is the one Prop 2.5 means. That value (as also when the
+    /// f64 solve over- or underflows) is returned, never NaN.
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::{Polygon, geometry::Point, grip::Grip};
+    /// let p = Polygon::new(&[[-1.0, 0.0], [0.0, 0.0], [0.0, 1.0]]).unwrap();
+    /// // the second contact is the apex (0, 0)
+    /// let g = Grip::new(&p, [(0, Point::new(-1.0, 0.0)), (1, Point::new(0.0, 0.0))], 2).unwrap();
+    /// let c = g.prop25_c();
+    /// assert_eq!((c.x, c.y), (-1.0, 0.0));
+    /// ```
     pub fn prop25_c(&self) -> Vector {
         let v = self.apex.coords;
         let q1 = self.fixed[0].point.coords - v;
@@ -32,6 +47,11 @@ impl Grip {
         let d = crate::geometry::det(&q1, &q2);
         let (r1, r2) = (q1.norm_squared(), q2.norm_squared());
         // [q1; q2] c = (r1, r2)
-        Vector::new((r1 * q2.y - r2 * q1.y) / d, (r2 * q1.x - r1 * q2.x) / d)
+        let c = Vector::new((r1 * q2.y - r2 * q1.y) / d, (r2 * q1.x - r1 * q2.x) / d);
+        if c.x.is_finite() && c.y.is_finite() {
+            c
+        } else {
+            self.w0
+        }
     }
 }

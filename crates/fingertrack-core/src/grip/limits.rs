@@ -120,17 +120,16 @@ impl Grip {
         for role in Role::ALL {
             let e = self.edge_of(role);
             let d = self.dir(e);
-            let l2 = d.norm_squared();
             let w0 = self.w0();
             // s(u) = s0 + B (cos u - 1) + C sin u (C signed by the direction)
             let s0 = self.foot_parameter(role, 0.0);
-            let big_b = w0.dot(&d) / l2;
+            let big_b = super::per_len2_dot(&w0, &d);
             let rate_vec = match role {
                 // det(G - V, d) = det(G - F, d) for a fixed contact (V and F on its line)
                 Role::Fixed0 | Role::Fixed1 => self.centre() - self.contact0(role),
                 Role::Tracker => w0,
             };
-            let big_c = sigma * crate::geometry::det(&rate_vec, &d) / l2;
+            let big_c = sigma * super::per_len2_det(&rate_vec, &d);
             let rate = dir.sign_i8() * self.sign_of(Query::Rate(role.which()));
             let curv = self.sign_of(Query::Curvature(role.which()));
             for (end, level) in [(EdgeEnd::Start, 0.0), (EdgeEnd::End, 1.0)] {

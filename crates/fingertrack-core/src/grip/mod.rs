@@ -382,7 +382,7 @@ impl Grip {
             ))
         })?;
         let w0 = centre - apex;
-        let rho = w0.norm();
+        let rho = w0.x.hypot(w0.y); // no underflow of the square at tiny scales
         if !rho.is_finite() {
             return Err(Error::InvalidGrip(format!(
                 "the apex of edges {i} and {j} is too far for f64 ({}, {})",
@@ -491,11 +491,13 @@ impl Grip {
     /// The angle `A` of the wedge of the fixed edges at the apex (the angle between the two
     /// rays from `V` that carry the grip centre's feet), in `(0, pi)`.
     pub fn apex_angle(&self) -> f64 {
-        let di = self.dir(self.fixed[0].edge);
-        let dj = self.dir(self.fixed[1].edge);
+        // unit vectors first: at tiny scales the products of raw edge vectors underflow
+        let di = unit(&self.dir(self.fixed[0].edge));
+        let dj = unit(&self.dir(self.fixed[1].edge));
+        let w = unit(&self.w0);
         // the rays from V towards the feet of g on the two lines
-        let ui = di * di.dot(&self.w0).signum();
-        let uj = dj * dj.dot(&self.w0).signum();
+        let ui = di * di.dot(&w).signum();
+        let uj = dj * dj.dot(&w).signum();
         crate::geometry::det(&ui, &uj).abs().atan2(ui.dot(&uj))
     }
 
@@ -513,7 +515,7 @@ impl Grip {
     pub(crate) fn foot(&self, e: usize, x: &Point) -> Point {
         let (a, _) = self.polygon.edge(e);
         let d = self.dir(e);
-        a + d * ((x - a).dot(&d) / d.norm_squared())
+        a + d * per_len2_dot(&(x - a), &d)
     }
 
     pub(crate) fn inputs(&self) -> &Inputs {
@@ -615,7 +617,7 @@ fn clamped_foot(
 ) -> Result<f64> {
     let (a, b) = polygon.edge(e);
     let d = b - a;
-    let s = (centre - a).dot(&d) / d.norm_squared();
+    let s = per_len2_dot(&(centre - a), &d);
     let before = inputs.sign(Query::FootFromStart(which)) < 0;
     let after = inputs.sign(Query::FootFromEnd(which)) > 0;
     if !before && !after {
@@ -646,35 +648,95 @@ fn make_contact(polygon: &Polygon, e: usize, p: Point, tol: f64, what: &str) -> 
             exact: ExactPoint { base: p, s: 0.0 },
         });
     }
-    let d = b - a;
-    let len2 = d.norm_squared();
-    let s = ((p - a).dot(&d) / len2).clamp(0.0, 1.0);
-    let q = a + d * s;
-    let dist = (p - q).norm();
-    let len = len2.sqrt();
-    if dist <= tol * len {
-        // exactly representable ends stay exact
-        let (base, s) = if s == 0.0 {
-            (*a, 0.0)
-        } else if s == 1.0 {
-            (*b, 0.0)
-        } else {
-            (*a, s)
-        };
-        let point = if s == 0.0 { base } else { q };
-        Ok(Contact {
-            edge: e,
-            point,
-            exact: ExactPoint { base, s },
-        })
-    } else {
-        Err(Error::InvalidGrip(format!(
+    match near_segment(&p, a, b, tol) {
+        Ok((s, q)) => {
+            // exactly representable ends stay exact
+            let (base, s) = if s == 0.0 {
+                (*a, 0.0)
+            } else if s == 1.0 {
+                (*b, 0.0)
+            } else {
+                (*a, s)
+            };
+            let point = if s == 0.0 { base } else { q };
+            Ok(Contact {
+                edge: e,
+                point,
+                exact: ExactPoint { base, s },
+            })
+        }
+        Err((dist, allowed)) => Err(Error::InvalidGrip(format!(
             "{what} contact ({}, {}) is off edge {e}: its distance {dist:e} exceeds \
-             on_edge_tol * |e| = {:e}",
-            p.x,
-            p.y,
-            tol * len
-        )))
+             on_edge_tol * |e| = {allowed:e}",
+            p.x, p.y
+        ))),
+    }
+}
+
+/// `v.d / |d|^2`, computed as `(v/|d|).(d/|d|)`: no under- or overflow of `|d|^2` at
+/// tiny or huge scales (a polygon scaled by 2^-1000 has the same grip parameters).
+pub(crate) fn per_len2_dot(v: &Vector, d: &Vector) -> f64 {
+    let l = d.x.hypot(d.y);
+    (v / l).dot(&(d / l))
+}
+
+/// `det(v, d) / |d|^2`, computed as [`per_len2_dot`].
+pub(crate) fn per_len2_det(v: &Vector, d: &Vector) -> f64 {
+    let l = d.x.hypot(d.y);
+    crate::geometry::det(&(v / l), &(d / l))
+}
+
+/// The unit vector of `v`, scaled by its largest component first (no under- or overflow);
+/// `v` itself when it is zero or not finite.
+fn unit(v: &Vector) -> Vector {
+    let m = v.x.abs().max(v.y.abs());
+    if m == 0.0 || !m.is_finite() {
+        return *v;
+    }
+    let w = v / m;
+    w / w.x.hypot(w.y)
+}
+
+/// A point `x` that is not exactly on the closed segment `[a, b]`: when its distance from
+/// the segment is at most `tol * |b - a|`, the parameter `s` in `[0, 1]` and the point
+/// `q = a + s (b - a)` of the segment closest to it; otherwise `Err((distance, tol * |b - a|))`.
+///
+/// Scale-safe: distances by `hypot` (a distance of `1e-170` does not underflow to 0 when
+/// squared), and coordinates above `2^500` scaled by `2^-600` first (no overflow). With
+/// `tol = 0` every such point is off (the caller has decided exactly that it is not on
+/// the segment).
+pub(crate) fn near_segment(
+    x: &Point,
+    a: &Point,
+    b: &Point,
+    tol: f64,
+) -> std::result::Result<(f64, Point), (f64, f64)> {
+    let m = [a.x, a.y, b.x, b.y, x.x, x.y]
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    // a power of two: the scaling is exact (no subnormal results at these magnitudes)
+    let k = if m > 2f64.powi(500) {
+        2f64.powi(-600)
+    } else {
+        1.0
+    };
+    let sc = |p: &Point| Point::new(p.x * k, p.y * k);
+    let (a2, b2, x2) = (sc(a), sc(b), sc(x));
+    let d = b2 - a2;
+    let len = d.x.hypot(d.y);
+    let r = x2 - a2;
+    let mut s = ((r.x / len) * (d.x / len) + (r.y / len) * (d.y / len)).clamp(0.0, 1.0);
+    if s.is_nan() {
+        s = 0.0;
+    }
+    let q2 = a2 + d * s;
+    let off = x2 - q2;
+    let dist = off.x.hypot(off.y);
+    let allowed = tol * len;
+    if tol > 0.0 && dist <= allowed {
+        Ok((s, Point::new(q2.x / k, q2.y / k)))
+    } else {
+        Err((dist / k, allowed / k))
     }
 }
 

@@ -1,7 +1,7 @@
 //! The pose of a gripped object as a function of its rotation (the reduced model), and
 //! Prop 2.4's closed form in its corrected version (SPEC 3, FINDINGS 1-2).
 
-use super::{Grip, Role};
+use super::{per_len2_dot, Grip, Role};
 use crate::geometry::{det, rot, Point, Vector};
 
 /// Object pose `(phi, t)`: `x_world = rot(phi) x_obj + t` (SPEC 1).
@@ -91,12 +91,11 @@ impl Grip {
         let e = self.edge_of(role);
         let (a, _) = self.polygon.edge(e);
         let d = self.dir(e);
-        let l2 = d.norm_squared();
-        let s0 = (self.contact0(role) - a).dot(&d) / l2;
+        let s0 = per_len2_dot(&(self.contact0(role) - a), &d);
         if phi == 0.0 {
             return s0;
         }
-        s0 + self.centre_shift(phi).dot(&d) / l2
+        s0 + per_len2_dot(&self.centre_shift(phi), &d)
     }
 
     /// The three contacts in the object frame at rotation `phi`: the feet of `g(phi)` on the
@@ -109,7 +108,7 @@ impl Grip {
         let dg = self.centre_shift(phi);
         let mv = |r: Role| {
             let d = self.dir(self.edge_of(r));
-            c[r.index()] + d * (dg.dot(&d) / d.norm_squared())
+            c[r.index()] + d * per_len2_dot(&dg, &d)
         };
         [mv(Role::Fixed0), mv(Role::Fixed1), mv(Role::Tracker)]
     }

@@ -26,7 +26,7 @@ impl Grip {
     pub fn pusher_circle(&self) -> (Point, f64) {
         let m0 = self.foot(self.tracker, &self.centre);
         let fv = self.foot(self.tracker, &self.apex);
-        let h = (fv - self.apex).norm();
+        let h = (fv - self.apex).x.hypot((fv - self.apex).y);
         (m0 - (fv - self.apex), h)
     }
 }

@@ -109,19 +109,12 @@ fn project(e: (&Point, &Point), x: &Point, tol: f64) -> Option<ExactPoint> {
     if on_segment(x, a, b) {
         return Some(ExactPoint { base: *x, s: 0.0 });
     }
-    let d = b - a;
-    let len2 = d.norm_squared();
-    let s = ((x - a).dot(&d) / len2).clamp(0.0, 1.0);
-    let q = a + d * s;
-    if (x - q).norm() <= tol * len2.sqrt() {
-        Some(if s == 0.0 {
-            ExactPoint { base: *a, s: 0.0 }
-        } else if s == 1.0 {
-            ExactPoint { base: *b, s: 0.0 }
-        } else {
-            ExactPoint { base: *a, s }
-        })
+    let (s, _) = super::near_segment(x, a, b, tol).ok()?;
+    Some(if s == 0.0 {
+        ExactPoint { base: *a, s: 0.0 }
+    } else if s == 1.0 {
+        ExactPoint { base: *b, s: 0.0 }
     } else {
-        None
-    }
+        ExactPoint { base: *a, s }
+    })
 }

@@ -1,0 +1,6 @@
+//! libFuzzer target `cycle`: the body is `fingertrack_fuzz::cycle` (allowed outcomes checked there).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| fingertrack_fuzz::cycle(data));

@@ -1,0 +1,6 @@
+//! libFuzzer target `grip`: the body is `fingertrack_fuzz::grip` (allowed outcomes checked there).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| fingertrack_fuzz::grip(data));
