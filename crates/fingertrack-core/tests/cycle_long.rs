@@ -409,3 +409,64 @@ fn four_step_walks_and_drifting_compositions_are_never_cycles() {
     }
     assert!(identities >= 2 && drifts >= 4, "{identities} {drifts}");
 }
+
+#[test]
+fn star_cycle_with_exact_tracker_ties_and_a_perturbation() {
+    // tests/test_cycles_long.py::test_star_cycle_with_exact_tracker_ties: the tangents of
+    // the unit circle at rational points (rational unit directions, every quantity of the
+    // star walk rational), each side starting exactly where the tracker's foot turns back
+    // during its step; the tracker margins are exactly 0 (fractions), so the walk is
+    // feasible with slack 0 (closed ends). Moving one side start by 1e-8 of the radius
+    // makes it infeasible at the tracker.
+    let tight: Vec<P2> = [
+        [342250, -323750],
+        [342250, 239575],
+        [417250, 218750],
+        [-115625, 401450],
+        [-78440, 465830],
+        [-417545, 13690],
+        [-470936, 57498],
+        [-130055, -397010],
+        [-197000, -429350],
+        [337625, -246050],
+    ]
+    .iter()
+    .map(|q: &[i64; 2]| [q[0] as f64, q[1] as f64])
+    .collect();
+    let shorter: Vec<P2> = [
+        [136900000000, -129500000000],
+        [136900000000, 95830000000],
+        [166899998705, 87500000444],
+        [-46250000000, 160580000000],
+        [-31376000000, 186332000000],
+        [-167018000000, 5476000000],
+        [-188374400000, 22999200000],
+        [-52022000000, -158804000000],
+        [-78800000000, -171740000000],
+        [135050000000, -98420000000],
+    ]
+    .iter()
+    .map(|q: &[i64; 2]| [q[0] as f64, q[1] as f64])
+    .collect();
+    let walk = [0usize, 6, 2, 8, 4];
+    let p = Polygon::new(&tight).unwrap();
+    let WalkCheck::Feasible(c) = check_walk(&p, &walk).unwrap() else {
+        panic!("the tight star walk is feasible (closed ends)")
+    };
+    assert_eq!(c.slack.min_margin, 0.0);
+    assert_eq!(c.slack.value, 0.0);
+    check_certificate(&p, &c);
+    let cycles = find_robust_cycles(&p, 9).unwrap();
+    assert_eq!(cycles.len(), 1);
+    assert_eq!(cycles[0].edges, walk.to_vec());
+    let a = analyze(&p, &AnalysisOptions::default()).unwrap();
+    assert_eq!(a.verdict, Verdict::Rotatable);
+    let q = Polygon::new(&shorter).unwrap();
+    assert_eq!(
+        check_walk(&q, &walk).unwrap(),
+        WalkCheck::Infeasible(WalkFailure::Tracker)
+    );
+    assert!(find_robust_cycles(&q, 9).unwrap().is_empty());
+    let a = analyze(&q, &AnalysisOptions::default()).unwrap();
+    assert_eq!(a.verdict, Verdict::NotRotatable);
+}
