@@ -538,23 +538,15 @@ def test_cli_rows_never_nan(fmt: str, tmp_path: Path) -> None:
 
 
 # ------------------------------------------------------- junk the suite found (bugs)
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.pairing_table(T, min_theta=None) raises a plain TypeError and "
-    "min_theta='' a plain ValueError (float() in graph.py); expected InvalidInputTypeError",
-)
 @pytest.mark.parametrize("m", [None, ""])
 def test_min_theta_non_numeric_is_typed(m: Any) -> None:
-    with pytest.raises(fe.InvalidInputTypeError):
+    """Fixed (was a plain TypeError / ValueError from float() in graph.py)."""
+    with pytest.raises(fe.InvalidInputTypeError, match="min_theta"):
         ft.pairing_table([[0, 0], [6, 0], [2, 5]], min_theta=m)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.edge_shadows(T, method=1) raises pyo3's TypeError \"'int' object cannot "
-    "be converted to 'PyString'\"; expected InvalidInputTypeError naming method",
-)
 def test_edge_shadows_non_string_method_is_typed() -> None:
+    """Fixed (was pyo3's TypeError "'int' object cannot be converted to 'PyString'")."""
     with pytest.raises(fe.InvalidInputTypeError, match="method"):
         ft.edge_shadows([[0, 0], [6, 0], [2, 5]], method=1)
 
@@ -564,13 +556,8 @@ def test_analyze_batch_negative_workers_is_typed() -> None:
         ft.analyze_batch(np.array([[0, 0], [6, 0], [2, 5]], dtype=float), [0, 3], workers=-1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.Grip(T, fixed=[(0, (1 + 2j, 0)), (1, (4, 2.5))], tracker=2) raises a plain "
-    "TypeError, and a point ('', 0) a plain ValueError (float() in grip._point); expected "
-    "InvalidInputTypeError",
-)
 @pytest.mark.parametrize("x", [1 + 2j, "", None])
 def test_grip_non_numeric_coordinate_is_typed(x: Any) -> None:
-    with pytest.raises(fe.InvalidInputTypeError):
+    """Fixed (was a plain TypeError / ValueError from float() in grip._point)."""
+    with pytest.raises(fe.InvalidInputTypeError, match=r"fixed\[0\] point"):
         ft.Grip([[0, 0], [6, 0], [2, 5]], fixed=[(0, (x, 0)), (1, (4, 2.5))], tracker=2)

@@ -354,12 +354,8 @@ def test_bad_options_are_named() -> None:
         ft.random_convex_polygon(True)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.Grip(T, fixed=[(0, ('a', 0)), (1, (4, 2.5))], tracker=2) raises a plain "
-    "ValueError from float('a'); expected InvalidInputTypeError (a TypeError) naming fixed[0]",
-)
 def test_grip_non_numeric_point_is_a_type_error() -> None:
+    """Fixed (was a plain ValueError from float('a') in grip._point)."""
     with pytest.raises(fe.InvalidInputTypeError, match=r"fixed\[0\]"):
         ft.Grip(ft.Polygon(TRIANGLE), fixed=[(0, ("a", 0)), (1, (4, 2.5))], tracker=2)
 

@@ -759,6 +759,8 @@ def edge_shadows(polygon: Polygon | ArrayLike, method: ExitMethod = "auto") -> l
     >>> s.vertices[:2].tolist()
     [[0.0, 0.0], [4.0, 0.0]]
     """
+    if not isinstance(method, str):
+        raise InvalidInputTypeError(f"method must be a str, got {method!r}")
     P = as_polygon(polygon)
     c = _fingertrack.shadow_columns(P._core, method)
     outline = _readonly_array(c["outline"])

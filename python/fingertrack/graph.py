@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
-from fingertrack.errors import InvalidInputError
+from fingertrack.errors import InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, _gc_paused, as_polygon
 
 __all__ = ["PairTable", "pairing_graph", "pairing_table"]
@@ -84,6 +84,21 @@ def _check_options(rule: str, method: str) -> None:
         )
 
 
+def _min_theta(x: Any) -> float:
+    """``min_theta`` as a float; a non-number is an InvalidInputTypeError (the core checks
+    the value)."""
+    if isinstance(x, (str, bytes)) or x is None:
+        raise InvalidInputTypeError(f"min_theta must be a number, got {x!r}")
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        raise InvalidInputTypeError(f"min_theta must be a number, got {x!r}") from None
+    except OverflowError:
+        raise InvalidInputError(
+            "min_theta must be a finite angle >= 0, got a huge integer"
+        ) from None
+
+
 def pairing_table(
     polygon: Polygon | ArrayLike,
     rule: Rule = "strict",
@@ -138,7 +153,9 @@ def pairing_table(
     """
     _check_options(rule, method)
     P = as_polygon(polygon)
-    cols = _fingertrack.pairing_columns(P._core, rule, method, bool(restricted), float(min_theta))
+    cols = _fingertrack.pairing_columns(
+        P._core, rule, method, bool(restricted), _min_theta(min_theta)
+    )
     for a in cols.values():
         a.flags.writeable = False
     return PairTable(**cols, rule=rule, method=method, restricted=bool(restricted))
@@ -198,7 +215,7 @@ def pairing_graph(
         rule=rule,
         method=method,
         restricted=bool(restricted),
-        min_theta=float(min_theta),
+        min_theta=_min_theta(min_theta),
     )
     with _gc_paused():
         G.add_nodes_from(

@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
-from fingertrack.errors import InvalidInputError
+from fingertrack.errors import InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, as_polygon
 
 __all__ = [
@@ -116,15 +116,48 @@ def _direction(d: str) -> str:
     return d
 
 
+def _real_array(x: Any, what: str) -> NDArray[np.float64]:
+    """``x`` as a float64 array; non-numeric data (None, strings, bytes, complex numbers,
+    object or boolean arrays) is an :class:`InvalidInputTypeError` naming ``what``, a
+    ragged sequence an :class:`InvalidInputError` (never numpy's own exceptions)."""
+    if x is None or isinstance(x, (str, bytes, complex, np.complexfloating)):
+        raise InvalidInputTypeError(f"{what} must hold real numbers, got {x!r}")
+    if isinstance(x, np.ndarray):
+        if x.dtype.kind not in "fiu":
+            raise InvalidInputTypeError(
+                f"{what} must hold real numbers, got an array of dtype {x.dtype}"
+            )
+    elif isinstance(x, (list, tuple)):
+        for v in x:
+            if v is None or isinstance(v, (str, bytes, complex, np.complexfloating)):
+                raise InvalidInputTypeError(f"{what} must hold real numbers, got {v!r}")
+    try:
+        return np.asarray(x, dtype=np.float64)
+    except TypeError as e:
+        raise InvalidInputTypeError(f"{what} must hold real numbers: {e}") from None
+    except ValueError as e:
+        if "could not convert" in str(e):
+            raise InvalidInputTypeError(f"{what} must hold real numbers: {e}") from None
+        raise InvalidInputError(f"{what} is a ragged nested sequence") from None
+
+
+def _real(x: Any, what: str) -> float:
+    """``x`` as a Python float (a real scalar), with typed errors as :func:`_real_array`."""
+    a = _real_array(x, what)
+    if a.shape != ():
+        raise InvalidInputError(f"{what} must be a number, got shape {a.shape}")
+    return float(a)
+
+
 def _angles(phi: ArrayLike) -> tuple[NDArray[np.float64], bool]:
-    a = np.asarray(phi, dtype=np.float64)
+    a = _real_array(phi, "rotation angle")
     if a.ndim > 1:
         raise InvalidInputError(f"rotation angles must be a scalar or 1-d, got shape {a.shape}")
     return np.ascontiguousarray(a.reshape(-1)), a.ndim == 0
 
 
 def _point(p: ArrayLike, what: str) -> tuple[float, float]:
-    a = np.asarray(p, dtype=np.float64)
+    a = _real_array(p, what)
     if a.shape != (2,):
         raise InvalidInputError(f"{what} must be a point (x, y), got shape {a.shape}")
     return float(a[0]), float(a[1])
@@ -202,7 +235,9 @@ class Grip:
             spec.append((_edge_index(e, P.n, f"fixed[{m}] edge"), _point(p, f"fixed[{m}] point")))
         k = _edge_index(tracker, P.n, "tracker edge")
         self._polygon = P
-        self._core = _CoreGrip(P._core, spec, k, float(on_edge_tol), float(angle_tol))
+        self._core = _CoreGrip(
+            P._core, spec, k, _real(on_edge_tol, "on_edge_tol"), _real(angle_tol, "angle_tol")
+        )
 
     @classmethod
     def from_centre(
@@ -247,8 +282,8 @@ class Grip:
             _point(centre, "centre"),
             (_edge_index(i, P.n, "first fixed edge"), _edge_index(j, P.n, "second fixed edge")),
             _edge_index(tracker, P.n, "tracker edge"),
-            float(on_edge_tol),
-            float(angle_tol),
+            _real(on_edge_tol, "on_edge_tol"),
+            _real(angle_tol, "angle_tol"),
         )
         return self
 
@@ -428,10 +463,12 @@ class Grip:
 
 
 def _edge_index(e: Any, n: int, what: str) -> int:
+    if e is None or isinstance(e, (str, bytes, complex)):
+        raise InvalidInputTypeError(f"{what} must be an integer, got {e!r}")
     try:
         k = int(e)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{what} must be an integer, got {e!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputTypeError(f"{what} must be an integer, got {e!r}") from None
     if k != e or not 0 <= k < n:
         from fingertrack.errors import InvalidGripError
 
