@@ -455,12 +455,12 @@ def _isqrt_exact(q: int) -> int | None:
 
 
 class ExactGeometry:
-    """Edge lines of an integer polygon with exact apexes (Fractions). Lengths are exact
+    """Edge lines of a polygon (its exact binary coordinates) with exact apexes (Fractions). Lengths are exact
     Fractions when every edge used (`edges`, default all) has an integer length (then its
     unit direction is rational), else 60-digit mpmath numbers."""
 
     def __init__(self, vertices: Any, edges: Any = None) -> None:
-        self.V = [(Fraction(int(x)), Fraction(int(y))) for x, y in vertices]
+        self.V = [(Fraction(float(x)), Fraction(float(y))) for x, y in vertices]
         assert all(
             float(a) == v[0] and float(b) == v[1]
             for (a, b), v in zip(self.V, vertices, strict=True)
@@ -468,8 +468,11 @@ class ExactGeometry:
         self.n = len(self.V)
         # exact when the edges used (default: all) have integer lengths
         used = range(self.n) if edges is None else edges
-        lens = [_isqrt_exact(int(self.d(e)[0] ** 2 + self.d(e)[1] ** 2)) for e in used]
-        self.exact = all(x is not None for x in lens)
+        sq = [self.d(e)[0] ** 2 + self.d(e)[1] ** 2 for e in used]
+        self.exact = all(
+            _isqrt_exact(q.numerator) is not None and _isqrt_exact(q.denominator) is not None
+            for q in sq
+        )
 
     def num(self, q: Fraction) -> Any:
         return q if self.exact else mpmath.mpf(q.numerator) / q.denominator
@@ -1104,3 +1107,25 @@ def test_star_cycle_with_exact_tracker_ties() -> None:
         assert sorted(x < 0 for x in tr) == [False] * 4 + [True], tr
         assert ft.find_robust_cycles(Q, max_length=9) == []
         assert ft.analyze(Q).verdict == "not_rotatable"
+
+
+def test_star_cycle_near_ties_in_binary() -> None:
+    # the tight pinwheel divided by d (not a power of 2) is off by rounding: each tracker
+    # margin becomes about +-1e-17 of the size, its sign decided by the binary coordinates.
+    # The library lists the walk exactly when every margin of those exact binary
+    # coordinates is >= 0 (60 digits), where f64 evaluation cannot tell
+    walk = [0, 6, 2, 8, 4]
+    base = np.array(rational_pinwheel(_TIGHT_BETA, Fraction(7, 10)), float)
+    seen = {True: 0, False: 0}
+    for div in range(3, 100):
+        if div & (div - 1) == 0:
+            continue
+        P = ft.Polygon(base / div)
+        geo = ExactGeometry(P.vertices, walk)
+        margins = step_margins(geo, walk, theorem_3_7(geo, walk)["x"])
+        worst = min(min(s.values()) for s in margins)
+        assert abs(worst) < 1e-15 * P.diameter and abs(worst) > 1e-40 * P.diameter
+        got = tuple(walk) in {c.edges for c in ft.find_robust_cycles(P, max_length=9)}
+        assert got == (worst >= 0), (div, worst)
+        seen[got] += 1
+    assert seen[True] >= 3 and seen[False] >= 60, seen
