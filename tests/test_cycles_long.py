@@ -455,9 +455,9 @@ def _isqrt_exact(q: int) -> int | None:
 
 
 class ExactGeometry:
-    """Edge lines of a polygon (its exact binary coordinates) with exact apexes (Fractions). Lengths are exact
-    Fractions when every edge used (`edges`, default all) has an integer length (then its
-    unit direction is rational), else 60-digit mpmath numbers."""
+    """Edge lines of a polygon (its exact binary coordinates) with exact apexes
+    (Fractions). Lengths are exact Fractions when every edge used (`edges`, default all)
+    has a rational length (then its unit direction is rational), else 60-digit mpmath."""
 
     def __init__(self, vertices: Any, edges: Any = None) -> None:
         self.V = [(Fraction(float(x)), Fraction(float(y))) for x, y in vertices]
