@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 
 import fingertrack as ft
 from fingertrack.cli import BATCH_FIELDS, FIELDS, main
-from fingertrack.io import read_polygons
+from fingertrack.io import iter_polygons, read_polygons
 
 TRI = [[0, 0], [6, 0], [2, 5]]  # TV1: rotatable, cycle (0, 2, 1)
 SQUARE = [[0, 0], [4, 0], [4, 4], [0, 4]]  # not rotatable
@@ -582,3 +582,42 @@ def test_batch_stopped_by_the_environment_exits_3_and_resumes(
     monkeypatch.setattr(batch_module, "_writer", real_writer)
     assert run("batch", str(root), "-o", str(out), "--resume")[0] == 1
     check_rows(read_rows(out), good, bad)
+
+
+def test_resume_reads_out_along_with_the_inputs(
+    mixed: tuple[Path, dict[str, Any], dict[str, str]], tmp_path: Path
+) -> None:
+    """In input order, OUT is matched row by row (no table of keys); in another order, the
+    remaining keys are matched by (source, id)."""
+    batch_module = importlib.import_module("fingertrack.cli.batch")
+    root, good, bad = mixed
+    full = tmp_path / "full.jsonl"
+    assert run("batch", str(root), "-o", str(full))[0] == 1
+    lines = full.read_text().splitlines(keepends=True)
+    items = list(iter_polygons(root))
+    part = tmp_path / "part.jsonl"
+    part.write_text("".join(lines[:10]))
+    previous = batch_module._Previous(part, ".jsonl")
+    assert [previous.skip(item) for item in items[:12]] == [True] * 10 + [False] * 2
+    assert previous._rest is None and previous._file is None and previous.skipped == 10
+    # the same inputs in another order: the rest of OUT is matched by key
+    files = sorted({Path(item.source) for item in items}, reverse=True)
+    code, _, err = run("batch", *map(str, files), "-o", str(part), "--resume")
+    assert code == 1 and "(10 already in" in err
+    check_rows(read_rows(part), good, bad)
+
+
+def test_resume_stops_on_a_corrupt_row_before_writing(tmp_path: Path) -> None:
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps([TRI, SQUARE, TRI]))
+    out = tmp_path / "o.jsonl"
+    assert run("batch", str(f), "-o", str(out))[0] == 0
+    lines = out.read_text().splitlines(keepends=True)
+    out.write_text(lines[0] + "garbage\n")
+    code, _, err = run("batch", str(f), "-o", str(out), "--resume")
+    assert code == 2 and "line 2" in err and out.read_text() == lines[0] + "garbage\n"
+    cut = tmp_path / "o.csv"  # killed while writing the CSV header
+    cut.write_text("id,source,n,con")
+    assert run("batch", str(f), "-o", str(cut), "--resume")[0] == 0
+    rows = read_rows(cut)
+    assert [r["verdict"] for r in rows] == ["rotatable", "not_rotatable", "rotatable"]

@@ -6,14 +6,16 @@ most ``--chunk`` polygons and :data:`CHUNK_VERTICES` vertices; each chunk goes t
 the GIL and runs on ``--workers`` threads) while the next chunk is read, or, with
 ``--scheduler``, to :func:`fingertrack.dask.map_batch` on a dask cluster. At most a few
 chunks are held at a time, so the memory does not grow with the number of polygons (only a
-set of the ids of a CSV file, to check that its rows are contiguous, and with ``--resume``
-the keys of the rows already written). The rows are written in input order.
+set of the ids of a CSV file, to check that its rows are contiguous). With ``--resume`` the
+rows already written are read along with the inputs (a killed run wrote a prefix of them).
+The rows are written in input order.
 """
 
 from __future__ import annotations
 
 import csv
 import importlib
+import itertools
 import json
 import shutil
 import sys
@@ -193,33 +195,118 @@ def _dask_map_batch() -> Any:
 
 
 # ---------------------------------------------------------------------------- resuming
-def _previous_rows(output: Path, suffix: str) -> dict[_Key, deque[bool]]:
-    """The ``(source, id)`` keys of the rows already in `output` (each with whether the row
-    is an error), read line by line; a last line left unfinished by a killed run is cut off
-    the file (after the file is known to be an output of ``batch``)."""
-    done: dict[_Key, deque[bool]] = {}
-    if not output.exists():
-        return done
-    partial = 0
+class _Previous:
+    """The rows already in OUT (``--resume``), matched against the inputs as they are read
+    again.
 
-    def lines(f: IO[bytes]) -> Iterator[str]:
-        nonlocal partial
-        for raw in f:
-            if not raw.endswith(b"\n"):  # only the last line can lack its newline
-                partial = len(raw)
-                return
-            yield raw.decode("utf-8", errors="replace")
+    A killed run wrote a prefix of the rows in input order, so OUT is read along with the
+    inputs, one row at a time: the memory does not grow with OUT. When an input does not
+    match the next row of OUT (other arguments, another order), the remaining rows' keys
+    are loaded and matched by ``(source, id)`` (a key that occurs ``k`` times skips its
+    first ``k`` occurrences).
+    """
 
-    try:
-        with output.open("rb") as f:
-            for key, failed in _keys(lines(f), output, suffix):
-                done.setdefault(key, deque()).append(failed)
-        if partial:
-            with output.open("r+b") as g:
-                g.truncate(output.stat().st_size - partial)
-    except OSError as e:
-        raise click.UsageError(f"cannot resume from {output}: {e}") from None
-    return done
+    def __init__(self, output: Path, suffix: str) -> None:
+        self.skipped = 0
+        self.failed = 0
+        self.needs_header = True
+        self._file: IO[bytes] | None = None
+        self._rows: Iterator[tuple[_Key, bool]] = iter(())
+        self._next: tuple[_Key, bool] | None = None
+        self._rest: dict[_Key, deque[bool]] | None = None
+        if not output.exists():
+            return
+        try:
+            size = _cut_partial_line(output, suffix)
+            self._file = output.open("rb")
+        except OSError as e:
+            raise click.UsageError(f"cannot resume from {output}: {e}") from None
+        self.needs_header = size == 0
+        self._rows = _keys(_lines_up_to(self._file, size), output, suffix)
+        self._advance()
+
+    def _advance(self) -> None:
+        self._next = next(self._rows, None)
+        if self._next is None:
+            self.close()
+
+    def skip(self, item: Item) -> bool:
+        """Whether `item` already has its row in OUT (then it is counted, not analysed)."""
+        key = (item.source, item.id)
+        if self._rest is None:
+            if self._next is None:
+                return False
+            if self._next[0] == key:
+                self._count(self._next[1])
+                self._advance()
+                return True
+            self._rest = {}  # the inputs left the order of OUT: match by key from now on
+            for k, failed in itertools.chain([self._next], self._rows):
+                self._rest.setdefault(k, deque()).append(failed)
+            self._next = None
+            self.close()
+        flags = self._rest.get(key)
+        if not flags:
+            return False
+        self._count(flags.popleft())
+        return True
+
+    def _count(self, failed: bool) -> None:
+        self.skipped += 1
+        self.failed += failed
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+def _cut_partial_line(output: Path, suffix: str) -> int:
+    """Cut a last line left unfinished by a killed run off `output` (once its first line
+    shows that it is an output of ``batch``); return the size left."""
+    with output.open("r+b") as f:
+        first = f.readline()
+        if first:
+            _check_first_line(first, output, suffix)
+        size = f.seek(0, 2)
+        end = size
+        while end > 0:  # back to the last newline
+            start = max(0, end - 65536)
+            f.seek(start)
+            block = f.read(end - start)
+            k = block.rfind(b"\n")
+            if k >= 0:
+                end = start + k + 1
+                break
+            end = start
+        if end < size:
+            f.truncate(end)
+    return end
+
+
+def _check_first_line(line: bytes, output: Path, suffix: str) -> None:
+    text = line.decode("utf-8", errors="replace")
+    if suffix == ".csv":
+        header = next(csv.reader([text]), [])
+        ok = tuple(header) == BATCH_FIELDS or not line.endswith(b"\n")  # a cut header
+    else:
+        try:
+            row = json.loads(text)
+            ok = isinstance(row, dict) and "id" in row and "source" in row
+        except ValueError:
+            ok = not line.endswith(b"\n")  # a first row cut short
+    if not ok:
+        raise click.UsageError(f"cannot resume: {output} is not an output of fingertrack batch")
+
+
+def _lines_up_to(f: IO[bytes], size: int) -> Iterator[str]:
+    """The lines of the first `size` bytes of `f`."""
+    read = 0
+    for raw in f:
+        read += len(raw)
+        if read > size:
+            return
+        yield raw.decode("utf-8", errors="replace")
 
 
 def _keys(lines: Iterator[str], output: Path, suffix: str) -> Iterator[tuple[_Key, bool]]:
@@ -341,16 +428,11 @@ def batch(
         )
     if scheduler is not None:
         _dask_map_batch()  # a usage error now if dask is missing, before any output
-    previous = _previous_rows(output, suffix) if resume else {}
+    previous = _Previous(output, suffix) if resume else None
     counts: Counter[str] = Counter()
 
     def skip(item: Item) -> bool:
-        flags = previous.get((item.source, item.id))
-        if not flags:
-            return False
-        counts["skipped"] += 1
-        counts["failed_before"] += flags.popleft()
-        return True
+        return previous is not None and previous.skip(item)
 
     target = output.resolve()
     files = [p for p in expand_inputs(inputs) if p.resolve() != target]  # never read OUTPUT
@@ -391,6 +473,9 @@ def batch(
                 err=True,
             )
             sys.exit(EXIT_ABORTED)
+    if previous is not None:
+        previous.close()
+        counts["skipped"], counts["failed_before"] = previous.skipped, previous.failed
     failed = counts["failed"] + counts["failed_before"]
     total = counts["rows"] + counts["skipped"]
     if not quiet:
