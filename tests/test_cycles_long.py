@@ -1129,3 +1129,23 @@ def test_star_cycle_near_ties_in_binary() -> None:
         assert got == (worst >= 0), (div, worst)
         seen[got] += 1
     assert seen[True] >= 3 and seen[False] >= 60, seen
+
+
+def test_identity_laps_need_an_exactly_zero_alternating_sum() -> None:
+    # the tangential quadrilateral scaled by 2^-k keeps its exact incircle: the 6-walks
+    # stay; divided by d (not a power of 2) its binary coordinates are only nearly
+    # tangential, the alternating sum is about 1e-16 of the size, and every lap would
+    # drift: the 6-walks must go while the 3- and 9-walks (reflections) stay
+    base = np.array(build_families()["tangential_quad"], float)
+    seen = {True: 0, False: 0}
+    for div in [*range(3, 40), 2.0, 4.0, 0.125, 1024.0]:
+        P = ft.Polygon(base / div)
+        lengths = [len(c.edges) for c in ft.find_robust_cycles(P, max_length=9)]
+        assert lengths.count(3) == 4 and lengths.count(9) == 4, (div, lengths)
+        geo = ExactGeometry(P.vertices)
+        alt = theorem_3_7(geo, [0, 3, 2, 1, 3, 2])["alternating_sum"]
+        zero = alt == 0
+        assert zero or 1e-50 * P.diameter < abs(alt) < 1e-14 * P.diameter
+        assert (lengths.count(6) == 2) == zero and lengths.count(6) in (0, 2), (div, alt)
+        seen[zero] += 1
+    assert seen[True] >= 4 and seen[False] >= 30, seen
