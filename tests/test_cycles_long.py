@@ -836,6 +836,7 @@ def closed_walks(G: nx.DiGraph, max_length: int) -> list[tuple[int, ...]]:
         if len(path) >= 3 and G.has_edge(path[-1], path[0]) and path[0][1] == path[1][0]:
             seq = tuple(node[0] for node in path)
             m = len(seq)
+            # canonical rotation: the smallest edge first (lexicographically least)
             rots = [seq[r:] + seq[:r] for r in range(m)]
             primitive = all(rots[q] != seq for q in range(1, m))
             if primitive and seq == min(rots):
@@ -1149,3 +1150,65 @@ def test_identity_laps_need_an_exactly_zero_alternating_sum() -> None:
         assert (lengths.count(6) == 2) == zero and lengths.count(6) in (0, 2), (div, alt)
         seen[zero] += 1
     assert seen[True] >= 4 and seen[False] >= 30, seen
+
+
+def test_max_length_prefixes_and_search_bound(fixture: dict[str, Any]) -> None:
+    # below its shortest cycle a rotatable polygon is "unknown" (search_bound), never
+    # "not_rotatable" (its fixed point is not empty); each bound lists the prefix
+    for name, rec in fixture.items():
+        full = [(c["edges"], c["direction"]) for c in rec["cycles"]]
+        shortest = min(len(e) for e, _ in full)
+        for k in range(1, 10):
+            got = [(list(c.edges), c.direction) for c in ft.find_robust_cycles(rec["vertices"], k)]
+            assert got == [(e, d) for e, d in full if len(e) <= k], (name, k)
+            a = ft.analyze(rec["vertices"], max_length=k)
+            if k < shortest:
+                assert (a.verdict, a.reason) == ("unknown", "search_bound"), (name, k)
+            else:
+                assert a.verdict == "rotatable", (name, k)
+
+
+def test_star_cycles_of_length_11_and_13() -> None:
+    # {11/5} and {13/6}: beyond the default bound 9 the verdict is "unknown", at m found
+    for k, beta, gamma in [(11, 0.7, 0.29), (13, 0.7, 0.244)]:
+        P = ft.Polygon(pinwheel(k, beta, gamma, radius=10000.0))
+        a = ft.analyze(P)
+        assert (a.verdict, a.reason) == ("unknown", "search_bound")
+        cycles = ft.find_robust_cycles(P, max_length=k)
+        assert len(cycles) == 1 and len(cycles[0].edges) == k
+        c = cycles[0]
+        assert ft.analyze(P, max_length=k).verdict == "rotatable"
+        W = World(P.vertices)
+        steps = W.run(list(c.edges), 1 if c.direction == "ccw" else -1, c.grip_centres[0])
+        assert all(st["margin"] >= -1e-9 * W.diam for st in steps)
+        np.testing.assert_allclose(steps[-1]["land"], c.grip_centres[0], atol=1e-8 * W.diam)
+        assert sum(st["angle"] for st in steps) == pytest.approx(math.pi, abs=1e-9)
+        geo = ExactGeometry(P.vertices)
+        x = theorem_3_7(geo, list(c.edges))["x"]
+        np.testing.assert_allclose([float(v) for v in x], c.landing_distances, rtol=1e-12)
+        assert min(min(s.values()) for s in step_margins(geo, list(c.edges), x)) >= 0
+
+
+def test_long_cycles_under_mirroring_and_quarter_turns(fixture: dict[str, Any]) -> None:
+    # the mirror image (x -> -x, listed CCW again) maps edge e to n - 2 - e and swaps the
+    # directions; a quarter turn plus a translation (exact on integers) changes nothing
+    for name, rec in fixture.items():
+        v = rec["vertices"]
+        n = len(v)
+        want = {(tuple(c["edges"]), c["direction"]): c for c in rec["cycles"]}
+        mirrored = [[-x, y] for x, y in reversed(v)]
+        got = {}
+        for c in ft.find_robust_cycles(mirrored, max_length=9):
+            edges = [(n - 2 - e) % n for e in c.edges]
+            # canonical rotation: the smallest edge first (lexicographically least)
+            rots = [
+                tuple(edges[q:] + edges[:q]) for q in range(len(edges)) if edges[q] == min(edges)
+            ]
+            key = (min(rots), "cw" if c.direction == "ccw" else "ccw")
+            got[key] = c
+        assert set(got) == set(want), name
+        for key, c in got.items():
+            assert c.rotation_per_lap == pytest.approx(want[key]["rotation_per_lap"], abs=1e-12)
+        turned = [[-y + 7, x - 3] for x, y in v]
+        same = [(list(c.edges), c.direction) for c in ft.find_robust_cycles(turned, max_length=9)]
+        assert same == [(c["edges"], c["direction"]) for c in rec["cycles"]], name
