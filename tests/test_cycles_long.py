@@ -1212,3 +1212,23 @@ def test_long_cycles_under_mirroring_and_quarter_turns(fixture: dict[str, Any]) 
         turned = [[-y + 7, x - 3] for x, y in v]
         same = [(list(c.edges), c.direction) for c in ft.find_robust_cycles(turned, max_length=9)]
         assert same == [(c["edges"], c["direction"]) for c in rec["cycles"]], name
+
+
+def test_analyze_batch_rows_equal_analyze_on_long_cycles(fixture: dict[str, Any]) -> None:
+    rings = [rec["vertices"] for rec in fixture.values()]
+    rings.append(pinwheel(11, 0.7, 0.29, radius=10000.0))
+    tight = np.array(rational_pinwheel(_TIGHT_BETA, Fraction(7, 10)), float)
+    rings += [tight, tight / 3, tight / 43, tight / 5]  # exact tie, near-ties both ways
+    coords = np.concatenate([np.asarray(r, float) for r in rings])
+    offsets = np.cumsum([0] + [len(r) for r in rings])
+    for max_length in (5, 9):
+        B = ft.analyze_batch(coords, offsets, max_length=max_length)
+        for row, ring in enumerate(rings):
+            a = ft.analyze(ring, max_length=max_length)
+            assert B.verdicts()[row] == a.verdict, (row, max_length)
+            assert B.n_pairs[row] == a.n_pairs
+            if a.cycle is None:
+                assert B.cycle(row) == ()
+            else:
+                assert B.cycle(row) == a.cycle.edges
+                assert B.rotation_per_lap[row] == a.cycle.rotation_per_lap
