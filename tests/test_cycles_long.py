@@ -586,6 +586,39 @@ def step_margins(geo: ExactGeometry, edges: list[int], x: list[Any]) -> list[dic
     return out
 
 
+def tracker_bounds(geo: ExactGeometry, edges: list[int], k: int) -> tuple[Any, Any]:
+    """The apex distances rho for which step k's tracker stays on E_{k+2} throughout the
+    step, as (lower, upper) (None: no bound): its foot's coordinate along E_{k+2} is
+    c0 + rho c(psi), c = w(psi) . t_{k+2}, extreme at the ends of the sector or where w is
+    parallel to the edge (c = +-1); 0 <= c0 + rho c <= L for every c in [c_min, c_max]."""
+    m = len(edges)
+    ei, ej, ek = edges[k], edges[(k + 1) % m], edges[(k + 2) % m]
+    Vk = geo.apex(ei, ej)
+    ui, uj = geo.ray(Vk, ei), geo.ray(Vk, ej)
+    a, dk = geo.V[ek], geo.d(ek)
+    length = geo.sqrt(dk[0] ** 2 + dk[1] ** 2)
+    tk = (geo.num(dk[0]) / length, geo.num(dk[1]) / length)
+    c0 = geo.num(Vk[0] - a[0]) * tk[0] + geo.num(Vk[1] - a[1]) * tk[1]
+    cs = [ui[0] * tk[0] + ui[1] * tk[1], uj[0] * tk[0] + uj[1] * tk[1]]
+    cross = ui[0] * uj[1] - ui[1] * uj[0]
+    for w, val in ((tk, 1), ((-tk[0], -tk[1]), -1)):
+        c1 = ui[0] * w[1] - ui[1] * w[0]
+        c2 = w[0] * uj[1] - w[1] * uj[0]
+        if c1 * cross > 0 and c2 * cross > 0:
+            cs.append(val)
+    cmin, cmax = min(cs), max(cs)
+    lo, hi = [], []
+    if cmin > 0:
+        lo.append(-c0 / cmin)
+    elif cmin < 0:
+        hi.append(-c0 / cmin)
+    if cmax > 0:
+        hi.append((length - c0) / cmax)
+    elif cmax < 0:
+        lo.append((length - c0) / cmax)
+    return (max(lo) if lo else None, min(hi) if hi else None)
+
+
 def test_theorem_3_7_linear_system_on_tv6() -> None:
     tv = json.loads((Path(__file__).parent / "fixtures" / "test_vectors.json").read_text())
     tv6 = tv["TV6_linear_system"]
@@ -646,6 +679,18 @@ def test_certificates_satisfy_theorem_3_7_exactly(certified: list[Any]) -> None:
         lib = float(np.min(np.asarray(c.margins)[:, :2]))
         mine = min(min(float(s["fixed_lower"]), float(s["fixed_upper"])) for s in margins)
         assert mine == pytest.approx(lib, rel=1e-9, abs=1e-9 * P.diameter)
+        # the tracker margins: distances of rho_k from the tracker's rho-bounds (inf: none)
+        for k in range(m):
+            lo, hi = tracker_bounds(geo, edges, k)
+            rho = x[(k + 1) % m]
+            want = [
+                math.inf if lo is None else float(rho - lo),
+                math.inf if hi is None else float(hi - rho),
+            ]
+            assert min(want) >= 0
+            np.testing.assert_allclose(
+                np.asarray(c.margins)[k, 2:], want, rtol=1e-9, atol=1e-9 * P.diameter
+            )
         n_exact += geo.exact
     assert n_exact == 20 and n_even == 4
 
