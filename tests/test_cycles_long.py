@@ -1,28 +1,33 @@
-"""Robust cycles longer than triangles (m = 5, 6, 7, 9), verified independently.
+"""Robust cycles longer than triangles (m = 5, 6, 7, 9, 11, 13), verified independently.
 
 The polygons (``tests/fixtures/cycles_long.json``, rebuilt by :func:`build_families`):
 
 - pinwheels: the tangent lines of a regular k-gon circumscribed about a circle, each side
   stretched past one corner and cut short of the other, joined by short connectors (a
-  non-convex 2k-gon); their star cycles {5/2}, {7/3}, {9/4} are robust cycles of length
-  5, 7, 9 (one lap turns the part by pi); the k-gon itself fails (FINDINGS 8: the tracker
-  leaves its edge), which is why the sides must be longer than the k-gon's;
+  non-convex 2k-gon); their star cycles {5/2}, {7/3}, {9/4} (and {11/5}, {13/6} beyond the
+  default bound) are robust cycles of length k (one lap turns the part by pi); on the
+  plain k-gon the same walks fail at the tracker (FINDINGS 8), which is why the sides must
+  be longer than the k-gon's;
 - a tangential quadrilateral with rational touch points (every length, cosine and bound of
   its cycles is rational): four 3-cycles, two 6-walks with an identity lap (even m: the
   alternating sum of the l_k is exactly 0) and four 9-walks; the same with a reflex dent
   at a vertex the cycles do not use (even m in a non-convex polygon);
 - a generic convex quadrilateral with two 3-cycles on a shared pair of edges, and a
-  non-convex lattice pentagon: 9-walks made of three 3-cycle laps (reflection laps).
+  non-convex lattice pentagon: 9-walks made of three 3-cycle laps (reflection laps);
+- a rational pinwheel whose star cycle has exact tracker ties at every step (slack exactly
+  0), its 1e-8 perturbations, and its binary near-ties (divided by d).
 
 Each certificate is checked against code that shares nothing with the library but
 ``Polygon.vertices``: a world-frame re-simulation of the robust protocol from SPEC 3 (two
 fingers fixed in the world, the pose that keeps them on their edges, the grip centre where
 their world normals meet, the tracker at its foot on the third edge, the step ended when the
 grip centre reaches the leading finger), ``ft.replay``, and Theorem 3.7 in its exact form
-(``fractions`` where every quantity is rational, ``mpmath`` at 60 digits otherwise). The
-negative side: strict pairs by brute force in exact rationals, the step graph rebuilt from
-SPEC 6, the proofs of ``not_rotatable`` re-derived, and a one-sided brute-force search of
-closed walks of length at most 6 with an independent feasibility test.
+(``fractions`` where every quantity is rational, ``mpmath`` at 60 digits otherwise: x*,
+the even-m alternating sum and free range, the interval and tracker conditions and the
+certificate's margins). The negative side: strict pairs by brute force in exact
+rationals, the step graph rebuilt from SPEC 6, the proofs of ``not_rotatable`` re-derived,
+and a one-sided brute-force search of closed walks (length <= 6, and <= 9 on small
+families) with an independent feasibility test.
 """
 
 from __future__ import annotations
