@@ -102,6 +102,8 @@ def measure_group(
         per_round += once * numbers[name]
     if per_round * repeats > max_total:
         repeats = max(3, int(max_total / per_round))
+    else:  # cheap: more repeats (up to 3x, within a second or so), more chances of a quiet one
+        repeats = max(repeats, min(3 * repeats, int(1.0 / per_round)))
     samples: dict[Any, list[float]] = {name: [] for name in fns}
     for _ in range(repeats):
         for name, fn in fns.items():
@@ -693,16 +695,16 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
     except TypeError:
         cases[0] = ("`_fingertrack.analyze(core)` (raw binding)", "m.analyze(core)")
     number = cfg.timeit_number
-    res: dict[str, tuple[float, float]] = {}
-    for label, stmt in cases:
-        try:
-            samples = [
-                t / number
-                for t in timeit.repeat(stmt, number=number, repeat=cfg.timeit_repeat, globals=g)
-            ]
-        except TypeError:
-            samples = [float("nan")]
-        res[label] = (min(samples), statistics.median(samples))
+    # round-robin: repeat k of every call runs next to repeat k of the others
+    timers = {label: timeit.Timer(stmt, globals=g) for label, stmt in cases}
+    samples: dict[str, list[float]] = {label: [] for label, _ in cases}
+    for _ in range(cfg.timeit_repeat):
+        for label, timer in timers.items():
+            try:
+                samples[label].append(timer.timeit(number) / number)
+            except TypeError:
+                samples[label].append(float("nan"))
+    res = {label: (min(v), statistics.median(v)) for label, v in samples.items()}
     labels = [label for label, _ in cases]
     raw, wrapped, raw_poly, poly, incl, incl_list = (res[label][0] for label in labels)
     # the work itself, without any per-call cost: a batch of squares, per ring
@@ -741,7 +743,8 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         for label, base, x in zip(labels, bases, above, strict=True)
     ]
     lines = [
-        f"timeit, {cfg.timeit_repeat} repeats of {number:,} calls, min and median per call. "
+        f"timeit, {cfg.timeit_repeat} repeats of {number:,} calls (round-robin over the calls), "
+        "min and median per call. "
         "Overhead = min time minus the min time of the raw binding calls doing the same work.",
         "",
         *table(["call", "min", "median", "compared with", "overhead"], rows),
@@ -843,8 +846,8 @@ def main(argv: list[str] | None = None) -> int:
         max_n=max_n,
         min_time=0.002 if quick else 0.05,
         repeats=3 if quick else 7,
-        timeit_number=2_000 if quick else 20_000,
-        timeit_repeat=3 if quick else 9,
+        timeit_number=500 if quick else 2_000,
+        timeit_repeat=10 if quick else 60,
     )
     start = time.perf_counter()
     load_before = load_average()

@@ -107,5 +107,5 @@ def test_measure_group_and_sizes() -> None:
         {"a": lambda: None, "b": lambda: sum(range(100))}, min_time=0.001, repeats=3
     )
     assert set(tm) == {"a", "b"}
-    assert all(t.best <= t.median and t.repeats == 3 for t in tm.values())
+    assert all(t.best <= t.median and 3 <= t.repeats <= 9 for t in tm.values())
     assert bench.sizes(1000, 10**7) == [10**3, 10**4, 10**5, 10**6, 10**7]
