@@ -1282,3 +1282,21 @@ def test_analyze_batch_rows_equal_analyze_on_long_cycles(fixture: dict[str, Any]
             else:
                 assert B.cycle(row) == a.cycle.edges
                 assert B.rotation_per_lap[row] == a.cycle.rotation_per_lap
+
+
+def test_small_budgets_never_prove_a_rotatable_polygon_not_rotatable(
+    fixture: dict[str, Any],
+) -> None:
+    rings = [rec["vertices"] for rec in fixture.values()]
+    rings.append(pinwheel(11, 0.7, 0.29, radius=10000.0))
+    reasons = set()
+    for ring in rings:
+        for budget in (0, 1, 2, 3, 5, 8, 13, 30, 100):
+            for max_length in (5, 9, 11):
+                a = ft.analyze(ring, max_length=max_length, budget=budget)
+                assert a.verdict != "not_rotatable", (ring, budget, max_length)
+                reasons.add(a.reason)
+                if a.verdict == "rotatable":
+                    full = {c.edges for c in ft.find_robust_cycles(ring, max_length)}
+                    assert a.cycle is not None and a.cycle.edges in full
+    assert reasons == {"cycle_found", "budget_exhausted", "search_bound"}

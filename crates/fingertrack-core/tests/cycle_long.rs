@@ -235,7 +235,10 @@ fn check_certificate(p: &Polygon, c: &RobustCycle) {
     assert!(c.slack.min_margin >= 0.0);
     assert!((smallest - c.slack.min_margin).abs() <= 1e-12 * diam);
     assert!((c.slack.value - c.slack.min_margin / diam).abs() <= 1e-15);
-    // the lap map: odd m reflects (x* unique), even m is an identity family
+    // the lap map: odd m reflects (x* unique), even m is an identity family, in every
+    // polygon: on line E_k the apexes V_{k-1} and V_k lie on opposite sides of F_k (were
+    // they on the same side, G would turn onto E_k and off it in opposite senses, as both
+    // wedges hold the inner side of E_k), so each step maps x_k -> l_k - x_k
     match c.lap {
         LapMap::Reflection => assert!(m % 2 == 1 && c.free_range.is_none()),
         LapMap::Identity => {
@@ -469,4 +472,31 @@ fn star_cycle_with_exact_tracker_ties_and_a_perturbation() {
     assert!(find_robust_cycles(&q, 9).unwrap().is_empty());
     let a = analyze(&q, &AnalysisOptions::default()).unwrap();
     assert_eq!(a.verdict, Verdict::NotRotatable);
+}
+
+#[test]
+fn small_budgets_never_prove_a_rotatable_polygon_not_rotatable() {
+    let mut reasons = std::collections::BTreeSet::new();
+    for case in fixture() {
+        let p = Polygon::new(&case.vertices).unwrap();
+        for budget in [0u64, 1, 2, 3, 5, 8, 13, 30, 100] {
+            for max_length in [5usize, 9] {
+                let a = analyze(
+                    &p,
+                    &AnalysisOptions {
+                        max_length,
+                        budget: Some(budget),
+                    },
+                )
+                .unwrap();
+                assert_ne!(a.verdict, Verdict::NotRotatable, "{} {budget}", case.name);
+                reasons.insert(a.reason.code());
+                if let Some(c) = &a.cycle {
+                    check_certificate(&p, c);
+                    assert!(c.len() <= max_length);
+                }
+            }
+        }
+    }
+    assert!(reasons.contains("budget_exhausted") && reasons.contains("cycle_found"));
 }
