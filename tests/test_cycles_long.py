@@ -1300,3 +1300,49 @@ def test_small_budgets_never_prove_a_rotatable_polygon_not_rotatable(
                     full = {c.edges for c in ft.find_robust_cycles(ring, max_length)}
                     assert a.cycle is not None and a.cycle.edges in full
     assert reasons == {"cycle_found", "budget_exhausted", "search_bound"}
+
+
+def test_not_rotatable_proofs_on_rectilinear_and_regular_polygons() -> None:
+    # right angles only (no strict pair: theta = pi/2 is not strict, facing edges are
+    # parallel), and regular k-gons (their acute-triangle intervals degenerate or miss the
+    # touch points: an acyclic step graph)
+    rectilinear = [
+        [[0, 0], [1, 0], [1, 1], [0, 1]],
+        [[0, 0], [5, 0], [5, 2], [0, 2]],
+        [[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [0, 3]],
+        [
+            [1, 0],
+            [2, 0],
+            [2, 1],
+            [3, 1],
+            [3, 2],
+            [2, 2],
+            [2, 3],
+            [1, 3],
+            [1, 2],
+            [0, 2],
+            [0, 1],
+            [1, 1],
+        ],
+    ]
+    for v in rectilinear:
+        a = ft.analyze(v)
+        assert (a.verdict, a.reason) == ("not_rotatable", "no_strict_pairs")
+        assert strict_pairs(_ints(ft.Polygon(v))) == {}
+    for k in (4, 6, 8, 12, 20):
+        v = [
+            [
+                round(1000 * math.cos(2 * math.pi * j / k)),
+                round(1000 * math.sin(2 * math.pi * j / k)),
+            ]
+            for j in range(k)
+        ]
+        P = ft.Polygon(v)
+        a = ft.analyze(P)
+        G, _ = own_step_graph(_ints(P))
+        assert a.verdict == "not_rotatable"
+        if a.reason == "no_strict_pairs":
+            assert G.number_of_nodes() == 0
+        else:
+            assert a.reason == "acyclic_step_graph" and nx.is_directed_acyclic_graph(G)
+        _brute_force_check(P)
