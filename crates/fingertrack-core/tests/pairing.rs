@@ -607,3 +607,37 @@ fn graph_records_match_pair_of() {
         }
     }
 }
+
+/// The convex method's fast paths (static filters without magnitude checks on well-scaled
+/// polygons, the two-evaluation near search, acute neighbours from rolling edge vectors)
+/// against the exact brute force outside the well-scaled range too: scales 2^-1060
+/// (subnormal differences), 2^-600, 2^-320, 2^320, 2^600, 2^900, and lattice hulls with many
+/// ties at those scales.
+#[test]
+fn convex_fast_paths_equal_brute_force_at_extreme_scales() {
+    let mut r = SplitMix64::new(17);
+    let mut checked = 0;
+    for (k, e) in [-1060i32, -600, -320, 320, 600, 900].into_iter().enumerate() {
+        let s = 2f64.powi(e / 2) * 2f64.powi(e - e / 2);
+        for seed in 0..12u64 {
+            let v = if seed % 2 == 0 {
+                random_convex_polygon(4 + seed as usize, seed + 100 * k as u64).unwrap()
+            } else {
+                let mut pts: Vec<(i64, i64)> = (0..10)
+                    .map(|_| (r.below(6) as i64, r.below(6) as i64))
+                    .collect();
+                lattice_hull(&mut pts)
+            };
+            let w: Vec<[f64; 2]> = v.iter().map(|q| [q[0] * s, q[1] * s]).collect();
+            let Ok(p) = Polygon::new(&w) else { continue };
+            if !p.is_convex() {
+                continue;
+            }
+            assert!(!p.is_well_scaled());
+            assert_eq!(strict_pairs(&p).unwrap(), brute_strict(&p), "2^{e} {w:?}");
+            assert_eq!(literal_pairs_convex(&p).unwrap(), brute_literal(&p), "2^{e}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 60, "{checked}");
+}

@@ -35,6 +35,9 @@ use rayon::prelude::*;
 pub(crate) struct BandRanges {
     pub(crate) lo: Vec<u32>,
     pub(crate) hi: Vec<u32>,
+    /// `acute[i] == 1` when `d_i · d_{i+1} < 0` (exact): the angle at `v_{i+1}` is acute, so
+    /// the neighbours `e_i`, `e_{i+1}` are a strict pair.
+    pub(crate) acute: Vec<u8>,
 }
 
 /// Steps probed one by one from the hint before the search starts galloping.
@@ -108,17 +111,35 @@ fn gallop_first(lo: usize, hi: usize, hint: usize, mut pred: impl FnMut(usize) -
 /// Exact sign of `(w - o)·d` where `d = fl(b - a)` was computed from the edge `a b` exactly as
 /// [`dot_sign`] computes it: the same certified filter, with the edge direction hoisted out of
 /// the search loops; the exact fallback is [`crate::predicates::dot_sign`].
+///
+/// With `WELL_SCALED` (every nonzero coordinate in [`crate::polygon::WELL_SCALED_RANGE`]) the
+/// magnitude checks are skipped: nonzero differences of such floats lie in `[2^-352, 2^301]`,
+/// so no product can underflow or overflow and Shewchuk's bound holds as it stands.
 #[inline(always)]
-fn edge_dot_sign(a: &Point, b: &Point, d: (f64, f64), o: &Point, w: &Point) -> i8 {
+fn edge_dot_sign<const WELL_SCALED: bool>(
+    a: &Point,
+    b: &Point,
+    d: (f64, f64),
+    o: &Point,
+    w: &Point,
+) -> i8 {
     let p1 = d.0 * (w.x - o.x);
     let p2 = d.1 * (w.y - o.y);
     let s = p1 + p2;
     let mag = p1.abs() + p2.abs();
-    if super::filter::static_bound_decides(s, mag) {
+    let decided = if WELL_SCALED {
+        s.abs() > CCW_ERRBOUND_A * mag
+    } else {
+        super::filter::static_bound_decides(s, mag)
+    };
+    if decided {
         return if s > 0.0 { 1 } else { -1 };
     }
     exact_dot_sign(a, b, o, w)
 }
+
+/// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
+const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
 
 /// The exact fallback, kept out of the search loops.
 #[cold]
@@ -133,12 +154,12 @@ pub(crate) const CHUNK: usize = 1 << 15;
 /// The stripped band range of every edge of a strictly convex polygon (counter-clockwise).
 /// Chunks of [`CHUNK`] edges run in parallel (rayon); each chunk's first search starts from
 /// the middle, the others from the previous edge's answers.
-pub(crate) fn band_ranges(v: &[Point]) -> Result<BandRanges> {
-    band_ranges_chunked(v, CHUNK)
+pub(crate) fn band_ranges(v: &[Point], well_scaled: bool) -> Result<BandRanges> {
+    band_ranges_chunked(v, CHUNK, well_scaled)
 }
 
 /// [`band_ranges`] with chunks of `chunk` edges (any `chunk >= 1` gives the same ranges).
-fn band_ranges_chunked(v: &[Point], chunk: usize) -> Result<BandRanges> {
+fn band_ranges_chunked(v: &[Point], chunk: usize, well_scaled: bool) -> Result<BandRanges> {
     let n = v.len();
     if n > u32::MAX as usize / 2 {
         return Err(Error::InvalidInput(format!(
@@ -147,15 +168,19 @@ fn band_ranges_chunked(v: &[Point], chunk: usize) -> Result<BandRanges> {
     }
     let mut lo = vec![0u32; n];
     let mut hi = vec![0u32; n];
+    let mut acute = vec![0u8; n];
     if n > chunk {
         lo.par_chunks_mut(chunk)
             .zip(hi.par_chunks_mut(chunk))
+            .zip(acute.par_chunks_mut(chunk))
             .enumerate()
-            .for_each(|(c, (lo, hi))| ranges_of_chunk(v, c * chunk, lo, hi));
+            .for_each(|(c, ((lo, hi), acute))| {
+                ranges_of_chunk(v, c * chunk, lo, hi, acute, well_scaled)
+            });
     } else {
-        ranges_of_chunk(v, 0, &mut lo, &mut hi);
+        ranges_of_chunk(v, 0, &mut lo, &mut hi, &mut acute, well_scaled);
     }
-    Ok(BandRanges { lo, hi })
+    Ok(BandRanges { lo, hi, acute })
 }
 
 /// The stripped ranges of edges `first .. first + lo.len()`.
@@ -173,36 +198,133 @@ fn band_ranges_chunked(v: &[Point], chunk: usize) -> Result<BandRanges> {
 ///
 /// (Searching from those bounds alone is slower on the pizza slice, whose crust edges have
 /// bands of Θ(n) edges between the bound and the answer.)
-fn ranges_of_chunk(v: &[Point], first: usize, lo: &mut [u32], hi: &mut [u32]) {
+fn ranges_of_chunk(
+    v: &[Point],
+    first: usize,
+    lo: &mut [u32],
+    hi: &mut [u32],
+    acute: &mut [u8],
+    well_scaled: bool,
+) {
+    if well_scaled {
+        ranges_of_chunk_impl::<true>(v, first, lo, hi, acute)
+    } else {
+        ranges_of_chunk_impl::<false>(v, first, lo, hi, acute)
+    }
+}
+
+fn ranges_of_chunk_impl<const WELL_SCALED: bool>(
+    v: &[Point],
+    first: usize,
+    lo: &mut [u32],
+    hi: &mut [u32],
+    acute: &mut [u8],
+) {
     let n = v.len();
-    let at = |k: usize| &v[if k >= n { k - n } else { k }];
+    let m = lo.len();
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    let at = |k: usize| &v[wrap(k)];
     let mut prev: Option<(usize, usize)> = None;
-    for (k, (lo, hi)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+    let mut d_prev = (0.0, 0.0);
+    for k in 0..m {
         let i = first + k;
         let (a, b) = (&v[i], at(i + 1));
         let d = (b.x - a.x, b.y - a.y);
+        if k > 0 {
+            acute[k - 1] = acute_between::<WELL_SCALED>(v, i - 1, d_prev, d);
+        }
+        d_prev = d;
         // val(v_{i+o}) <= D, i.e. (v_{i+o} - v_{i+1})·d_i <= 0
-        let within_end = |o: usize| edge_dot_sign(a, b, d, b, at(i + o)) <= 0;
+        let within_end = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, b, at(i + o)) <= 0;
         // val(v_{i+o}) < 0
-        let behind_start = |o: usize| edge_dot_sign(a, b, d, a, at(i + o)) < 0;
+        let behind_start = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, a, at(i + o)) < 0;
         let (sigma, tau1) = match prev {
             None => (
                 gallop_first(2, n - 1, n / 2, within_end),
                 gallop_first(2, n - 1, n / 2, behind_start),
             ),
             Some((ps, pt)) => {
-                // tau1 >= ps - 1; the hint is the previous tau1
+                // first the static filter alone, with no branch on its verdict: an undecided
+                // evaluation only sets `undecided`, and the search is then redone exactly
+                let undecided = std::cell::Cell::new(false);
+                let fast = |o: &Point, w: &Point| {
+                    let (s, ok) = filtered_dot::<WELL_SCALED>(d, o, w);
+                    undecided.set(undecided.get() | !ok);
+                    s
+                };
                 let low = (ps - 1).max(2);
-                let tau1 = gallop_first(low, n - 1, pt - 1, behind_start);
+                // tau1 >= ps - 1; the hint is the previous tau1
+                let tau1 = gallop_first(low, n - 1, pt - 1, |o| fast(a, at(i + o)) < 0.0);
                 // sigma <= tau1; the hint is the previous sigma
-                (gallop_first(2, tau1 - 1, ps - 1, within_end), tau1)
+                let sigma = gallop_first(2, tau1 - 1, ps - 1, |o| fast(b, at(i + o)) <= 0.0);
+                if undecided.get() {
+                    let tau1 = gallop_first(low, n - 1, pt - 1, behind_start);
+                    (gallop_first(2, tau1 - 1, ps - 1, within_end), tau1)
+                } else {
+                    (sigma, tau1)
+                }
             }
         };
         // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
-        *lo = (sigma - 1).max(2) as u32;
-        *hi = (tau1 - 1).min(n - 2) as u32;
+        lo[k] = (sigma - 1).max(2) as u32;
+        hi[k] = (tau1 - 1).min(n - 2) as u32;
         prev = Some((sigma, tau1));
     }
+    if m > 0 {
+        let i = first + m; // the edge after the chunk
+        let (a, b) = (at(i), at(i + 1));
+        acute[m - 1] = acute_between::<WELL_SCALED>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
+    }
+}
+
+/// Is `d_e · d_{e+1} < 0` (an acute angle at `v_{e+1}`)? Exact; `d`, `d_next` are the f64
+/// differences `fl(v_{e+1} - v_e)`, `fl(v_{e+2} - v_{e+1})`, as [`super::filter::dot_sign`]
+/// computes them.
+#[inline(always)]
+fn acute_between<const WELL_SCALED: bool>(
+    v: &[Point],
+    e: usize,
+    d: (f64, f64),
+    d_next: (f64, f64),
+) -> u8 {
+    let p1 = d.0 * d_next.0;
+    let p2 = d.1 * d_next.1;
+    let s = p1 + p2;
+    let mag = p1.abs() + p2.abs();
+    let decided = if WELL_SCALED {
+        s.abs() > CCW_ERRBOUND_A * mag
+    } else {
+        super::filter::static_bound_decides(s, mag)
+    };
+    if decided {
+        return (s < 0.0) as u8;
+    }
+    exact_acute(v, e)
+}
+
+/// The exact fallback of [`acute_between`].
+#[cold]
+#[inline(never)]
+fn exact_acute(v: &[Point], e: usize) -> u8 {
+    let n = v.len();
+    let at = |k: usize| &v[k % n];
+    (crate::predicates::dot_sign(at(e), at(e + 1), at(e + 1), at(e + 2)) < 0) as u8
+}
+
+/// `(fl((w - o)·d), decided)`: the f64 value of [`edge_dot_sign`]'s expression and whether
+/// the static filter certifies its sign (then the sign of the value is the exact sign).
+#[inline(always)]
+fn filtered_dot<const WELL_SCALED: bool>(d: (f64, f64), o: &Point, w: &Point) -> (f64, bool) {
+    let p1 = d.0 * (w.x - o.x);
+    let p2 = d.1 * (w.y - o.y);
+    let s = p1 + p2;
+    let mag = p1.abs() + p2.abs();
+    let decided = if WELL_SCALED {
+        s.abs() > CCW_ERRBOUND_A * mag
+    } else {
+        super::filter::static_bound_decides(s, mag)
+    };
+    (s, decided)
 }
 
 /// An ordered set of indices `0..n`: a 64-ary tree of bit words.
@@ -348,21 +470,24 @@ impl Events {
 }
 
 /// The literal pairs `i < j` of a strictly convex polygon with the given band ranges
-/// (neighbours and mutual band pairs), each passed through `keep`, which returns the record to
-/// list or None; the records come in increasing `(i, j)` order. Chunks of edges run in
+/// (neighbours and mutual band pairs), each passed through `adjacent` (pairs of neighbours) or
+/// `keep` (the others), which return the record to list or None; the records come in
+/// increasing `(i, j)` order. Chunks of edges run in
 /// parallel; long queries (more than [`SCAN_LIMIT`] candidates, as on the pizza slice) are
 /// answered first by one sequential sweep over the ordered set, and their pairs filtered in
 /// the chunks.
 pub(crate) fn literal_pairs<T: Send>(
     r: &BandRanges,
+    adjacent: impl Fn(usize, usize) -> Option<T> + Sync,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
 ) -> Vec<T> {
-    literal_pairs_chunked(r, keep, CHUNK)
+    literal_pairs_chunked(r, adjacent, keep, CHUNK)
 }
 
 /// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
 fn literal_pairs_chunked<T: Send>(
     r: &BandRanges,
+    adjacent: impl Fn(usize, usize) -> Option<T> + Sync,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
     size: usize,
 ) -> Vec<T> {
@@ -376,11 +501,6 @@ fn literal_pairs_chunked<T: Send>(
         Some((i + lo, (i + hi).min(n - 1)))
     };
     let is_long = |q: (usize, usize)| q.1 - q.0 >= SCAN_LIMIT;
-    // i < j is in the wrapped part of R'_j
-    let holds = |j: usize, i: usize| {
-        let (lo, hi) = (r.lo[j] as usize, r.hi[j] as usize);
-        j + lo <= i + n && i + n <= j + hi
-    };
     // the long queries first (one sequential sweep), as pairs (i, j) sorted; their records
     // are made in the parallel chunks below
     let long: Vec<(u32, u32)> = if (0..n).any(|i| unwrapped(i).is_some_and(is_long)) {
@@ -388,36 +508,45 @@ fn literal_pairs_chunked<T: Send>(
     } else {
         Vec::new()
     };
+    let (lo, hi) = (&r.lo[..], &r.hi[..]);
     let chunk = |c: usize| -> Vec<T> {
         let mut out = Vec::new();
-        let push = |out: &mut Vec<T>, i: usize, j: usize| {
-            if let Some(t) = keep(i, j) {
-                out.push(t);
-            }
-        };
-        for i in c * size..((c + 1) * size).min(n) {
+        let end = ((c + 1) * size).min(n);
+        for i in c * size..end {
             if i + 1 < n {
-                push(&mut out, i, i + 1);
+                if let Some(t) = adjacent(i, i + 1) {
+                    out.push(t);
+                }
             }
-            match unwrapped(i) {
-                Some(q) if is_long(q) => {
+            let (l, h) = (lo[i] as usize, hi[i] as usize);
+            if l <= h && i + l < n {
+                let (first, last) = (i + l, (i + h).min(n - 1));
+                if last - first >= SCAN_LIMIT {
                     let from = long.partition_point(|x| (x.0 as usize) < i);
                     let to = long.partition_point(|x| (x.0 as usize) <= i);
                     for &(_, j) in &long[from..to] {
-                        push(&mut out, i, j as usize);
+                        if let Some(t) = keep(i, j as usize) {
+                            out.push(t);
+                        }
                     }
-                }
-                Some(q) => {
-                    for j in q.0..=q.1 {
-                        if holds(j, i) {
-                            push(&mut out, i, j);
+                } else {
+                    // i < j is in the wrapped part of R'_j
+                    for (o, (&lj, &hj)) in
+                        lo[first..=last].iter().zip(&hi[first..=last]).enumerate()
+                    {
+                        let j = first + o;
+                        if j + lj as usize <= i + n && i + n <= j + hj as usize {
+                            if let Some(t) = keep(i, j) {
+                                out.push(t);
+                            }
                         }
                     }
                 }
-                None => {}
             }
             if i == 0 && n >= 3 {
-                push(&mut out, 0, n - 1);
+                if let Some(t) = adjacent(0, n - 1) {
+                    out.push(t);
+                }
             }
         }
         out
@@ -510,10 +639,17 @@ mod tests {
         for v in polys {
             let p = Polygon::new(&v).unwrap();
             let n = p.n();
-            let whole = band_ranges_chunked(p.vertices(), n).unwrap();
-            let list =
-                |r: &BandRanges, size: usize| literal_pairs_chunked(r, |i, j| Some((i, j)), size);
+            let whole = band_ranges_chunked(p.vertices(), n, p.is_well_scaled()).unwrap();
+            let list = |r: &BandRanges, size: usize| {
+                literal_pairs_chunked(r, |i, j| Some((i, j)), |i, j| Some((i, j)), size)
+            };
             let reference = list(&whole, n);
+            for e in 0..n {
+                let (a, b) = p.edge(e);
+                let (c, d) = p.edge(e + 1);
+                let want = crate::predicates::dot_sign(a, b, c, d) < 0;
+                assert_eq!(whole.acute[e] != 0, want, "acute flag of edge {e}");
+            }
             let mut brute = vec![];
             for i in 0..n {
                 for j in i + 1..n {
@@ -524,13 +660,24 @@ mod tests {
             }
             assert_eq!(reference, brute);
             for size in [1usize, 7, 64] {
-                let r = band_ranges_chunked(p.vertices(), size).unwrap();
-                assert_eq!((&r.lo, &r.hi), (&whole.lo, &whole.hi));
+                let r = band_ranges_chunked(p.vertices(), size, p.is_well_scaled()).unwrap();
+                assert_eq!(
+                    (&r.lo, &r.hi, &r.acute),
+                    (&whole.lo, &whole.hi, &whole.acute)
+                );
+                // the general (magnitude-checked) filters give the same ranges
+                let g = band_ranges_chunked(p.vertices(), size, false).unwrap();
+                assert_eq!(
+                    (&g.lo, &g.hi, &g.acute),
+                    (&whole.lo, &whole.hi, &whole.acute)
+                );
                 assert_eq!(list(&r, size), reference);
             }
             // a filter that keeps every third pair keeps the order
-            let third =
-                literal_pairs_chunked(&whole, |i, j| ((i + j) % 3 == 0).then_some((i, j)), 5);
+            let third = {
+                let f = |i: usize, j: usize| ((i + j) % 3 == 0).then_some((i, j));
+                literal_pairs_chunked(&whole, f, f, 5)
+            };
             let want: Vec<_> = reference
                 .iter()
                 .copied()

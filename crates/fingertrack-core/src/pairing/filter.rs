@@ -44,6 +44,13 @@ pub(crate) fn dot_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     if static_bound_decides(s, p1.abs() + p2.abs()) {
         return if s > 0.0 { 1 } else { -1 };
     }
+    exact_dot_sign(a, b, c, d)
+}
+
+/// The exact fallback of [`dot_sign`], out of line (keeps the callers' loops small).
+#[cold]
+#[inline(never)]
+fn exact_dot_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     crate::predicates::dot_sign(a, b, c, d)
 }
 
@@ -56,6 +63,13 @@ pub(crate) fn cross_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     if static_bound_decides(s, p1.abs() + p2.abs()) {
         return if s > 0.0 { 1 } else { -1 };
     }
+    exact_cross_sign(a, b, c, d)
+}
+
+/// The exact fallback of [`cross_sign`], out of line.
+#[cold]
+#[inline(never)]
+fn exact_cross_sign(a: &Point, b: &Point, c: &Point, d: &Point) -> i8 {
     crate::predicates::cross_sign(a, b, c, d)
 }
 

@@ -242,8 +242,8 @@ fn literal_pairs_with<T: Send>(
 ) -> Result<Vec<T>> {
     Ok(match resolve(p, method)? {
         Method::BinarySearch => {
-            let r = convex::band_ranges(p.vertices())?;
-            convex::literal_pairs(&r, keep)
+            let r = convex::band_ranges(p.vertices(), p.is_well_scaled())?;
+            convex::literal_pairs(&r, &keep, &keep)
         }
         _ => general::literal_pairs(p, keep),
     })
@@ -314,9 +314,28 @@ pub fn pairing_graph(p: &Polygon, opts: &PairingOptions) -> Result<Vec<Pair>> {
 /// assert!(strict_pairs(&s).unwrap().is_empty()); // right angles and parallel edges only
 /// ```
 pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
-    literal_pairs_with(p, Method::Auto, |i, j| {
-        filter::strict_pairable(p, i, j).then_some((i, j))
-    })
+    if !p.is_convex() {
+        return literal_pairs_with(p, Method::AllPairs, |i, j| {
+            filter::strict_pairable(p, i, j).then_some((i, j))
+        });
+    }
+    let v = p.vertices();
+    let n = v.len();
+    let r = convex::band_ranges(v, p.is_well_scaled())?;
+    // neighbours: strict exactly at an acute vertex (`convex::BandRanges::acute`): the apex
+    // is the shared vertex (a = 0) and both edges lie on their rays
+    let adjacent = |i: usize, j: usize| {
+        let k = if j == i + 1 { i } else { n - 1 };
+        (r.acute[k] != 0).then_some((i, j))
+    };
+    let others = |i: usize, j: usize| strict_pairable_outlined(p, i, j).then_some((i, j));
+    Ok(convex::literal_pairs(&r, adjacent, others))
+}
+
+/// [`filter::strict_pairable`] out of line (keeps the listing loops small).
+#[inline(never)]
+fn strict_pairable_outlined(p: &Polygon, i: usize, j: usize) -> bool {
+    filter::strict_pairable(p, i, j)
 }
 
 /// The literal pairs (Def 3.3) of a convex polygon by the O(n log n + k) method, sorted.
