@@ -1346,3 +1346,94 @@ def test_not_rotatable_proofs_on_rectilinear_and_regular_polygons() -> None:
         else:
             assert a.reason == "acyclic_step_graph" and nx.is_directed_acyclic_graph(G)
         _brute_force_check(P)
+
+
+Intervals = list[tuple[float, float]]
+
+
+def _merge(iv: Intervals, eps: float) -> Intervals:
+    out: Intervals = []
+    for a, b in sorted(x for x in iv if x[1] >= x[0] - eps):
+        if out and a <= out[-1][1] + eps:
+            out[-1] = (out[-1][0], max(out[-1][1], b))
+        else:
+            out.append((a, b))
+    return out
+
+
+def _intersect(A: Intervals, B: Intervals, eps: float) -> Intervals:
+    out = []
+    for a, b in A:
+        for c, d in B:
+            lo, hi = max(a, c), min(b, d)
+            if hi >= lo - eps:
+                out.append((lo, max(lo, hi)))
+    return _merge(out, eps)
+
+
+def own_fixed_point(P: ft.Polygon, iters: int = 3000) -> tuple[dict[Any, Intervals], bool]:
+    """The greatest fixed point of the feasibility map on (step, apex distance) states,
+    from :func:`own_step_graph`, :func:`tracker_bounds` and the landing rule
+    rho' = l_j - rho (f64 intervals, merged within 1e-12 of the diameter)."""
+    V = _ints(P)
+    W = World(P.vertices)
+    eps = 1e-12 * W.diam
+    G, _ = own_step_graph(V)
+    geo = ExactGeometry(P.vertices)
+    rho_range = {}
+    for (i, j), p in strict_pairs(V).items():
+        lo = math.sqrt(max(r[0] for r in p["a2b2"]) / p["cos2"])
+        hi = math.sqrt(min(r[1] for r in p["a2b2"]))
+        rho_range[(i, j)] = rho_range[(j, i)] = (lo, hi)
+    arcs: dict[Any, list[Any]] = {}
+    for src, dst in G.edges:
+        (i, j), k = src, dst[1]
+        nrm = [(V[e][1] - V[(e + 1) % P.n][1], V[(e + 1) % P.n][0] - V[e][0]) for e in (i, j, k)]
+        if not _positively_span(nrm):
+            continue
+        t_lo, t_hi = tracker_bounds(geo, [i, j, k], 0)
+        lo, hi = rho_range[src]
+        lo = max(lo, -math.inf if t_lo is None else float(t_lo))
+        hi = min(hi, math.inf if t_hi is None else float(t_hi))
+        if hi >= lo:
+            length = float(np.linalg.norm(W.apex(i, j) - W.apex(j, k)))
+            arcs.setdefault(src, []).append((dst, (lo, hi), length))
+    X = {node: [rho_range[node]] for node in G.nodes}
+    for _ in range(iters):
+        new = {}
+        for node in G.nodes:
+            acc: Intervals = []
+            for dst, S, length in arcs.get(node, []):
+                acc += _intersect([S], [(length - d, length - c) for c, d in X[dst]], eps)
+            new[node] = _intersect(X[node], _merge(acc, eps), eps)
+        if new == X:
+            return X, True
+        X = new
+    return X, False
+
+
+def test_greatest_fixed_point_agrees_with_the_verdicts(fixture: dict[str, Any]) -> None:
+    # X(i, j) = the start distances of step (i, j) from which some continuation (j, k)
+    # is feasible (fixed fingers in I_ij, the tracker in its rho-bounds, normals spanning)
+    # and lands in X(j, k) (rho' = l_j - rho); iterated down from I_ij. Empty iff every
+    # run stops: "empty_fixed_point" and "acyclic_step_graph" must leave it empty, and a
+    # non-empty X (an endless run exists) must never be called not_rotatable
+    polys = _random_lattice_polygons(300, 5, 10) + _two_triangle_quadrilaterals(30, 3)
+    polys += [ft.Polygon(rec["vertices"]) for rec in fixture.values()]
+    seen: dict[tuple[str, bool], int] = {}
+    for P in polys:
+        a = ft.analyze(P)
+        X, converged = own_fixed_point(P)
+        assert converged
+        W = World(P.vertices)
+        robust = any(b - lo > 1e-9 * W.diam for v in X.values() for lo, b in v)
+        empty = not any(X.values())
+        if a.verdict == "not_rotatable":
+            assert empty, (_ints(P), a.reason, X)
+        if robust:
+            assert a.verdict != "not_rotatable", _ints(P)
+        if a.verdict == "rotatable":
+            assert not empty
+        seen[(a.reason, empty)] = seen.get((a.reason, empty), 0) + 1
+    for key in [("empty_fixed_point", True), ("acyclic_step_graph", True), ("cycle_found", False)]:
+        assert seen.get(key, 0) >= 8, seen
