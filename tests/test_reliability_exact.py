@@ -160,14 +160,10 @@ def test_grip_contact_tiny_distance_off_its_edge_with_zero_tolerance(y: float) -
         ft.Grip(P, fixed=[(0, (3.0, y)), (1, (4, 2.5))], tracker=2, on_edge_tol=0.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: with on_edge_tol=0, ft.Grip(T, fixed=[(0, (3, 1e-170)), (1, (4, 2.5))], "
-    "tracker=2) accepts a contact off edge 0 = [(0,0),(6,0)] (its squared distance underflows "
-    "to 0); also (3, 5e-324). Expected InvalidGripError 'off edge 0'",
-)
 @pytest.mark.parametrize("y", [1e-170, 1e-200, 5e-324, -5e-324])
 def test_grip_contact_underflowing_distance_off_its_edge(y: float) -> None:
+    """Fixed: the squared distance underflowed to 0 and the contact was accepted; with
+    on_edge_tol = 0 the exact on-segment test decides now (distances by hypot)."""
     P = ft.Polygon([[0, 0], [6, 0], [2, 5]])
     with pytest.raises(fe.InvalidGripError, match="off edge 0"):
         ft.Grip(P, fixed=[(0, (3.0, y)), (1, (4, 2.5))], tracker=2, on_edge_tol=0.0)

@@ -365,6 +365,8 @@ class Grip:
         """The contacts at rotation ``phi``: ``(3, 2)`` (or ``(N, 3, 2)`` for an array of
         angles), rows fixed, fixed, tracker. ``frame="world"`` (default) gives world points
         (the fixed rows never move); ``frame="object"`` the points on the object's edges."""
+        if frame not in ("world", "object"):
+            raise InvalidInputError(f'frame must be "world" or "object", got {frame!r}')
         a, scalar = _angles(phi)
         c = self._core.contacts(a, frame)
         return c[0] if scalar else c

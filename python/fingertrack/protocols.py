@@ -46,9 +46,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fingertrack.errors import InvalidGripError, InvalidInputError, NotConvexError
+from fingertrack.errors import (
+    InvalidGripError,
+    InvalidInputError,
+    InvalidInputTypeError,
+    NotConvexError,
+)
 from fingertrack.geometry import Polygon, as_polygon
-from fingertrack.grip import DEFAULT_ANGLE_TOL, Grip, LimitReason
+from fingertrack.grip import DEFAULT_ANGLE_TOL, Grip, LimitReason, _real, _real_array
 
 __all__ = [
     "Failure",
@@ -258,16 +263,44 @@ def _compose(
     return a[0] + b[0], _rot(a[0], b[1]) + a[1]
 
 
+def _norm(v: NDArray[np.float64]) -> float:
+    """Length of a 2-vector without under- or overflow of its square (``math.hypot``)."""
+    return math.hypot(float(v[0]), float(v[1]))
+
+
+def _per_len2(v: NDArray[np.float64], d: NDArray[np.float64]) -> float:
+    """``v.d / |d|^2`` as ``(v/|d|).(d/|d|)``: no underflow of ``|d|^2`` (a subnormal edge)."""
+    n = math.hypot(float(d[0]), float(d[1]))
+    return float(np.dot(v / n, d / n))
+
+
 def _foot(P: Polygon, e: int, x: NDArray[np.float64]) -> NDArray[np.float64]:
     a, b = P.edge(e)
     d = b - a
-    return a + d * (float(np.dot(x - a, d)) / float(np.dot(d, d)))
+    return a + d * _per_len2(x - a, d)
 
 
 def _foot_param(P: Polygon, e: int, x: NDArray[np.float64]) -> float:
     a, b = P.edge(e)
     d = b - a
-    return float(np.dot(x - a, d)) / float(np.dot(d, d))
+    return _per_len2(x - a, d)
+
+
+def _count(x: Any, what: str, minimum: int) -> int:
+    """An integer argument >= minimum; non-integers are typed errors (never int()'s own)."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer, float, np.floating)):
+        raise InvalidInputTypeError(f"{what} must be an integer >= {minimum}, got {x!r}")
+    if not (math.isfinite(x) and int(x) == x and x >= minimum):
+        raise InvalidInputError(f"{what} must be an integer >= {minimum}, got {x!r}")
+    return int(x)
+
+
+def _edge_arg(e: Any, n: int, what: str = "edge") -> int:
+    """An edge index in ``range(n)``; non-integers are typed errors."""
+    k = _count(e, what, 0)
+    if k >= n:
+        raise InvalidInputError(f"{what} {e!r} is out of range (the polygon has {n} edges)")
+    return k
 
 
 def _line_meet(P: Polygon, i: int, j: int) -> NDArray[np.float64]:
@@ -434,6 +467,8 @@ def _check_direction(direction: str) -> str:
 
 
 def _check_termination(termination: str, value: float | None) -> None:
+    if value is not None:
+        value = _real(value, termination if termination in ("angle", "fraction") else "value")
     if termination not in _TERMINATIONS:
         raise InvalidInputError(f"termination must be one of {_TERMINATIONS}, got {termination!r}")
     if termination == "angle" and (value is None or not value >= 0):
@@ -444,21 +479,19 @@ def _check_termination(termination: str, value: float | None) -> None:
 
 def _step_budget(steps: int | None, target: float | None) -> tuple[int, float | None]:
     if target is not None:
-        t = float(target)
+        t = _real(target, "target")
         if not (t >= 0 and math.isfinite(t)):
             raise InvalidInputError(f"target must be a finite non-negative rotation, got {target}")
-        return (steps if steps is not None else 100000), t
+        return (_count(steps, "steps", 0) if steps is not None else 100000), t
     if steps is None:
         return 3, None
-    if int(steps) != steps or steps < 0:
-        raise InvalidInputError(f"steps must be a non-negative integer, got {steps}")
-    return int(steps), None
+    return _count(steps, "steps", 0), None
 
 
 def _incircle(P: Polygon) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Incentre and the tangent lengths ``x_m = s - (side opposite v_m)``."""
     v = P.vertices
-    side = np.array([np.linalg.norm(v[(m + 2) % 3] - v[(m + 1) % 3]) for m in range(3)])
+    side = np.array([_norm(v[(m + 2) % 3] - v[(m + 1) % 3]) for m in range(3)])
     centre = (side[:, None] * v).sum(axis=0) / side.sum()
     s = side.sum() / 2
     return centre, s - side
@@ -469,7 +502,7 @@ def _start_point(
 ) -> NDArray[np.float64]:
     if start is None:
         return default
-    g0 = np.asarray(start, dtype=np.float64)
+    g0 = _real_array(start, "start")
     if g0.shape != (2,) or not np.all(np.isfinite(g0)):
         raise InvalidInputError(f"start must be a finite grip centre (x, y), got {start!r}")
     return g0
@@ -532,9 +565,9 @@ def three_finger(
         # or from v0 for counter-clockwise
         v = P.vertices
         if direction == "cw":
-            default = v[1] + (v[0] - v[1]) * (x[1] / np.linalg.norm(v[0] - v[1]))
+            default = v[1] + (v[0] - v[1]) * (x[1] / _norm(v[0] - v[1]))
         else:
-            default = v[1] + (v[2] - v[1]) * (x[1] / np.linalg.norm(v[2] - v[1]))
+            default = v[1] + (v[2] - v[1]) * (x[1] / _norm(v[2] - v[1]))
     else:
         default = incentre
     g0 = _start_point(P, start, default)
@@ -609,9 +642,9 @@ def four_finger(
     v = P.vertices
     if start is None and termination == "block":
         if direction == "ccw":  # apex v1 first, G starts on E1
-            default = v[1] + (v[2] - v[1]) * (x[1] / np.linalg.norm(v[2] - v[1]))
+            default = v[1] + (v[2] - v[1]) * (x[1] / _norm(v[2] - v[1]))
         else:
-            default = v[1] + (v[0] - v[1]) * (x[1] / np.linalg.norm(v[0] - v[1]))
+            default = v[1] + (v[0] - v[1]) * (x[1] / _norm(v[0] - v[1]))
     else:
         default = incentre
     g0 = _start_point(P, start, default)
@@ -673,11 +706,11 @@ def _triple_triangle(
     rotated so that the smallest index comes first) and returns it with the vertices A, B, C
     of the triangle their lines bound (A = line(E2) ∩ line(E0), B = line(E0) ∩ line(E1),
     C = line(E1) ∩ line(E2))."""
+    if isinstance(edges, (str, bytes)) or not isinstance(edges, Sequence):
+        raise InvalidInputTypeError(f"edges must be three edge indices, got {edges!r}")
+    edges = [_edge_arg(e, P.n) for e in edges]
     if len(edges) != 3 or len(set(edges)) != 3:
         raise InvalidInputError(f"edges must be three distinct edge indices, got {edges!r}")
-    for e in edges:
-        if not 0 <= int(e) < P.n:
-            raise InvalidInputError(f"edge {e} is out of range (the polygon has {P.n} edges)")
     ang = []
     for e in edges:
         a, b = P.edge(int(e))
@@ -696,9 +729,9 @@ def _cycle_angles(
 ) -> tuple[float, float, float] | None:
     A, B, C = T
     g1 = A + _rot(alpha, g0 - A)
-    r1 = float(np.linalg.norm(g1 - B))
-    r2 = float(np.linalg.norm(g0 - C))
-    d = float(np.linalg.norm(C - B))
+    r1 = float(_norm(g1 - B))
+    r2 = float(_norm(g0 - C))
+    d = float(_norm(C - B))
     if d == 0 or r1 + r2 < d or abs(r1 - r2) > d:
         return None
     a = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
@@ -707,7 +740,7 @@ def _cycle_angles(
     u = (C - B) / d
     base = B + a * u
     cands = [base + h * np.array([-u[1], u[0]]), base - h * np.array([-u[1], u[0]])]
-    g2 = min(cands, key=lambda p: float(np.linalg.norm(p - g1)))
+    g2 = min(cands, key=lambda p: float(_norm(p - g1)))
     beta = _signed_angle(g1 - B, g2 - B)
     gamma = _signed_angle(g2 - C, g0 - C)
     return alpha, beta, gamma
@@ -791,7 +824,7 @@ def exact_cycle(
         if angs is None:
             return None, None
         run = _Runner(P, g0a, on_edge_tol)
-        for _ in range(cycles):
+        for _ in range(_count(cycles, "cycles", 0)):
             for ((fa, fb), k), psi in zip(roles, angs, strict=True):
                 d = "ccw" if psi >= 0 else "cw"
                 fail = run.step(
@@ -812,7 +845,7 @@ def exact_cycle(
         return Plan("exact_cycle", P, tuple(run.steps), 3, None, info), angs
 
     if alpha is not None:
-        plan, angs = attempt(float(alpha))
+        plan, angs = attempt(_real(alpha, "alpha"))
         if plan is None:
             raise InvalidGripError(
                 f"alpha = {alpha} gives no valid exact cycle from g0 = {tuple(g0a)}"
@@ -890,7 +923,7 @@ def robust_start_interval(P: Polygon | ArrayLike, direction: str = "ccw") -> Sta
     if not _is_acute(P):
         return None
     v = P.vertices
-    L = [float(np.linalg.norm(v[(e + 1) % 3] - v[e])) for e in range(3)]
+    L = [float(_norm(v[(e + 1) % 3] - v[e])) for e in range(3)]
     # distance of G from the apex of each step: rho = sg * x0 + c
     lo, hi = -math.inf, math.inf
     closed_lo, closed_hi = False, True
@@ -958,12 +991,11 @@ def robust_triangle(
     """
     P = _triangle(as_polygon(P))
     _check_direction(direction)
-    if int(laps) != laps or laps < 0:
-        raise InvalidInputError(f"laps must be a non-negative integer, got {laps}")
+    laps = _count(laps, "laps", 0)
     _incentre, x = _incircle(P)
     v = P.vertices
-    xs = float(x[0]) if x0 is None else float(x0)
-    cab = float(np.linalg.norm(v[1] - v[0]))
+    xs = float(x[0]) if x0 is None else _real(x0, "x0")
+    cab = math.hypot(*(v[1] - v[0]))
     if not 0 <= xs <= cab:
         raise InvalidGripError(f"x0 = {xs} is not on edge AB (length {cab})")
     g0 = v[0] + (v[1] - v[0]) * (xs / cab)
@@ -1019,7 +1051,7 @@ def robust(
     # finger bookkeeping: which finger is on which edge
     on_edge: dict[int, int] = {edges[0]: 0, edges[1 % m]: 1, edges[2 % m]: 2}
     spare = 3
-    for _lap in range(int(laps)):
+    for _lap in range(_count(laps, "laps", 0)):
         for k in range(m):
             ek, ek1, ek2 = edges[k], edges[(k + 1) % m], edges[(k + 2) % m]
             failure = run.step(
@@ -1054,16 +1086,17 @@ def _wrenches(P: Polygon, contacts: Sequence[tuple[int, ArrayLike]]) -> list[tup
     inward normal ``perp(d)`` (a positive scale does not change positive spanning)."""
     out: list[tuple[Fraction, ...]] = []
     for e, x in contacts:
-        e = int(e)
-        if not 0 <= e < P.n:
-            raise InvalidInputError(f"edge {e} is out of range (the polygon has {P.n} edges)")
+        e = _edge_arg(e, P.n)
         a, b = P.edge(e)
         dx, dy = (
             Fraction(float(b[0])) - Fraction(float(a[0])),
             Fraction(float(b[1])) - Fraction(float(a[1])),
         )
         nx, ny = -dy, dx
-        px, py = (Fraction(float(c)) for c in np.asarray(x, dtype=np.float64))
+        pt = _real_array(x, "contact point")
+        if pt.shape != (2,) or not np.all(np.isfinite(pt)):
+            raise InvalidInputError(f"a contact point must be a finite (x, y), got {x!r}")
+        px, py = (Fraction(float(c)) for c in pt)
         out.append((nx, ny, px * ny - py * nx))
     return out
 
@@ -1334,9 +1367,9 @@ def _move_centre(
     options = []
     for x, y in ((0, 1), (1, 2), (2, 0), (1, 0), (2, 1), (0, 2)):
         X, Y = T[x], T[y]
-        r1 = float(np.linalg.norm(g - X))
-        r2 = float(np.linalg.norm(q - Y))
-        d = float(np.linalg.norm(Y - X))
+        r1 = float(_norm(g - X))
+        r2 = float(_norm(q - Y))
+        d = float(_norm(Y - X))
         if d == 0 or r1 + r2 < d or abs(r1 - r2) > d:
             continue
         a = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
@@ -1358,7 +1391,7 @@ def _move_centre(
             ):
                 ok = False
                 break
-        if ok and np.linalg.norm(run.g - q) <= 1e-9 * max(P.diameter, 1e-300):
+        if ok and _norm(run.g - q) <= 1e-9 * max(P.diameter, 1e-300):
             return True
         run.steps, run.pose, run.g = saved
     return False
@@ -1404,14 +1437,14 @@ def polygon_rotation(
     """
 
     P = as_polygon(P)
-    target = float(target)
+    target = _real(target, "target")
     if not math.isfinite(target):
         raise InvalidInputError(f"target must be finite, got {target}")
     S = transition_graph(P)
     if S.number_of_nodes() == 0:
         raise InvalidGripError("the polygon has no equilibrium triple of edges")
     if start is not None:
-        start = tuple(sorted(int(e) for e in start))  # type: ignore[assignment]
+        start = tuple(sorted(_edge_arg(e, P.n) for e in start))  # type: ignore[assignment]
         if start not in S:
             raise InvalidGripError(f"start triple {start} is not an equilibrium triple of V")
     rate: dict[Any, tuple[float, Plan]] = {}

@@ -26,8 +26,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from fingertrack.errors import InternalError, InvalidInputError
 from fingertrack.geometry import Polygon, as_polygon
-from fingertrack.grip import Grip
-from fingertrack.protocols import Plan, _compose, _rot, robust
+from fingertrack.grip import DEFAULT_ON_EDGE_TOL, Grip
+from fingertrack.protocols import Plan, _compose, _count, _rot, robust
 
 __all__ = ["Trajectory", "replay"]
 
@@ -90,6 +90,14 @@ def _is_cycle(obj: Any) -> bool:
 
 def _plan_of_cycle(P: Polygon, cycle: Any, laps: int, on_edge_tol: float) -> Plan:
     plan = robust(P, cycle, laps=laps, on_edge_tol=on_edge_tol)
+    if plan.failure is not None and on_edge_tol != DEFAULT_ON_EDGE_TOL:
+        # a huge tolerance puts the grip centre "on" both fixed contacts, so no step blocks:
+        # the caller's tolerance is at fault if the default replays the cycle
+        if robust(P, cycle, laps=laps, on_edge_tol=DEFAULT_ON_EDGE_TOL).failure is None:
+            raise InvalidInputError(
+                f"the certified cycle does not replay with on_edge_tol = {on_edge_tol!r} "
+                f"(the default {DEFAULT_ON_EDGE_TOL} replays it): {plan.failure.message}"
+            )
     if plan.failure is not None:
         raise InternalError(
             "the certified cycle does not replay (this is a bug; please report it with the "
@@ -131,14 +139,8 @@ def replay(
         ``laps > 1`` for a plan that is not periodic; bad ``laps`` or ``samples_per_step``.
     """
     P = as_polygon(P)
-    if int(laps) != laps or laps < 0:
-        raise InvalidInputError(f"laps must be a non-negative integer, got {laps!r}")
-    if int(samples_per_step) != samples_per_step or samples_per_step < 2:
-        raise InvalidInputError(
-            f"samples_per_step must be an integer >= 2, got {samples_per_step!r}"
-        )
-    laps = int(laps)
-    k = int(samples_per_step)
+    laps = _count(laps, "laps", 0)
+    k = _count(samples_per_step, "samples_per_step", 2)
     if _is_cycle(plan_or_cycle):
         plan = _plan_of_cycle(P, plan_or_cycle, laps, on_edge_tol)
         repeats = 1
