@@ -4,6 +4,7 @@ input; see docs/reliability.md."""
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -28,15 +29,15 @@ def test_step_graph_theta_is_never_nan() -> None:
         assert 0.0 < d["theta"] < math.pi / 2, node
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: on ft.Polygon([[0,1],[5e-324,0],[0,0]]) ft.pairing_graph lists only the "
-    "strict pair (0, 2) while ft.analyze counts n_pairs = 2 and ft.step_graph has nodes "
-    "(1, 2)/(2, 1); exactly, edges 1 and 2 meet at an acute vertex (dot 2^-2148 > 0), so "
-    "(1, 2) is a strict pair and pairing_graph misses it",
-)
 def test_pairing_graph_agrees_with_the_analysis_on_a_subnormal_vertex() -> None:
+    """Fixed: pairing_graph missed (1, 2) (its f64 theta was NaN: the unit vector of the
+    subnormal edge (5e-324, 0) was 0/0 in wedge.rs). Exactly (fractions) the vertex
+    (5e-324, 0) is acute: the edge vectors leaving it have a positive dot product."""
     P = ft.Polygon(TINY)
+    v = [tuple(Fraction(c) for c in p) for p in P.vertices.tolist()]
+    a = (v[1][0] - v[2][0], v[1][1] - v[2][1])
+    b = (v[0][0] - v[2][0], v[0][1] - v[2][1])
+    assert a[0] * b[0] + a[1] * b[1] == Fraction(1, 2**2148)
     assert sorted(ft.pairing_graph(P).edges()) == [(0, 2), (1, 2)]
     assert ft.analyze(P).to_dict()["n_pairs"] == 2
 
@@ -61,14 +62,10 @@ def test_diameter_does_not_overflow() -> None:
     assert P.diameter == pytest.approx(math.hypot(0.5e200, 0.5e200), rel=1e-15)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.Grip([[-1,0],[0,0],[0,1]], fixed=[(0, (-1, 0)), (1, (0, 0))], tracker=2)"
-    ".prop25_c is [NaN, NaN]: the second contact is the apex (q2 = 0, Prop 2.5's system is "
-    "singular) though the grip is valid; expected c = G - A = (-1, 0) or an InvalidGripError",
-)
 def test_prop25_c_with_a_contact_at_the_apex_is_not_nan() -> None:
+    """Fixed: the singular system (q2 = 0) gave [NaN, NaN]; c = G - A = (-1, 0) now."""
     g = ft.Grip([[-1, 0], [0, 0], [0, 1]], fixed=[(0, (-1, 0)), (1, (0, 0))], tracker=2)
     c = g.prop25_c
     c = c() if callable(c) else c
     assert not np.isnan(np.asarray(c)).any()
+    assert np.asarray(c).tolist() == [-1.0, 0.0] == (g.centre - g.apex).tolist()
