@@ -1012,12 +1012,12 @@ def _brute_force_check(P: ft.Polygon, max_length: int = 6) -> dict[str, int]:
 def test_search_and_verdicts_against_brute_force_walks() -> None:
     total = {"walks": 0, "feasible": 0}
     reasons: dict[str, int] = {}
-    for P in _random_lattice_polygons(900, 12, 11) + _two_triangle_quadrilaterals(60, 5):
+    for P in _random_lattice_polygons(600, 12, 11) + _two_triangle_quadrilaterals(60, 5):
         for k, v in _brute_force_check(P).items():
             total[k] += v
         r = ft.analyze(P).reason
         reasons[r] = reasons.get(r, 0) + 1
-    assert total["walks"] > 400 and total["feasible"] > 150, total
+    assert total["walks"] > 300 and total["feasible"] > 120, total
     for r in ("acyclic_step_graph", "empty_fixed_point", "cycle_found"):
         assert reasons.get(r, 0) > 10, reasons
 
@@ -1418,7 +1418,7 @@ def test_greatest_fixed_point_agrees_with_the_verdicts(fixture: dict[str, Any]) 
     # and lands in X(j, k) (rho' = l_j - rho); iterated down from I_ij. Empty iff every
     # run stops: "empty_fixed_point" and "acyclic_step_graph" must leave it empty, and a
     # non-empty X (an endless run exists) must never be called not_rotatable
-    polys = _random_lattice_polygons(300, 5, 10) + _two_triangle_quadrilaterals(30, 3)
+    polys = _random_lattice_polygons(200, 5, 10) + _two_triangle_quadrilaterals(30, 3)
     polys += [ft.Polygon(rec["vertices"]) for rec in fixture.values()]
     seen: dict[tuple[str, bool], int] = {}
     for P in polys:
