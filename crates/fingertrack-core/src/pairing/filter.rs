@@ -188,8 +188,8 @@ impl Ef {
 /// - then the squared form `F_x^2 dot^2 - A_x^2 L_x L_y` (the degree-10 polynomial of `wedge`
 ///   divided by the positive `L_x`).
 #[allow(clippy::too_many_arguments)]
-#[inline]
-fn same_ray_signs(
+#[inline(never)]
+fn same_ray_signs_ef(
     a: &Point,
     b: &Point,
     c: &Point,
@@ -230,6 +230,102 @@ fn same_ray_signs(
         }
         (si, side_j())
     }
+}
+
+/// Below this magnitude the static bound of [`same_ray_static`] is not used (underflow).
+const SAME_RAY_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
+
+/// The well-conditioned same-ray form of [`same_ray_signs_ef`] for one edge,
+/// `V = L_x L_y + |dot| sqrt(L_x L_y) - |F_x| |D|`, evaluated in plain f64 with a static
+/// error bound instead of a running one: its sign when `|V| > 40 u (L_x L_y + F_m sqrt(L_x
+/// L_y))`, None otherwise (or on overflow, or below `2^-900`).
+///
+/// The bound: with every difference of inputs rounded once (relative error `u`), the
+/// computed `L_x L_y` is within `9u` of its value (relative), `dot` and `D` within `4u S`
+/// (`S = sqrt(L_x L_y)`; `|d_x·d_y|`, `|det| <= S` by Cauchy-Schwarz), the root within `6u`,
+/// `F = det(y0 - w, d_y)` within `4u F_m` with `F_m = |y0.x - w.x||d_y.y| + |y0.y - w.y||d_y.x|`
+/// `>= |F|`; so `|dot| S` is within `11u S^2`, `|F||D|` within `9u F_m S`, the two final
+/// roundings add `u (2 S^2 + |V|)`, in all at most `24u S^2 + 10u F_m S` plus terms of order
+/// `u^2`, below the `40u` bound by a margin far above any underflow error once the bound is
+/// at least `2^-900`.
+#[inline(always)]
+fn same_ray_static(lilj: f64, root: f64, dot: f64, dd: f64, f: f64, fm: f64) -> Option<i8> {
+    let v = lilj + dot.abs() * root - f.abs() * dd;
+    let bound = 40.0 * U * (lilj + fm * root);
+    if !(v.is_finite() && bound.is_finite() && bound >= SAME_RAY_MIN_MAGNITUDE) {
+        return None;
+    }
+    if v > bound {
+        Some(1)
+    } else if -v > bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
+/// [`same_ray_signs_ef`] with a plain f64 first stage ([`same_ray_static`]) for each edge;
+/// the running-error stage runs only when that one cannot decide.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn same_ray_signs(
+    a: &Point,
+    b: &Point,
+    c: &Point,
+    d: &Point,
+    ni: &Point,
+    fi: &Point,
+    nj: &Point,
+    fj: &Point,
+) -> (Option<i8>, Option<i8>) {
+    let (dix, diy) = (b.x - a.x, b.y - a.y);
+    let (djx, djy) = (d.x - c.x, d.y - c.y);
+    let dd = (dix * djy - diy * djx).abs();
+    let dot = dix * djx + diy * djy;
+    let (li, lj) = (dix * dix + diy * diy, djx * djx + djy * djy);
+    let lilj = li * lj;
+    let root = lilj.sqrt();
+    // det(y0 - w, d_y) for the far end w of edge x, and its magnitude bound
+    let side_i = || {
+        let (ex, ey) = (c.x - fi.x, c.y - fi.y);
+        same_ray_static(
+            lilj,
+            root,
+            dot,
+            dd,
+            ex * djy - ey * djx,
+            (ex * djy).abs() + (ey * djx).abs(),
+        )
+    };
+    let side_j = || {
+        let (ex, ey) = (a.x - fj.x, a.y - fj.y);
+        same_ray_static(
+            lilj,
+            root,
+            dot,
+            dd,
+            ex * diy - ey * dix,
+            (ex * diy).abs() + (ey * dix).abs(),
+        )
+    };
+    // the shorter edge fails more often: test it first, and stop at a certain failure
+    let (si, sj) = if lj < li {
+        let sj = side_j();
+        if sj == Some(-1) {
+            return (None, sj);
+        }
+        (side_i(), sj)
+    } else {
+        let si = side_i();
+        if si == Some(-1) {
+            return (si, None);
+        }
+        (si, side_j())
+    };
+    if (si.is_some() && sj.is_some()) || si == Some(-1) || sj == Some(-1) {
+        return (si, sj);
+    }
+    same_ray_signs_ef(a, b, c, d, ni, fi, nj, fj)
 }
 
 /// The strict rule of SPEC 5, equal to [`crate::wedge::strict_pairable`] (the same steps,
@@ -381,5 +477,40 @@ mod tests {
         assert_eq!(y.sign(), None);
         let z = Ef::diff(2.0, 0.5) * Ef::diff(3.0, 1.0) - Ef::diff(1.0, 0.0);
         assert_eq!(z.sign(), Some(1));
+    }
+
+    /// The plain-f64 same-ray stage: on every pair of arcs over a long edge, pizza slices and
+    /// random polygons (many nearly parallel facing pairs with far apexes), also scaled by
+    /// 2^-200 and 2^200 and translated far from the origin, the filtered strict rule equals
+    /// `wedge`'s exact one.
+    #[test]
+    fn static_same_ray_stage_equals_the_exact_rule() {
+        use crate::random::{arc_over_long_edge, pizza_slice, random_convex_polygon};
+        let polys = [
+            arc_over_long_edge(40).unwrap(),
+            pizza_slice(45).unwrap(),
+            random_convex_polygon(40, 3).unwrap(),
+            random_convex_polygon(12, 8).unwrap(),
+        ];
+        let mut strict = 0;
+        for v in polys {
+            for (s, t) in [
+                (1.0, 0.0),
+                (2f64.powi(-200), 0.0),
+                (2f64.powi(200), 0.0),
+                (1.0, 1e9),
+            ] {
+                let w: Vec<[f64; 2]> = v.iter().map(|c| [c[0] * s + t, c[1] * s - t]).collect();
+                let p = Polygon::new(&w).unwrap();
+                for i in 0..p.n() {
+                    for j in 0..p.n() {
+                        let want = crate::wedge::strict_pairable(&p, i, j);
+                        assert_eq!(strict_pairable(&p, i, j), want, "{i} {j} x{s} +{t}");
+                        strict += want as usize;
+                    }
+                }
+            }
+        }
+        assert!(strict > 50, "{strict}");
     }
 }
