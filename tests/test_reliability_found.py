@@ -42,21 +42,11 @@ def test_pairing_graph_agrees_with_the_analysis_on_a_subnormal_vertex() -> None:
     assert ft.analyze(P).to_dict()["n_pairs"] == 2
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.Polygon([[3, 5.99231045e307], [0, 0], [0, 1]]).area is NaN (exact area "
-    "1.5; the shoelace terms overflow to inf - inf); expected 1.5",
-)
 def test_area_of_a_long_thin_triangle_is_not_nan() -> None:
     P = ft.Polygon([[3.0, 5.99231045e307], [0.0, 0.0], [0.0, 1.0]])
     assert P.area == 1.5
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: ft.Polygon([[1e200, 1e200], [1.5e200, 1e200], [1e200, 1.5e200]]).diameter is "
-    "inf (squared distance overflows); expected about 7.07e199 (its longest edge)",
-)
 def test_diameter_does_not_overflow() -> None:
     P = ft.Polygon([[1e200, 1e200], [1.5e200, 1e200], [1e200, 1.5e200]])
     assert P.diameter == pytest.approx(math.hypot(0.5e200, 0.5e200), rel=1e-15)

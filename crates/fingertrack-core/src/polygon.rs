@@ -195,7 +195,16 @@ impl Polygon {
     /// Vertex `i mod n`.
     #[inline]
     pub fn vertex(&self, i: usize) -> &Point {
-        &self.vertices[i % self.vertices.len()]
+        let n = self.vertices.len();
+        // no division in the common cases i < 2n
+        let k = if i < n {
+            i
+        } else if i < 2 * n {
+            i - n
+        } else {
+            i % n
+        };
+        &self.vertices[k]
     }
 
     /// The endpoints `(v_i, v_{i+1})` of edge `i mod n`.
@@ -257,26 +266,62 @@ impl Polygon {
     }
 
     /// Area (shoelace, f64, positive).
+    ///
+    /// Scale-safe: each axis is scaled by a power of two (exact) so that no product can
+    /// overflow, every term `x_i y_{i+1} - x_{i+1} y_i` is formed exactly (fused
+    /// multiply-add) and the terms are summed with compensation (Neumaier), so the result is
+    /// accurate even far from the origin or with coordinates near `f64::MAX`; it is `inf` only
+    /// when the true area exceeds `f64::MAX`.
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::Polygon;
+    /// let p = Polygon::new(&[[3.0, 5.99231045e307], [0.0, 0.0], [0.0, 1.0]]).unwrap();
+    /// assert_eq!(p.area(), 1.5);
+    /// let far = Polygon::new(&[[1e8, 1e8], [1e8 + 1.0, 1e8], [1e8 + 1.0, 1e8 + 1.0], [1e8, 1e8 + 1.0]]).unwrap();
+    /// assert_eq!(far.area(), 1.0);
+    /// ```
     pub fn area(&self) -> f64 {
-        let n = self.n();
-        let o = self.vertices[0];
-        let mut s = 0.0;
-        for i in 1..n - 1 {
-            let a = self.vertices[i] - o;
-            let b = self.vertices[i + 1] - o;
-            s += a.x * b.y - a.y * b.x;
+        let (mut mx, mut my) = (0.0f64, 0.0f64);
+        for v in &self.vertices {
+            mx = mx.max(v.x.abs());
+            my = my.max(v.y.abs());
         }
-        0.5 * s
+        let (kx, ky) = (pow2_exponent(mx), pow2_exponent(my));
+        let scaled = |v: &Point| (mul_pow2(v.x, -kx), mul_pow2(v.y, -ky));
+        let mut sum = Neumaier::default();
+        let n = self.n();
+        let mut prev = scaled(&self.vertices[n - 1]);
+        for v in &self.vertices {
+            let cur = scaled(v);
+            // prev.x * cur.y - cur.x * prev.y, each product split exactly into two floats
+            let p = prev.0 * cur.1;
+            let pe = prev.0.mul_add(cur.1, -p);
+            let q = cur.0 * prev.1;
+            let qe = cur.0.mul_add(prev.1, -q);
+            sum.add(p);
+            sum.add(-q);
+            sum.add(pe);
+            sum.add(-qe);
+            prev = cur;
+        }
+        mul_pow2(0.5 * sum.value(), kx + ky)
     }
 
     /// Diameter: the largest distance between two vertices (rotating calipers on the
     /// convex hull, O(n log n)).
+    ///
+    /// Scale-safe: the hull is translated to its bounding box corner and scaled by a power of
+    /// two to unit size before the calipers (no overflow near `f64::MAX`, no underflow near
+    /// `1e-160`); distances are `hypot`s scaled back.
     ///
     /// # Examples
     /// ```
     /// use fingertrack_core::Polygon;
     /// let p = Polygon::new(&[[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]]).unwrap();
     /// assert_eq!(p.diameter(), 5.0);
+    /// let big = Polygon::new(&[[1e200, 1e200], [1.5e200, 1e200], [1e200, 1.5e200]]).unwrap();
+    /// assert!((big.diameter() / 0.5e200f64.hypot(0.5e200) - 1.0).abs() < 1e-15);
     /// ```
     pub fn diameter(&self) -> f64 {
         let hull = if self.convex {
@@ -288,21 +333,48 @@ impl Polygon {
         if h < 2 {
             return 0.0;
         }
+        let (mut x0, mut y0, mut x1, mut y1) =
+            (f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
+        for q in &hull {
+            x0 = x0.min(q.x);
+            y0 = y0.min(q.y);
+            x1 = x1.max(q.x);
+            y1 = y1.max(q.y);
+        }
+        // spans beyond f64::MAX: halve first (exact for such huge coordinates)
+        let pre = if (x1 - x0).is_finite() && (y1 - y0).is_finite() {
+            0
+        } else {
+            -1
+        };
+        let span =
+            (mul_pow2(x1, pre) - mul_pow2(x0, pre)).max(mul_pow2(y1, pre) - mul_pow2(y0, pre));
+        let k = pow2_exponent(span);
+        let hull: Vec<Point> = hull
+            .iter()
+            .map(|q| {
+                Point::new(
+                    mul_pow2(mul_pow2(q.x, pre) - mul_pow2(x0, pre), -k),
+                    mul_pow2(mul_pow2(q.y, pre) - mul_pow2(y0, pre), -k),
+                )
+            })
+            .collect();
         let mut best = 0.0f64;
         let mut j = 1;
         let area2 =
             |a: &Point, b: &Point, c: &Point| ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
+        let dist = |a: &Point, b: &Point| (b.x - a.x).hypot(b.y - a.y);
         for i in 0..h {
             let a = &hull[i];
             let b = &hull[(i + 1) % h];
-            while area2(a, b, &hull[(j + 1) % h]) > area2(a, b, &hull[j % h]) {
+            let mut steps = 0;
+            while steps < h && area2(a, b, &hull[(j + 1) % h]) > area2(a, b, &hull[j % h]) {
                 j += 1;
+                steps += 1;
             }
-            best = best
-                .max((hull[j % h] - a).norm())
-                .max((hull[j % h] - b).norm());
+            best = best.max(dist(&hull[j % h], a)).max(dist(&hull[j % h], b));
         }
-        best
+        mul_pow2(best, k - pre)
     }
 }
 
@@ -355,6 +427,56 @@ fn strictly_convex_turning_once(pts: &[Point]) -> Option<bool> {
         Some(false)
     } else {
         None
+    }
+}
+
+/// `floor(log2(x))` for a finite `x > 0` (0 for 0 and non-finite `x`), from the bits.
+fn pow2_exponent(x: f64) -> i32 {
+    if !(x.is_finite() && x > 0.0) {
+        return 0;
+    }
+    let bits = x.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i32;
+    if e == 0 {
+        // subnormal: 2^-1074 times the mantissa
+        -1074 + (63 - bits.leading_zeros() as i32)
+    } else {
+        e - 1023
+    }
+}
+
+/// `x * 2^k`, in steps whose factors are representable (exact unless the result
+/// overflows or is subnormal).
+fn mul_pow2(mut x: f64, mut k: i32) -> f64 {
+    while k != 0 {
+        let step = k.clamp(-1000, 1000);
+        x *= f64::from_bits(((1023 + step) as u64) << 52);
+        k -= step;
+    }
+    x
+}
+
+/// Neumaier's compensated sum.
+#[derive(Default)]
+struct Neumaier {
+    sum: f64,
+    comp: f64,
+}
+
+impl Neumaier {
+    #[inline]
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        if self.sum.abs() >= x.abs() {
+            self.comp += (self.sum - t) + x;
+        } else {
+            self.comp += (x - t) + self.sum;
+        }
+        self.sum = t;
+    }
+
+    fn value(&self) -> f64 {
+        self.sum + self.comp
     }
 }
 
@@ -710,5 +832,91 @@ mod tests {
         let twice: Vec<[f64; 2]> = sq.iter().chain(sq.iter()).copied().collect();
         assert_same(&twice);
         assert!(Polygon::new(&twice).is_err());
+    }
+
+    /// The exact area (rational shoelace) rounded once, for the scale tests.
+    fn exact_area(p: &Polygon) -> f64 {
+        use crate::numeric::rational_from_f64 as q;
+        use num_traits::ToPrimitive;
+        let v = p.vertices();
+        let n = v.len();
+        let mut s = crate::numeric::Rational::from_integer(0.into());
+        for i in 0..n {
+            let (a, b) = (&v[i], &v[(i + 1) % n]);
+            s += q(a.x) * q(b.y) - q(b.x) * q(a.y);
+        }
+        (s / crate::numeric::Rational::from_integer(2.into()))
+            .to_f64()
+            .unwrap_or(f64::NAN)
+    }
+
+    /// Area: within a few ulps of the exact rational shoelace from 2^-500 to 2^480 and
+    /// near f64::MAX (the junk suite's NaN at 6e307), far from the origin, long and thin.
+    #[test]
+    fn area_is_accurate_at_every_scale() {
+        let thin = Polygon::new(&[[3.0, 5.99231045e307], [0.0, 0.0], [0.0, 1.0]]).unwrap();
+        assert_eq!(thin.area(), 1.5);
+        let mut r = crate::random::SplitMix64::new(3);
+        for k in 0..400 {
+            let v = crate::random::random_convex_polygon(3 + (k % 40), k as u64).unwrap();
+            let e = [-500, -480, -300, 0, 300, 450, 480][k % 7];
+            let (ox, oy) = ((r.below(1000) as f64) * 1e6, -(r.below(1000) as f64));
+            let w: Vec<[f64; 2]> = v
+                .iter()
+                .map(|c| [mul_pow2(c[0] + ox, e), mul_pow2(c[1] + oy, e)])
+                .collect();
+            let Ok(p) = Polygon::new(&w) else { continue };
+            let (got, want) = (p.area(), exact_area(&p));
+            assert!(
+                got > 0.0 && (got - want).abs() <= 4.0 * f64::EPSILON * want,
+                "{got} {want} 2^{e}"
+            );
+        }
+        // a true area above f64::MAX is inf, not NaN
+        let huge =
+            Polygon::new(&[[-1.5e308, -1.5e308], [1.5e308, -1.5e308], [0.0, 1.5e308]]).unwrap();
+        assert_eq!(huge.area(), f64::INFINITY);
+    }
+
+    /// Diameter: equal (to 1e-15 relative) to the brute-force largest `hypot` over all
+    /// vertex pairs, at 1e-160, 1e200 and around 1e300 (the junk suite's overflow at 1e200).
+    #[test]
+    fn diameter_is_accurate_at_every_scale() {
+        let p = Polygon::new(&[[1e200, 1e200], [1.5e200, 1e200], [1e200, 1.5e200]]).unwrap();
+        let want = 0.5e200f64.hypot(0.5e200);
+        assert!((p.diameter() / want - 1.0).abs() <= 1e-15);
+        for (k, scale) in [1e-160, 1e-300, 1e200, 1e300, 1.0, 3e-320]
+            .into_iter()
+            .enumerate()
+        {
+            for seed in 0..20 {
+                let v =
+                    crate::random::random_convex_polygon(5 + seed as usize, seed + 10 * k as u64)
+                        .unwrap();
+                let mut w: Vec<[f64; 2]> = v.iter().map(|c| [c[0] * scale, c[1] * scale]).collect();
+                if seed % 2 == 1 {
+                    // a non-convex outline: push one vertex inwards
+                    let m = w.len();
+                    let c = [(w[0][0] + w[m / 2][0]) / 2.0, (w[0][1] + w[m / 2][1]) / 2.0];
+                    w[1] = [(w[1][0] + c[0]) / 2.0, (w[1][1] + c[1]) / 2.0];
+                }
+                let Ok(p) = Polygon::new(&w) else { continue };
+                let vs = p.vertices();
+                let mut brute = 0.0f64;
+                for a in vs {
+                    for b in vs {
+                        brute = brute.max((b.x - a.x).hypot(b.y - a.y));
+                    }
+                }
+                let got = p.diameter();
+                let tol = if scale < 1e-300 { 1e-5 } else { 1e-15 };
+                assert!((got / brute - 1.0).abs() <= tol, "{got} {brute} at {scale}");
+            }
+        }
+        // a span beyond f64::MAX: the true diameter overflows
+        let wide = Polygon::new(&[[-1.5e308, 0.0], [1.5e308, 0.0], [0.0, 1.0]]).unwrap();
+        assert_eq!(wide.diameter(), f64::INFINITY);
+        let wide = Polygon::new(&[[-0.8e308, 0.0], [0.8e308, 0.0], [0.0, 1.0]]).unwrap();
+        assert_eq!(wide.diameter(), 1.6e308);
     }
 }
