@@ -801,7 +801,11 @@ fn check_grip(g: &Grip, b: &mut Bytes) {
     let rho = g.rho();
     assert!(rho.is_finite() && rho > 0.0, "rho {rho}");
     let (cc, r) = g.circle();
-    assert!(finite(&cc) && r.is_finite() && r > 0.0, "circle {cc:?} {r}");
+    // r = rho / 2 rounds to 0 only when rho is the smallest subnormal
+    assert!(
+        finite(&cc) && r.is_finite() && (r > 0.0 || rho <= pow2(-1074)),
+        "circle {cc:?} {r} (rho {rho})"
+    );
     let a = g.apex_angle();
     assert!(a > 0.0 && a < PI, "apex angle {a}");
     let (d, h) = g.pusher_circle();
