@@ -27,8 +27,8 @@ use super::certificate::RobustCycle;
 use super::quantity::Ctx;
 use super::step_graph::Bound;
 use super::step_graph::{
-    build_graph, continuation_graph, ordered_pairs, shift_form, shift_iv, step_set, step_set_enc,
-    strict_pairs_of, Graph,
+    build_graph_ordered, continuation_graph, ordered_pairs, shift_form, shift_iv, step_set,
+    step_set_enc, strict_pairs_of, Graph,
 };
 use super::walk::{check_graph_walk, insert, Found};
 use crate::error::{Error, Result};
@@ -162,9 +162,17 @@ const SMALL_GRAPH: usize = 64;
 fn small_continuation_acyclic(p: &Polygon, ordered: &[(u32, u32)]) -> (bool, usize) {
     let m = ordered.len();
     debug_assert!(m <= SMALL_GRAPH);
+    // sense(i, j) = -sign det(d_i, d_j) = -sense(j, i): one exact sign per unordered pair
     let mut sense = [0i8; SMALL_GRAPH];
-    for (s, &(i, j)) in sense.iter_mut().zip(ordered) {
-        *s = -super::quantity::det_sign(p, i as usize, j as usize);
+    for (a, &(i, j)) in ordered.iter().enumerate() {
+        if i < j {
+            let s = -super::quantity::det_sign(p, i as usize, j as usize);
+            sense[a] = s;
+            // (j, i) is in the list (ordered pairs come in both orders)
+            if let Ok(b) = ordered.binary_search(&(j, i)) {
+                sense[b] = -s;
+            }
+        }
     }
     let mut succ = [0u64; SMALL_GRAPH];
     let mut arcs = 0usize;
@@ -861,7 +869,7 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         res.stats.fixed_point_converged = true;
         return Ok(res);
     }
-    let g = build_graph(&ctx, &pairs);
+    let g = build_graph_ordered(&ctx, &ordered);
     res.stats.compat_checked = true;
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();

@@ -396,8 +396,12 @@ pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 
 /// Builds the internal step graph from the strict pairs.
 pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
+    build_graph_ordered(ctx, &ordered_pairs(pairs))
+}
+
+/// [`build_graph`] from the ordered pairs ([`ordered_pairs`] of the strict pairs).
+pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
     let p = ctx.p;
-    let ordered = ordered_pairs(pairs);
     let nodes: Vec<NodeData> = ordered
         .iter()
         .map(|&(i, j)| NodeData::new(p, i as usize, j as usize))
