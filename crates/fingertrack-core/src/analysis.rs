@@ -10,6 +10,11 @@
 //!
 //! The paper's linear-time claim covers only a necessary condition (a cycle in the step
 //! graph); [`Analysis::cost`] reports what the decision really cost.
+//!
+//! Scale: every decision is invariant under scaling, the f64 metric formulas are not (they
+//! under- or overflow far from scale 1), so a polygon whose coordinates leave
+//! [`crate::polygon::WELL_SCALED_RANGE`] is analysed on an exactly rescaled copy
+//! ([`rescaled`]: a power of two) and its certificate's lengths are scaled back.
 
 use crate::cycle::{search_cycles, Proof, RobustCycle, SearchOptions, SearchStats};
 use crate::error::Result;
