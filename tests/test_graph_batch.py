@@ -118,3 +118,49 @@ def test_batch_columns_n_convex_seconds() -> None:
     assert b.convex.tolist() == [True, False, False]
     assert (b.seconds >= 0).all()
     assert b.to_list()[2]["n"] is None
+
+
+def _lattice_rings(count: int, seed: int) -> list[list[list[float]]]:
+    """Small rings on a coarse grid (ties: parallel edges, right angles, equal lengths):
+    star-shaped around the grid centre (often non-convex) or their convex hulls, some of
+    them invalid (collinear or degenerate), some scaled far from 1."""
+    rng = np.random.default_rng(seed)
+    rings = []
+    for _ in range(count):
+        g = int(rng.integers(3, 10))
+        pts = {(int(x), int(y)) for x, y in rng.integers(0, g, size=(int(rng.integers(3, 12)), 2))}
+        c = ((g - 1) / 2, (g - 1) / 2)
+        ring = sorted(pts - {c}, key=lambda p: math.atan2(p[1] - c[1], p[0] - c[0]))
+        if rng.random() < 0.5 and len(ring) >= 3:
+            ring = [tuple(v) for v in ft.Polygon(ring).vertices.tolist()] if _valid(ring) else ring
+        s = float(rng.choice([1.0, 0.5, 2.0**-540, 2.0**900]))
+        rings.append([[x * s, y * s] for x, y in ring])
+    return rings
+
+
+def _valid(ring: list[tuple[int, int]]) -> bool:
+    try:
+        ft.Polygon(ring)
+    except errors.InvalidPolygonError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("workers", [1, 2, 3])
+def test_rows_equal_analyze_on_lattice_rings_with_ties(workers: int) -> None:
+    rings = _lattice_rings(400, seed=workers)
+    b = ft.analyze_batch(rings, workers=workers)
+    messages = {row: cls for row, cls, _ in b.errors}
+    n_ok = 0
+    for r, ring in enumerate(rings):
+        try:
+            a = ft.analyze(ring)
+        except errors.FingertrackError as e:
+            assert b.verdict[r] == 255 and messages[r] == type(e).__name__
+            continue
+        n_ok += 1
+        assert (b.verdicts()[r], b.n_pairs[r]) == (a.verdict, a.n_pairs), ring
+        assert b.cycle(r) == (() if a.cycle is None else a.cycle.edges)
+        if a.cycle is not None:
+            assert b.slack[r] == a.cycle.slack
+    assert n_ok > 200 and len(b.errors) > 10
