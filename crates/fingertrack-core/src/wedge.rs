@@ -228,6 +228,9 @@ pub fn wedge_geometry(p: &Polygon, i: usize, j: usize) -> Option<WedgeGeometry> 
     let unit = |e: usize| {
         let (x0, x1) = p.edge(e);
         let mut v = x1 - x0;
+        if v.norm_squared().is_normal() {
+            return v.normalize(); // the common case, rounded as before
+        }
         if !(v.x.is_finite() && v.y.is_finite()) {
             v = x1.coords * 0.5 - x0.coords * 0.5;
         }

@@ -676,12 +676,23 @@ fn make_contact(polygon: &Polygon, e: usize, p: Point, tol: f64, what: &str) -> 
 /// `v.d / |d|^2`, computed as `(v/|d|).(d/|d|)`: no under- or overflow of `|d|^2` at
 /// tiny or huge scales (a polygon scaled by 2^-1000 has the same grip parameters).
 pub(crate) fn per_len2_dot(v: &Vector, d: &Vector) -> f64 {
+    // the plain quotient where nothing under- or overflows (the same rounding as before)
+    let l2 = d.norm_squared();
+    let vd = v.dot(d);
+    if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
+        return vd / l2;
+    }
     let l = d.x.hypot(d.y);
     (v / l).dot(&(d / l))
 }
 
 /// `det(v, d) / |d|^2`, computed as [`per_len2_dot`].
 pub(crate) fn per_len2_det(v: &Vector, d: &Vector) -> f64 {
+    let l2 = d.norm_squared();
+    let vd = crate::geometry::det(v, d);
+    if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
+        return vd / l2;
+    }
     let l = d.x.hypot(d.y);
     crate::geometry::det(&(v / l), &(d / l))
 }
@@ -725,7 +736,7 @@ pub(crate) fn near_segment(
     let d = b2 - a2;
     let len = d.x.hypot(d.y);
     let r = x2 - a2;
-    let mut s = ((r.x / len) * (d.x / len) + (r.y / len) * (d.y / len)).clamp(0.0, 1.0);
+    let mut s = per_len2_dot(&r, &d).clamp(0.0, 1.0);
     if s.is_nan() {
         s = 0.0;
     }
