@@ -1,14 +1,15 @@
-//! Pairing graphs (SPEC 5, SPEC 12): strict pairs and the strict pairing graph by the convex
-//! binary-search method and by all pairs, on seeded random convex polygons and on the two
-//! adversarial families (arc over a long edge, pizza slice), with a baseline in the same run:
-//! one pass reading every coordinate (the sum of all x and y), so that figures can be read as
-//! ratios to it.
+//! Pairing graphs and the verdict (SPEC 5, SPEC 12): validation (`Polygon::new`), strict pairs,
+//! the strict pairing graph by the convex binary-search method and by all pairs, and the whole
+//! `analyze`, on seeded random convex polygons and on the two adversarial families (arc over a
+//! long edge, pizza slice), with a baseline in the same run: one pass reading every coordinate
+//! (the sum of all x and y), so that figures can be read as ratios to it.
 //!
 //! `cargo bench -p fingertrack-benches --bench pairing` (add `-- --quick` for a fast run).
 //! Sizes go from 10^3 to 10^6 (`FINGERTRACK_BENCH_MAX_N` raises or lowers the top); all pairs
 //! only up to 10^4.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use fingertrack_core::analysis::{analyze, AnalysisOptions};
 use fingertrack_core::pairing::{
     literal_pairs_convex, pairing_graph, strict_pairs, Method, PairingOptions,
 };
@@ -37,20 +38,20 @@ fn sizes() -> Vec<usize> {
     out
 }
 
-fn family(name: &str, n: usize) -> Polygon {
-    let v = match name {
+fn family(name: &str, n: usize) -> Vec<[f64; 2]> {
+    match name {
         "random" => random_convex_polygon(n, 12),
         "arc" => arc_over_long_edge(n),
         _ => pizza_slice(n),
     }
-    .expect("benchmark polygon");
-    Polygon::new(&v).expect("valid polygon")
+    .expect("benchmark polygon")
 }
 
 fn bench_family(c: &mut Criterion, name: &str) {
     let mut group = c.benchmark_group(format!("pairing/{name}"));
     for n in sizes() {
-        let p = family(name, n);
+        let v = family(name, n);
+        let p = Polygon::new(&v).expect("valid polygon");
         group.throughput(Throughput::Elements(n as u64));
         if n >= 100_000 {
             group.sample_size(10);
@@ -64,6 +65,13 @@ fn bench_family(c: &mut Criterion, name: &str) {
                 let s: f64 = p.vertices().iter().map(|q| q.x + q.y).sum();
                 black_box(s)
             })
+        });
+        group.bench_with_input(BenchmarkId::new("polygon_new", n), &v, |b, v| {
+            b.iter(|| black_box(Polygon::new(black_box(v)).expect("valid").n()))
+        });
+        let opts = AnalysisOptions::default();
+        group.bench_with_input(BenchmarkId::new("analyze", n), &p, |b, p| {
+            b.iter(|| black_box(analyze(p, &opts).expect("analysis").n_pairs))
         });
         group.bench_with_input(BenchmarkId::new("strict_pairs", n), &p, |b, p| {
             b.iter(|| black_box(strict_pairs(p).expect("convex").len()))

@@ -255,6 +255,22 @@ fn timing_nonconvex() {
     }
 }
 
+/// Mean CPU time (seconds, all threads, from the 10 ms ticks of `/proc/self/stat`) of runs
+/// repeated for at least `min_total` CPU seconds: unlike wall time, it does not count the time
+/// other processes of a loaded machine hold the cores.
+fn mean_cpu<T>(min_total: f64, mut f: impl FnMut() -> T) -> f64 {
+    let c0 = cpu_seconds();
+    let mut runs = 0usize;
+    loop {
+        std::hint::black_box(f());
+        runs += 1;
+        let used = cpu_seconds() - c0;
+        if used >= min_total {
+            return used / runs as f64;
+        }
+    }
+}
+
 /// One read pass over the coordinates (the SPEC 12 baseline): the sum of all 2n values.
 fn read_pass(v: &[[f64; 2]]) -> f64 {
     v.iter().map(|c| c[0] + c[1]).sum()
@@ -293,18 +309,27 @@ fn timing_analyze() {
             let opts = AnalysisOptions::default();
             let (t_an, a) = best_of(reps, || analyze(&p, &opts).unwrap());
             let total = t_new + t_an;
+            // CPU time ratios (a loaded machine preempts the long runs more than the short
+            // read pass; CPU time does not count the waits)
+            let c_read = mean_cpu(0.3, || read_pass(std::hint::black_box(&v)));
+            let c_an = mean_cpu(0.5, || analyze(&p, &opts).unwrap());
+            let c_new = mean_cpu(0.3, || Polygon::new(std::hint::black_box(&v)).unwrap());
             let growth = prev
                 .map(|(m, t)| format!("{:.3}", (total / t).ln() / (n as f64 / m as f64).ln()))
                 .unwrap_or_else(|| "-".into());
             println!(
                 "{family:<7} n={n:>8} read {:>8.3} ms | new {:>6.1}x  strict_pairs {:>6.1}x \
-                 ({k} pairs)  analyze {:>6.1}x ({})  new+analyze {:>6.1}x  growth {growth}",
+                 ({k} pairs)  analyze {:>6.1}x ({})  new+analyze {:>6.1}x  growth {growth} | cpu: \
+                 read {:>8.3} ms, new {:>6.1}x, analyze {:>6.1}x",
                 1e3 * t_read,
                 t_new / t_read,
                 t_pairs / t_read,
                 t_an / t_read,
                 a.reason.code(),
                 total / t_read,
+                1e3 * c_read,
+                c_new / c_read,
+                c_an / c_read,
             );
             prev = Some((n, total));
             n *= 10;
