@@ -273,3 +273,34 @@ fn grips_are_scale_invariant_from_2_pow_minus_1000_to_2_pow_900() {
         );
     }
 }
+
+/// Fuzz finding (grip, 3 337 runs): on the subnormal triangle a fixed contact on the edge
+/// (0,0)-(5e-324,0) has a foot parameter beyond f64 once the grip turns, and the feet and the
+/// pose were NaN (`d * inf` with `d.y = 0`); the feet are projections on the unit direction
+/// now: finite, and on the edge's line.
+#[test]
+fn grip_on_a_subnormal_edge_has_finite_poses() {
+    let p = Polygon::new(&[[0.0, 1.0], [5e-324, 0.0], [0.0, 0.0]]).unwrap();
+    let (c, d) = p.edge(1);
+    let fixed = [
+        (2, Point::new(5e-324, 0.5)),
+        (1, c + (d - c) * (140.0 / 255.0)),
+    ];
+    let g = Grip::new(&p, fixed, 0).unwrap();
+    for phi in [-0.25, -1e-3, 1e-3, 0.25] {
+        let t = g.pose(phi).t;
+        assert!(t.x.is_finite() && t.y.is_finite(), "pose({phi}) = {t:?}");
+        let x = g.contacts_object(phi);
+        assert!(
+            x.iter().all(|q| q.x.is_finite() && q.y.is_finite()),
+            "{x:?}"
+        );
+        assert_eq!(x[1].y, 0.0, "the foot on edge 1 lies on its line y = 0");
+        for w in g.contacts(phi) {
+            assert!(w.x.is_finite() && w.y.is_finite());
+        }
+        assert!(!g
+            .foot_parameter(fingertrack_core::grip::Role::Fixed1, phi)
+            .is_nan());
+    }
+}

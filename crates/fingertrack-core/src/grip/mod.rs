@@ -515,7 +515,7 @@ impl Grip {
     pub(crate) fn foot(&self, e: usize, x: &Point) -> Point {
         let (a, _) = self.polygon.edge(e);
         let d = self.dir(e);
-        a + d * per_len2_dot(&(x - a), &d)
+        a + project_on(&(x - a), &d)
     }
 
     pub(crate) fn inputs(&self) -> &Inputs {
@@ -682,8 +682,9 @@ pub(crate) fn per_len2_dot(v: &Vector, d: &Vector) -> f64 {
     if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
         return vd / l2;
     }
-    let l = d.x.hypot(d.y);
-    (v / l).dot(&(d / l))
+    // (v.u) / |d| with the unit u: no NaN from 0 * inf when d has a zero component
+    let (u, l) = unit_and_len(d);
+    v.dot(&u) / l
 }
 
 /// `det(v, d) / |d|^2`, computed as [`per_len2_dot`].
@@ -693,8 +694,32 @@ pub(crate) fn per_len2_det(v: &Vector, d: &Vector) -> f64 {
     if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
         return vd / l2;
     }
-    let l = d.x.hypot(d.y);
-    crate::geometry::det(&(v / l), &(d / l))
+    let (u, l) = unit_and_len(d);
+    crate::geometry::det(v, &u) / l
+}
+
+/// The projection `d (v.d / |d|^2)` of `v` on the line of `d`: the plain formula where
+/// nothing under- or overflows, else `u (v.u)` with the unit `u` (finite for a subnormal `d`,
+/// whose parameter `v.d / |d|^2` overflows).
+pub(crate) fn project_on(v: &Vector, d: &Vector) -> Vector {
+    let l2 = d.norm_squared();
+    let vd = v.dot(d);
+    if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
+        return d * (vd / l2);
+    }
+    let u = unit(d);
+    u * v.dot(&u)
+}
+
+/// The unit vector and the length of `d`, without under- or overflow.
+fn unit_and_len(d: &Vector) -> (Vector, f64) {
+    let m = d.x.abs().max(d.y.abs());
+    if m == 0.0 || !m.is_finite() {
+        return (*d, d.x.hypot(d.y));
+    }
+    let w = d / m;
+    let lw = w.x.hypot(w.y);
+    (w / lw, lw * m)
 }
 
 /// The unit vector of `v`, scaled by its largest component first (no under- or overflow);

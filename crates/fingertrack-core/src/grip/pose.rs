@@ -108,7 +108,7 @@ impl Grip {
         let dg = self.centre_shift(phi);
         let mv = |r: Role| {
             let d = self.dir(self.edge_of(r));
-            c[r.index()] + d * per_len2_dot(&dg, &d)
+            c[r.index()] + super::project_on(&dg, &d)
         };
         [mv(Role::Fixed0), mv(Role::Fixed1), mv(Role::Tracker)]
     }
