@@ -204,9 +204,10 @@ def _unchanged(snap: list[tuple[np.ndarray, np.ndarray]]) -> None:
 
 
 def _extreme(args: tuple[Any, ...]) -> bool:
-    """Coordinates outside [2^-480, 2^480] in magnitude (besides 0): the known scale bugs of
-    docs/reliability.md (rows 9b-9d and the NaN theta of tests/test_reliability_found.py)
-    give wrong answers there, so only the exception contract is checked on such input."""
+    """Coordinates outside [2^-480, 2^480] in magnitude (besides 0). Only the polygon's own
+    metrics (area, diameter: docs/reliability.md row 9f) are exempt there; every other
+    output is checked for NaN at every scale (the scale bugs of rows 9c, 9d, 19a-19d are
+    fixed)."""
     for a in args:
         v = a.vertices if isinstance(a, ft.Polygon) else a
         if isinstance(v, np.ndarray) and v.dtype.kind == "f" and v.size:
@@ -232,7 +233,7 @@ def call(f: Callable[..., Any], *args: Any, nan_ok: bool = False, **kwargs: Any)
         assert str(e), "an error without a message"
         return e
     _unchanged(snap)
-    if not nan_ok and not _extreme(args):
+    if not nan_ok:
         _no_nan(out)
     return out
 
@@ -245,7 +246,7 @@ def test_polygon_junk(coords: Any, merge: bool) -> None:
     if isinstance(out, ft.Polygon):
         if not _extreme((out,)):  # NaN area at 6e307: tests/test_reliability_found.py
             _no_nan([out.vertices, out.area, out.edge_lengths, out.diameter, out.input_indices])
-            assert out.area > 0
+            assert out.area >= 0  # the exact area is > 0; its f64 may underflow (2^-1075)
         assert out.n >= 3
         assert not out.vertices.flags.writeable
         assert ft.Polygon(out.vertices).vertices.tolist() == out.vertices.tolist()
@@ -400,9 +401,7 @@ def test_grip_junk(g_args: Any, phi: Any, d: Any, data: st.DataObject) -> None:
     c25 = g.prop25_c  # a method in older builds, a property now
     c25 = c25() if callable(c25) else c25
     _no_nan([g.centre, g.apex, g.circle, g.pusher_circle, g.rho, g.apex_angle])
-    at_apex = any(np.array_equal(np.asarray(p, dtype=float), g.apex) for _, p in fixed)
-    if not at_apex:  # a contact at the apex: NaN, tests/test_reliability_found.py
-        _no_nan(c25)
+    _no_nan(c25)  # also with a contact at the apex (fixed: tests/test_reliability_found.py)
     for f in (g.pose, g.contacts, g.icr, g.grip_centre_object, g.foot_parameters):
         call(f, phi)
     call(g.limits)
