@@ -203,21 +203,6 @@ def _unchanged(snap: list[tuple[np.ndarray, np.ndarray]]) -> None:
         assert np.array_equal(a, before, equal_nan=a.dtype.kind in "fc"), "input changed in place"
 
 
-def _extreme(args: tuple[Any, ...]) -> bool:
-    """Coordinates outside [2^-480, 2^480] in magnitude (besides 0). Only the polygon's own
-    metrics (area, diameter: docs/reliability.md row 9f) are exempt there; every other
-    output is checked for NaN at every scale (the scale bugs of rows 9c, 9d, 19a-19d are
-    fixed)."""
-    for a in args:
-        v = a.vertices if isinstance(a, ft.Polygon) else a
-        if isinstance(v, np.ndarray) and v.dtype.kind == "f" and v.size:
-            m = np.abs(v[np.isfinite(v)])
-            m = m[m > 0]
-            if m.size and (m.min() < 2.0**-480 or m.max() > 2.0**480):
-                return True
-    return False
-
-
 def call(f: Callable[..., Any], *args: Any, nan_ok: bool = False, **kwargs: Any) -> Any:
     """Call f; allow a result or a fingertrack error; check NaN-freedom and inputs.
 
@@ -244,9 +229,10 @@ def call(f: Callable[..., Any], *args: Any, nan_ok: bool = False, **kwargs: Any)
 def test_polygon_junk(coords: Any, merge: bool) -> None:
     out = call(ft.Polygon, coords, merge_collinear=merge)
     if isinstance(out, ft.Polygon):
-        if not _extreme((out,)):  # NaN area at 6e307: tests/test_reliability_found.py
-            _no_nan([out.vertices, out.area, out.edge_lengths, out.diameter, out.input_indices])
-            assert out.area >= 0  # the exact area is > 0; its f64 may underflow (2^-1075)
+        # NaN-free at every scale (the NaN area at 6e307 and the diameter overflow are fixed
+        # in d0fbf47)
+        _no_nan([out.vertices, out.area, out.edge_lengths, out.diameter, out.input_indices])
+        assert out.area >= 0  # the exact area is > 0; its f64 may underflow (2^-1075)
         assert out.n >= 3
         assert not out.vertices.flags.writeable
         assert ft.Polygon(out.vertices).vertices.tolist() == out.vertices.tolist()

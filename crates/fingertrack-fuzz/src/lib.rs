@@ -371,36 +371,17 @@ pub fn check_polygon(coords: &[[f64; 2]], merge: bool) -> Result<Polygon, Error>
     assert!(!again.input_reversed());
     // the exact area is positive; its f64 value may underflow to 0 (a subnormal triangle
     // of exact area 2^-1075) or overflow to inf, never be NaN or negative
+    // the exact area is positive; its f64 value may underflow to 0 (a subnormal triangle of
+    // exact area 2^-1075) or overflow to inf, never be NaN or negative
     let area = p.area();
-    let big = vs.iter().any(|q| q.x.abs().max(q.y.abs()) > pow2(511));
-    // KNOWN (docs/reliability.md row 9f, core-perf): the shoelace terms overflow to
-    // inf - inf = NaN; tolerated only where they can (some |coordinate| above 2^511)
-    assert!(
-        (not_nan(area) || big) && area.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less),
-        "area {area}"
-    );
+    assert!(area >= 0.0, "area {area}");
+    // the diameter is at least the longest edge, positive, never NaN (inf only beyond f64)
     let diam = p.diameter();
-    assert!(not_nan(diam) && diam >= 0.0, "diameter {diam}");
-    if diam == 0.0 || diam.is_infinite() {
-        // KNOWN (docs/reliability.md row 9f, core-perf): the diameter's squared distances
-        // under- or overflow; tolerated only where they must (every |coordinate| below
-        // 2^-511 or some above 2^511)
-        let m = vs
-            .iter()
-            .map(|q| q.x.abs().max(q.y.abs()))
-            .fold(0.0, f64::max);
-        let tiny = vs
-            .iter()
-            .map(|q| q.x.abs().max(q.y.abs()))
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            m < pow2(-511) || m > pow2(511) || tiny > pow2(511),
-            "diameter {diam} of a polygon within 2^-511..2^511"
-        );
-    }
+    assert!(diam > 0.0, "diameter {diam}");
     for i in 0..n {
         let l = p.edge_length(i);
         assert!(not_nan(l) && l > 0.0, "edge length {l} of edge {i}");
+        assert!(diam >= l * (1.0 - 1e-12), "diameter {diam} below edge {i}'s length {l}");
         assert!(p.input_index(i) < coords.len());
     }
     Ok(p)
