@@ -5,6 +5,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
 use numpy::PyArray1;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -193,17 +194,26 @@ fn analyze_batch<'py>(
             .enumerate()
             .filter_map(|(k, r)| r.error.map(|(_, class, msg)| (k, class, msg)))
             .collect();
-        d.set_item("n", PyArray1::from_vec(py, n))?;
-        d.set_item("convex", PyArray1::from_vec(py, convex))?;
-        d.set_item("seconds", PyArray1::from_vec(py, seconds))?;
-        d.set_item("verdict", PyArray1::from_vec(py, verdict))?;
-        d.set_item("cycle_offsets", PyArray1::from_vec(py, cycle_offsets))?;
-        d.set_item("cycle_edges", PyArray1::from_vec(py, cycle_edges))?;
-        d.set_item("rotation_per_lap", PyArray1::from_vec(py, rotation))?;
-        d.set_item("slack", PyArray1::from_vec(py, slack))?;
-        d.set_item("n_pairs", PyArray1::from_vec(py, n_pairs))?;
-        d.set_item("error_code", PyArray1::from_vec(py, code))?;
-        d.set_item("errors", errors)?;
+        d.set_item(intern!(py, "n"), PyArray1::from_vec(py, n))?;
+        d.set_item(intern!(py, "convex"), PyArray1::from_vec(py, convex))?;
+        d.set_item(intern!(py, "seconds"), PyArray1::from_vec(py, seconds))?;
+        d.set_item(intern!(py, "verdict"), PyArray1::from_vec(py, verdict))?;
+        d.set_item(
+            intern!(py, "cycle_offsets"),
+            PyArray1::from_vec(py, cycle_offsets),
+        )?;
+        d.set_item(
+            intern!(py, "cycle_edges"),
+            PyArray1::from_vec(py, cycle_edges),
+        )?;
+        d.set_item(
+            intern!(py, "rotation_per_lap"),
+            PyArray1::from_vec(py, rotation),
+        )?;
+        d.set_item(intern!(py, "slack"), PyArray1::from_vec(py, slack))?;
+        d.set_item(intern!(py, "n_pairs"), PyArray1::from_vec(py, n_pairs))?;
+        d.set_item(intern!(py, "error_code"), PyArray1::from_vec(py, code))?;
+        d.set_item(intern!(py, "errors"), errors)?;
         Ok(d)
     })
 }

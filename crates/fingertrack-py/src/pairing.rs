@@ -2,6 +2,7 @@
 //! `fingertrack.graph` turns them into a `networkx.Graph` when asked.
 
 use numpy::PyArray1;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -95,17 +96,29 @@ pub fn pairing_columns<'py>(
             length.push(or_nan(f2(q.length_interval)));
         }
         let d = PyDict::new(py);
-        d.set_item("i", PyArray1::from_vec(py, i))?;
-        d.set_item("j", PyArray1::from_vec(py, j))?;
-        d.set_item("adjacent", PyArray1::from_vec(py, adjacent))?;
-        d.set_item("parallel", PyArray1::from_vec(py, parallel))?;
-        d.set_item("strict", PyArray1::from_vec(py, strict))?;
-        d.set_item("apex", convert::pairs_to_array(py, &apex))?;
-        d.set_item("theta", PyArray1::from_vec(py, theta))?;
-        d.set_item("range_i", convert::pairs_to_array(py, &range_i))?;
-        d.set_item("range_j", convert::pairs_to_array(py, &range_j))?;
-        d.set_item("rho_interval", convert::pairs_to_array(py, &rho))?;
-        d.set_item("length_interval", convert::pairs_to_array(py, &length))?;
+        d.set_item(intern!(py, "i"), PyArray1::from_vec(py, i))?;
+        d.set_item(intern!(py, "j"), PyArray1::from_vec(py, j))?;
+        d.set_item(intern!(py, "adjacent"), PyArray1::from_vec(py, adjacent))?;
+        d.set_item(intern!(py, "parallel"), PyArray1::from_vec(py, parallel))?;
+        d.set_item(intern!(py, "strict"), PyArray1::from_vec(py, strict))?;
+        d.set_item(intern!(py, "apex"), convert::pairs_to_array(py, &apex))?;
+        d.set_item(intern!(py, "theta"), PyArray1::from_vec(py, theta))?;
+        d.set_item(
+            intern!(py, "range_i"),
+            convert::pairs_to_array(py, &range_i),
+        )?;
+        d.set_item(
+            intern!(py, "range_j"),
+            convert::pairs_to_array(py, &range_j),
+        )?;
+        d.set_item(
+            intern!(py, "rho_interval"),
+            convert::pairs_to_array(py, &rho),
+        )?;
+        d.set_item(
+            intern!(py, "length_interval"),
+            convert::pairs_to_array(py, &length),
+        )?;
         Ok(d)
     })
 }

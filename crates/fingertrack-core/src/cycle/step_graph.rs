@@ -433,7 +433,7 @@ pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
                 }
                 // in-node (k, j): its landing on line j is Pos(j,k) + sig_j rho
                 let k = nb.j as usize;
-                let Some(a) = find_node(&ordered, k, j) else {
+                let Some(a) = find_node(ordered, k, j) else {
                     continue;
                 };
                 let na = &nodes[a];
