@@ -666,6 +666,27 @@ def raw_analyze(core: Any) -> Any:
         return _fingertrack.analyze(core)
 
 
+def paired_difference(
+    a: str, b: str, g: dict[str, Any], *, number: int, pairs: int
+) -> tuple[float, float]:
+    """Median and lower quartile of ``time(a) - time(b)`` per call over `pairs` adjacent
+    pairs of `number` calls each: a slow spell of the shared machine that lasts longer than a
+    pair slows both sides alike, so the paired difference stays put where the minima of
+    separately timed calls do not."""
+    ta, tb = timeit.Timer(a, globals=g), timeit.Timer(b, globals=g)
+    diffs = []
+    for k in range(pairs):
+        if k % 2:  # alternate which goes first
+            da = ta.timeit(number)
+            db = tb.timeit(number)
+        else:
+            db = tb.timeit(number)
+            da = ta.timeit(number)
+        diffs.append((da - db) / number)
+    diffs.sort()
+    return statistics.median(diffs), diffs[len(diffs) // 4]
+
+
 def figure_overhead(rep: Report, cfg: Config) -> None:
     """6. Per-call overhead of ft.analyze(square) above the raw binding."""
     sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
@@ -720,8 +741,13 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         / squares
     )
     over_work = incl - work
-    over = wrapped - raw
-    over_incl = incl - raw - raw_poly
+    raw_stmt = cases[0][1]
+    raw_both = f"m.analyze(m.Polygon(sq, False){raw_stmt[len('m.analyze(core') :]}"
+    pairs = 100 if cfg.quick else 1000
+    over, over_q = paired_difference("ft.analyze(P)", raw_stmt, g, number=50, pairs=pairs)
+    over_incl, over_incl_q = paired_difference(
+        "ft.analyze(sq)", raw_both, g, number=50, pairs=pairs
+    )
     bases = [
         "",
         "raw analyze",
@@ -730,12 +756,12 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         "raw Polygon + raw analyze",
         "raw Polygon + raw analyze",
     ]
-    above = [
+    above = [  # differences of minima (the summary uses the paired medians below)
         float("nan"),
-        over,
+        wrapped - raw,
         float("nan"),
         poly - raw_poly,
-        over_incl,
+        incl - raw - raw_poly,
         incl_list - raw - raw_poly,
     ]
     rows = [
@@ -749,8 +775,10 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
         "",
         *table(["call", "min", "median", "compared with", "overhead"], rows),
         "",
-        f"Overhead of `ft.analyze(P)`: {fmt_time(over)}; of `ft.analyze(sq)` above the raw "
-        f"Polygon + raw analyze: {fmt_time(over_incl)}.",
+        f"Paired differences ({pairs} adjacent pairs of 50 calls each, alternating; median, "
+        "lower quartile in brackets): `ft.analyze(P)` above the raw analyze "
+        f"{fmt_time(over)} ({fmt_time(over_q)}); `ft.analyze(sq)` above `{raw_both}` "
+        f"{fmt_time(over_incl)} ({fmt_time(over_incl_q)}). The summary uses these medians.",
         "",
         f"The work itself, without per-call costs: `ft.analyze_batch` of {squares:,} squares "
         f"(validation and verdict, one worker) takes {fmt_time(work)} per square, so a call "
