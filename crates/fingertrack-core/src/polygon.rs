@@ -64,11 +64,13 @@ impl Polygon {
     /// assert_eq!(p.n(), 4);
     /// ```
     pub fn with_options(coords: &[[f64; 2]], opts: PolygonOptions) -> Result<Self> {
-        let mut finite = true;
-        for c in coords {
-            finite &= c[0].is_finite() & c[1].is_finite();
+        let mut n = coords.len();
+        if n >= 2 && coords[0] == coords[n - 1] {
+            n -= 1; // closing vertex (never equal when NaN)
         }
-        if !finite {
+        // one pass: the points, finiteness, scale, and the convex verdict
+        let scan = scan(&coords[..n]);
+        if !scan.finite {
             let (index, c) = coords
                 .iter()
                 .enumerate()
@@ -80,23 +82,23 @@ impl Polygon {
                 y: c[1],
             });
         }
-        let mut n = coords.len();
-        if n >= 2 && coords[0] == coords[n - 1] {
-            n -= 1; // closing vertex
-        }
-        let pts: Vec<Point> = coords[..n].iter().map(|c| Point::new(c[0], c[1])).collect();
-        if n >= 3 {
-            if let Some(ccw) = strictly_convex_turning_once(&pts) {
-                // one pass of exact orientation tests proved a strictly convex, simple
-                // polygon (so its vertices are distinct and no angle is straight)
-                let (vertices, input_edge) = if ccw {
-                    (pts, InputEdges::Identity)
-                } else {
-                    let v: Vec<Point> = (0..n).map(|i| pts[(n - i) % n]).collect();
-                    (v, InputEdges::Reversed)
-                };
-                return Ok(Self::finish(vertices, !ccw, input_edge, true));
-            }
+        let pts = scan.points;
+        if let Some(ccw) = scan.convex_ccw {
+            // one pass of exact orientation tests proved a strictly convex, simple polygon
+            // (so its vertices are distinct and no angle is straight)
+            let (vertices, input_edge) = if ccw {
+                (pts, InputEdges::Identity)
+            } else {
+                let v: Vec<Point> = (0..n).map(|i| pts[(n - i) % n]).collect();
+                (v, InputEdges::Reversed)
+            };
+            return Ok(Polygon {
+                vertices,
+                input_reversed: !ccw,
+                input_edge,
+                convex: true,
+                well_scaled: scan.well_scaled,
+            });
         }
         Self::validate_general(pts, opts)
     }
@@ -389,28 +391,60 @@ enum InputEdges {
     Explicit(Vec<usize>),
 }
 
-/// One pass over the vertices: `Some(ccw)` when every turn is strictly left (or every turn
+/// What one pass over the input coordinates finds ([`scan`]).
+struct Scan {
+    points: Vec<Point>,
+    finite: bool,
+    well_scaled: bool,
+    /// `Some(ccw)`: strictly convex and simple, see [`scan`].
+    convex_ccw: Option<bool>,
+}
+
+/// One pass over the input: the points, whether every coordinate is finite and well scaled
+/// ([`WELL_SCALED_RANGE`]), and `Some(ccw)` when every turn is strictly left (or every turn
 /// strictly right) and the edge directions turn exactly once around, decided exactly; such a
 /// closed polygon is strictly convex and simple (its edge directions are strictly monotone
 /// over one revolution), so its vertices are distinct and no angle is straight. `None`
-/// otherwise (the general validation then decides).
+/// otherwise, and for fewer than 3 points (the general validation then decides); the verdict
+/// is meaningless when some coordinate is not finite.
 ///
 /// The turning is counted as the crossings of direction angle 0, with half 0 = `[0, pi)`
 /// and half 1 = `[pi, 2 pi)` from the exact signs of coordinate differences: each turn of a
 /// one-signed polygon is below `pi`, so the direction crosses angle 0 exactly when it passes
 /// from half 1 to half 0 (left turns) or from half 0 to half 1 (right turns).
-fn strictly_convex_turning_once(pts: &[Point]) -> Option<bool> {
-    let n = pts.len();
+fn scan(coords: &[[f64; 2]]) -> Scan {
+    let n = coords.len();
+    let (lo, hi) = WELL_SCALED_RANGE;
+    let scaled = |x: f64| x == 0.0 || (lo..=hi).contains(&x.abs());
+    let mut points = Vec::with_capacity(n);
+    if n < 3 {
+        let mut finite = true;
+        for c in coords {
+            finite &= c[0].is_finite() & c[1].is_finite();
+            points.push(Point::new(c[0], c[1]));
+        }
+        return Scan {
+            points,
+            finite,
+            well_scaled: false,
+            convex_ccw: None,
+        };
+    }
     let half = |p: &Point, q: &Point| {
         let (dx, dy) = (q.x - p.x, q.y - p.y);
         !(dy > 0.0 || (dy == 0.0 && dx > 0.0))
     };
+    let pt = |c: &[f64; 2]| Point::new(c[0], c[1]);
     let (mut left, mut right, mut up, mut down) = (0usize, 0usize, 0usize, 0usize);
-    let mut prev = pts[n - 1];
-    let mut cur = pts[0];
+    let (mut finite, mut well_scaled) = (true, true);
+    let mut prev = pt(&coords[n - 1]);
+    let mut cur = pt(&coords[0]);
     let mut h_prev = half(&prev, &cur);
     for k in 0..n {
-        let next = pts[if k + 1 == n { 0 } else { k + 1 }];
+        let next = pt(&coords[if k + 1 == n { 0 } else { k + 1 }]);
+        points.push(cur);
+        finite &= cur.x.is_finite() & cur.y.is_finite();
+        well_scaled &= scaled(cur.x) & scaled(cur.y);
         let o = orient(&prev, &cur, &next);
         left += (o > 0) as usize;
         right += (o < 0) as usize;
@@ -421,12 +455,20 @@ fn strictly_convex_turning_once(pts: &[Point]) -> Option<bool> {
         prev = cur;
         cur = next;
     }
-    if left == n && up == 1 {
+    let convex_ccw = if !finite {
+        None
+    } else if left == n && up == 1 {
         Some(true)
     } else if right == n && down == 1 {
         Some(false)
     } else {
         None
+    };
+    Scan {
+        points,
+        finite,
+        well_scaled,
+        convex_ccw,
     }
 }
 
