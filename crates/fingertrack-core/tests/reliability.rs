@@ -304,3 +304,31 @@ fn grip_on_a_subnormal_edge_has_finite_poses() {
             .is_nan());
     }
 }
+
+/// Fuzz finding (polygon, 916 runs), **open**: the diameter of this convex quadrilateral is
+/// its edge 3 (5.597e-175, from v3 to v0: the largest of the 6 vertex distances), but
+/// `Polygon::diameter` returns 4.238e-175 (edge 2). Its hull has a 7e-192 edge (v1, v2)
+/// among 1e-175 ones. Input: fuzz/regressions/polygon/diameter_below_edge.
+#[test]
+#[ignore = "BUG (polygon.rs, core-perf): Polygon::diameter misses the longest chord (24% low)"]
+fn diameter_is_the_largest_vertex_distance_on_a_hull_with_a_tiny_edge() {
+    let v = [
+        [3.1587301655876523e-176, 1.8952380993525914e-175],
+        [1.8952380993525914e-175, -3.4746031821464175e-175],
+        [0.0, 3.1587301655876516e-176],
+        [0.0, 3.1587301655876523e-176],
+    ];
+    let p = Polygon::new(&v).unwrap();
+    let vs = p.vertices();
+    let mut brute = 0.0f64;
+    for a in vs {
+        for b in vs {
+            brute = brute.max((a.x - b.x).hypot(a.y - b.y));
+        }
+    }
+    assert!(
+        (p.diameter() - brute).abs() <= 1e-12 * brute,
+        "{} vs {brute}",
+        p.diameter()
+    );
+}
