@@ -290,11 +290,24 @@ pub fn scale_pow2(x: f64, k: i32) -> f64 {
     x * f64::from_bits(((1023 + k) as u64) << 52)
 }
 
+/// The binary exponent `e` of a positive finite `x = f 2^e`, `f` in `[1, 2)` (subnormals
+/// included).
+fn exponent(x: f64) -> i32 {
+    let bits = x.to_bits();
+    if (bits >> 52) == 0 {
+        -1074 + (63 - bits.leading_zeros() as i32)
+    } else {
+        ((bits >> 52) as i32) - 1023
+    }
+}
+
 /// An exactly rescaled copy of a polygon that is not [`Polygon::is_well_scaled`]: every
 /// coordinate multiplied by the power of two `2^k` that brings the largest coordinate
-/// magnitude into `[1, 2)`, and `k`; `None` when `p` is well scaled already or when the
-/// scaling would not be exact (a coordinate would underflow: a polygon spanning more than
-/// about `2^1000` in magnitudes).
+/// magnitude into `[1, 2)`, and `k`. For a polygon whose nonzero magnitudes span more than
+/// the normal range from there (more than about `2^1022`), `k` is instead the smallest
+/// scaling that keeps the smallest magnitude normal (exact), bounded by overflow. `None`
+/// when `p` is well scaled already, when no scaling helps (`k = 0`), or when the scaling
+/// would not be exact.
 ///
 /// Multiplying by a power of two is exact barring underflow and overflow, and every
 /// decision of the analysis (orientation, pairability, compatibility, feasibility) is
@@ -318,21 +331,28 @@ pub fn rescaled(p: &Polygon) -> Option<(Polygon, i32)> {
     if p.is_well_scaled() {
         return None;
     }
-    let m = p
-        .vertices()
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+    // the largest and the smallest nonzero coordinate magnitudes
+    let (mut m, mut small) = (0.0f64, f64::INFINITY);
+    for v in p.vertices() {
+        for x in [v.x.abs(), v.y.abs()] {
+            m = m.max(x);
+            if x > 0.0 {
+                small = small.min(x);
+            }
+        }
+    }
     if !(m > 0.0 && m.is_finite()) {
         return None;
     }
-    // m = f * 2^e with f in [1, 2): e from the exponent bits (subnormals: from the top bit)
-    let bits = m.to_bits();
-    let e = if (bits >> 52) == 0 {
-        -1074 + (63 - bits.leading_zeros() as i32)
-    } else {
-        ((bits >> 52) as i32) - 1023
-    };
-    let k = -e;
+    // k brings m to [1, 2), unless the smallest magnitude would then leave the normal
+    // range (and lose bits): then k is the smallest scaling that keeps it normal, and at
+    // most the largest that keeps m finite (the round trip below checks exactness anyway)
+    let k = (-exponent(m))
+        .max(-1022 - exponent(small))
+        .min(1023 - exponent(m));
+    if k == 0 {
+        return None;
+    }
     let mut coords = Vec::with_capacity(p.n());
     for v in p.vertices() {
         let (x, y) = (scale_pow2(v.x, k), scale_pow2(v.y, k));

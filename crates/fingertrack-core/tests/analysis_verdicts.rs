@@ -429,7 +429,33 @@ fn extreme_scales_keep_the_slack_and_every_length() {
     let tiny = Polygon::new(&[[0.0, 0.0], [6e-322, 0.0], [2e-322, 5e-322]]).unwrap();
     let (q, _) = fingertrack_core::analysis::rescaled(&tiny).unwrap();
     assert!(q.is_well_scaled());
-    // magnitudes spanning more than the f64 range cannot be rescaled exactly
+    // magnitudes spanning more than the normal range from 1: the smallest is kept normal
+    // (1e-300 = 1.19 * 2^-997 -> 2^-1022), the largest comes as close to 1 as that allows
     let wide = Polygon::new(&[[0.0, 0.0], [1e300, 0.0], [1e-300, 1e300]]).unwrap();
-    assert!(fingertrack_core::analysis::rescaled(&wide).is_none());
+    let (q, k) = fingertrack_core::analysis::rescaled(&wide).unwrap();
+    assert_eq!(k, -25);
+    assert_eq!(q.vertices()[2].x, 1e-300 / 2f64.powi(25));
+    // the junk suite's triangle (1.7e308 and 2.3e-107): its certificate is finite
+    let junk = Polygon::new(&[
+        [6.86707959e16, 1.98141727e291],
+        [1.7e308, 0.0],
+        [0.0, 2.32898657e-107],
+    ])
+    .unwrap();
+    let a = analyze(&junk, &AnalysisOptions::default()).unwrap();
+    let c = a.cycle.unwrap();
+    for s in &c.schedule {
+        for q in [
+            s.fixed[0].point,
+            s.fixed[1].point,
+            s.tracker.point,
+            s.place.point,
+        ] {
+            assert!(!q.x.is_nan() && !q.y.is_nan(), "{c:?}");
+        }
+    }
+    assert!(c
+        .grip_centres
+        .iter()
+        .all(|g| g.x.is_finite() && g.y.is_finite()));
 }
