@@ -278,7 +278,8 @@ fn read_pass(v: &[[f64; 2]]) -> f64 {
 
 /// SPEC 12 report: `Polygon::new`, `strict_pairs` and `analyze` as ratios to one read pass
 /// over the coordinates, measured in the same run (best of several), and the growth exponent
-/// between consecutive sizes. `FINGERTRACK_TIMING_MAX_N` sets the top size (default 10^6).
+/// between consecutive sizes. `FINGERTRACK_TIMING_MAX_N` sets the top size (default 10^6),
+/// `FINGERTRACK_TIMING_FAMILIES` the families (default `random,arc,pizza`).
 /// Run with `RAYON_NUM_THREADS=1` for single-core figures.
 #[test]
 #[ignore]
@@ -291,7 +292,9 @@ fn timing_analyze() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
     println!("threads: {}", rayon::current_num_threads());
-    for family in ["random", "arc", "pizza"] {
+    let families =
+        std::env::var("FINGERTRACK_TIMING_FAMILIES").unwrap_or_else(|_| "random,arc,pizza".into());
+    for family in families.split(',') {
         let mut prev: Option<(usize, f64)> = None;
         let mut n = 1_000usize;
         while n <= top {

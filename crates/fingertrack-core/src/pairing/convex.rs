@@ -512,6 +512,8 @@ fn literal_pairs_chunked<T: Send>(
     let chunk = |c: usize| -> Vec<T> {
         let mut out = Vec::new();
         let end = ((c + 1) * size).min(n);
+        // the long queries' pairs are sorted by i: one binary search per chunk, then a cursor
+        let mut cursor = long.partition_point(|x| (x.0 as usize) < c * size);
         for i in c * size..end {
             if i + 1 < n {
                 if let Some(t) = adjacent(i, i + 1) {
@@ -522,12 +524,14 @@ fn literal_pairs_chunked<T: Send>(
             if l <= h && i + l < n {
                 let (first, last) = (i + l, (i + h).min(n - 1));
                 if last - first >= SCAN_LIMIT {
-                    let from = long.partition_point(|x| (x.0 as usize) < i);
-                    let to = long.partition_point(|x| (x.0 as usize) <= i);
-                    for &(_, j) in &long[from..to] {
-                        if let Some(t) = keep(i, j as usize) {
+                    while cursor < long.len() && (long[cursor].0 as usize) < i {
+                        cursor += 1;
+                    }
+                    while cursor < long.len() && long[cursor].0 as usize == i {
+                        if let Some(t) = keep(i, long[cursor].1 as usize) {
                             out.push(t);
                         }
+                        cursor += 1;
                     }
                 } else {
                     // i < j is in the wrapped part of R'_j
