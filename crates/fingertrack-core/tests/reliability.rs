@@ -332,3 +332,26 @@ fn diameter_is_the_largest_vertex_distance_on_a_hull_with_a_tiny_edge() {
         p.diameter()
     );
 }
+
+/// Junk-suite finding (hypothesis, thorough profile), **open**: the acute triangle
+/// (0,0), (0,1), (1.99584031e292, 5e-324) is rotatable, but its certificate has a grip
+/// centre `(-inf, inf)` on the long edge (a point of a closed edge, so finite) and NaN
+/// schedule points. Input: fuzz/regressions/cycle/grip_centre_overflow.
+#[test]
+#[ignore = "BUG (cycle/**, batch-perf): a certified grip centre overflows to (-inf, inf) and \
+            the schedule points are NaN on a triangle with a 2e292 edge"]
+fn certificate_of_a_long_triangle_is_finite() {
+    let p = Polygon::new(&[[0.0, 0.0], [0.0, 1.0], [1.99584031e292, 5e-324]]).unwrap();
+    let cycles = fingertrack_core::cycle::find_robust_cycles(&p, 9).unwrap();
+    assert!(!cycles.is_empty());
+    for c in &cycles {
+        for g in &c.grip_centres {
+            assert!(g.x.is_finite() && g.y.is_finite(), "{:?}", c.grip_centres);
+        }
+        for s in &c.schedule {
+            for q in s.fixed.iter().chain([&s.tracker, &s.place]) {
+                assert!(q.point.x.is_finite() && q.point.y.is_finite(), "{s:?}");
+            }
+        }
+    }
+}
