@@ -315,7 +315,7 @@ impl Polygon {
     ///
     /// Scale-safe: the hull is translated to its bounding box corner and scaled by a power of
     /// two to unit size before the calipers (no overflow near `f64::MAX`, no underflow near
-    /// `1e-160`); distances are `hypot`s scaled back.
+    /// `1e-160`); the largest squared distance there is rooted and scaled back.
     ///
     /// # Examples
     /// ```
@@ -365,7 +365,8 @@ impl Polygon {
         let mut j = 1;
         let area2 =
             |a: &Point, b: &Point, c: &Point| ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
-        let dist = |a: &Point, b: &Point| (b.x - a.x).hypot(b.y - a.y);
+        // squared distances are safe in the unit-sized frame (at most 8, no overflow)
+        let dist2 = |a: &Point, b: &Point| (b.x - a.x).powi(2) + (b.y - a.y).powi(2);
         for i in 0..h {
             let a = &hull[i];
             let b = &hull[(i + 1) % h];
@@ -374,9 +375,9 @@ impl Polygon {
                 j += 1;
                 steps += 1;
             }
-            best = best.max(dist(&hull[j % h], a)).max(dist(&hull[j % h], b));
+            best = best.max(dist2(&hull[j % h], a)).max(dist2(&hull[j % h], b));
         }
-        mul_pow2(best, k - pre)
+        mul_pow2(best.sqrt(), k - pre)
     }
 }
 
