@@ -129,8 +129,14 @@ def _real_array(x: Any, what: str) -> NDArray[np.float64]:
             )
     elif isinstance(x, (list, tuple)):
         for v in x:
-            if v is None or isinstance(v, (str, bytes, complex, np.complexfloating)):
+            if isinstance(v, (list, tuple, np.ndarray)):
+                continue  # nested: numpy decides (ragged or not)
+            if not isinstance(v, (int, float, np.integer, np.floating)):
                 raise InvalidInputTypeError(f"{what} must hold real numbers, got {v!r}")
+    elif not isinstance(x, (int, float, np.integer, np.floating)) and not (
+        hasattr(x, "__len__") or hasattr(x, "__array__")
+    ):
+        raise InvalidInputTypeError(f"{what} must hold real numbers, got {x!r}")
     try:
         return np.asarray(x, dtype=np.float64)
     except TypeError as e:
