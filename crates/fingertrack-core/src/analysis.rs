@@ -301,11 +301,16 @@ fn exponent(x: f64) -> i32 {
     }
 }
 
+/// Largest binary exponent [`rescaled`] gives a coordinate magnitude: `2^1000` leaves the
+/// metric formulas a factor `2^23` of room below `f64::MAX`.
+const HEADROOM_EXPONENT: i32 = 1000;
+
 /// An exactly rescaled copy of a polygon that is not [`Polygon::is_well_scaled`]: every
 /// coordinate multiplied by the power of two `2^k` that brings the largest coordinate
 /// magnitude into `[1, 2)`, and `k`. For a polygon whose nonzero magnitudes span more than
 /// the normal range from there (more than about `2^1022`), `k` is instead the smallest
-/// scaling that keeps the smallest magnitude normal (exact), bounded by overflow. `None`
+/// scaling that keeps the smallest magnitude normal (exact), bounded so that the largest
+/// stays below `2^1000`. `None`
 /// when `p` is well scaled already, when no scaling helps (`k = 0`), or when the scaling
 /// would not be exact.
 ///
@@ -346,10 +351,12 @@ pub fn rescaled(p: &Polygon) -> Option<(Polygon, i32)> {
     }
     // k brings m to [1, 2), unless the smallest magnitude would then leave the normal
     // range (and lose bits): then k is the smallest scaling that keeps it normal, and at
-    // most the largest that keeps m finite (the round trip below checks exactness anyway)
+    // most the largest that keeps m below 2^HEADROOM_EXPONENT, so that the metric
+    // formulas (doubled forms, sums of a few lengths) stay finite (the round trip below
+    // checks exactness anyway)
     let k = (-exponent(m))
         .max(-1022 - exponent(small))
-        .min(1023 - exponent(m));
+        .min(HEADROOM_EXPONENT - exponent(m));
     if k == 0 {
         return None;
     }
