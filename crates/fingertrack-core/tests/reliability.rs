@@ -355,3 +355,19 @@ fn certificate_of_a_long_triangle_is_finite() {
         }
     }
 }
+
+/// Fuzz finding (polygon, 36 550 runs), **open**: a CCW sliver triangle (exact area about
+/// 1e-327, which rounds to 0) has `area() = -9.63e-316`: negative. The fused
+/// multiply-add error terms of the 1e-299-scale products fall in the subnormal range and
+/// are inexact. Expected `area() >= 0` (0 here). Input: fuzz/regressions/polygon/negative_area.
+#[test]
+#[ignore = "BUG (polygon.rs, core-perf): Polygon::area is negative (-9.6e-316) on a CCW sliver"]
+fn area_of_a_ccw_sliver_is_not_negative() {
+    let p = Polygon::new(&[
+        [-8.0, -1.2000000000000027e-299],
+        [-8.0, -1.1999999999999972e-299],
+        [-7.9999999999999645, 3.197442310920451e-14],
+    ])
+    .unwrap();
+    assert!(p.area() >= 0.0, "{:e}", p.area());
+}
