@@ -49,11 +49,20 @@ impl Grip {
             }
             let s = self.sign_of(Query::Rate(role.which()));
             let e = self.edge_of(role);
-            // the unit direction: only the ratio of the two terms matters, and the products
-            // with the raw edge vector overflow at coordinates near 1e160 (NaN angles)
-            let d = super::unit(&self.dir(e));
-            // det(G - V, d) = det(G - F, d): small and accurate even for a far apex
-            let rate = crate::geometry::det(&(self.centre() - self.contact0(role)), &d);
+            // det(G - V, d) = det(G - F, d): small and accurate even for a far apex; with
+            // the unit direction where the raw products over- or underflow (near 1e160: NaN;
+            // near 2^-1000: 0; only the ratio of the two terms matters)
+            let raw = self.dir(e);
+            let gf = self.centre() - self.contact0(role);
+            let (d, rate) = {
+                let r = crate::geometry::det(&gf, &raw);
+                if r.is_normal() && w0.dot(&raw).is_normal() {
+                    (raw, r)
+                } else {
+                    let u = super::unit(&raw);
+                    (u, crate::geometry::det(&gf, &u))
+                }
+            };
             // the unsigned angle from G - V to the line of d, towards +d or towards -d; each
             // is an atan2 of its own (pi - atan2(y, x) = atan2(y, -x): no cancellation for
             // the tiny turns about the far apex of nearly parallel edges)
