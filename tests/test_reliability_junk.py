@@ -464,14 +464,9 @@ def test_plot_draw_bad_option_types_are_typed(plt: Any, kw: dict[str, Any]) -> N
         plt.close("all")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG (cycle/**, batch-perf; found by test_junk.py's thorough profile): the "
-    "certificate of the acute triangle (0,0), (0,1), (1.99584031e292, 5e-324) has a grip "
-    "centre (-inf, inf) and NaN schedule points; expected finite points (they lie on the "
-    "closed edges)",
-)
 def test_certificate_of_a_long_triangle_is_finite() -> None:
+    """Found by test_junk.py's thorough profile, fixed by batch-perf in d9b391b: the grip
+    centre was (-inf, inf) and the schedule points NaN."""
     c = ft.find_robust_cycle([[0.0, 0.0], [0.0, 1.0], [1.99584031e292, 5e-324]])
     assert c is not None
     _no_nan(c.to_dict())

@@ -333,13 +333,11 @@ fn diameter_is_the_largest_vertex_distance_on_a_hull_with_a_tiny_edge() {
     );
 }
 
-/// Junk-suite finding (hypothesis, thorough profile), **open**: the acute triangle
-/// (0,0), (0,1), (1.99584031e292, 5e-324) is rotatable, but its certificate has a grip
-/// centre `(-inf, inf)` on the long edge (a point of a closed edge, so finite) and NaN
-/// schedule points. Input: fuzz/regressions/cycle/grip_centre_overflow.
+/// Junk-suite finding (hypothesis, thorough profile), fixed by batch-perf in d9b391b: the
+/// acute triangle (0,0), (0,1), (1.99584031e292, 5e-324) is rotatable, and its certificate
+/// had a grip centre `(-inf, inf)` on the long edge and NaN schedule points. Input:
+/// fuzz/corpus/cycle/regress_long_triangle_certificate.
 #[test]
-#[ignore = "BUG (cycle/**, batch-perf): a certified grip centre overflows to (-inf, inf) and \
-            the schedule points are NaN on a triangle with a 2e292 edge"]
 fn certificate_of_a_long_triangle_is_finite() {
     let p = Polygon::new(&[[0.0, 0.0], [0.0, 1.0], [1.99584031e292, 5e-324]]).unwrap();
     let cycles = fingertrack_core::cycle::find_robust_cycles(&p, 9).unwrap();
