@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{Point, Vector};
-use crate::predicates::{dot_sign, lex_cmp, orient, segments_intersect};
+use crate::predicates::{cross_sign, dot_sign, lex_cmp, orient, segments_intersect};
 
 /// Options of [`Polygon::with_options`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -307,7 +307,13 @@ impl Polygon {
             sum.add(-qe);
             prev = cur;
         }
-        mul_pow2(0.5 * sum.value(), kx + ky)
+        let area = mul_pow2(0.5 * sum.value(), kx + ky);
+        if area > 0.0 {
+            return area;
+        }
+        // the polygon is CCW, so the exact area is positive: a value <= 0 comes from error
+        // terms that fell into the subnormal range; evaluate the shoelace exactly instead
+        exact_area(&self.vertices)
     }
 
     /// Diameter: the largest distance between two vertices (rotating calipers on the
@@ -352,7 +358,7 @@ impl Polygon {
         let span =
             (mul_pow2(x1, pre) - mul_pow2(x0, pre)).max(mul_pow2(y1, pre) - mul_pow2(y0, pre));
         let k = pow2_exponent(span);
-        let hull: Vec<Point> = hull
+        let unit: Vec<Point> = hull
             .iter()
             .map(|q| {
                 Point::new(
@@ -363,19 +369,27 @@ impl Polygon {
             .collect();
         let mut best = 0.0f64;
         let mut j = 1;
-        let area2 =
-            |a: &Point, b: &Point, c: &Point| ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
         // squared distances are safe in the unit-sized frame (at most 8, no overflow)
         let dist2 = |a: &Point, b: &Point| (b.x - a.x).powi(2) + (b.y - a.y).powi(2);
         for i in 0..h {
-            let a = &hull[i];
-            let b = &hull[(i + 1) % h];
+            let (a, b) = (&hull[i], &hull[(i + 1) % h]);
+            // rotating calipers: advance j while hull[j + 1] is farther from line ab than
+            // hull[j], i.e. det(b - a, hull[j + 1] - hull[j]) > 0, decided exactly on the
+            // input coordinates (an f64 area comparison stops early on tiny hull edges)
             let mut steps = 0;
-            while steps < h && area2(a, b, &hull[(j + 1) % h]) > area2(a, b, &hull[j % h]) {
+            let mut turn = cross_sign(a, b, &hull[j % h], &hull[(j + 1) % h]);
+            while steps < h && turn > 0 {
                 j += 1;
                 steps += 1;
+                turn = cross_sign(a, b, &hull[j % h], &hull[(j + 1) % h]);
             }
-            best = best.max(dist2(&hull[j % h], a)).max(dist2(&hull[j % h], b));
+            let (ua, ub, uj) = (&unit[i], &unit[(i + 1) % h], &unit[j % h]);
+            best = best.max(dist2(uj, ua)).max(dist2(uj, ub));
+            if turn == 0 {
+                // an edge parallel to ab: its far end is antipodal to a and b too
+                let uk = &unit[(j + 1) % h];
+                best = best.max(dist2(uk, ua)).max(dist2(uk, ub));
+            }
         }
         mul_pow2(best.sqrt(), k - pre)
     }
@@ -521,6 +535,24 @@ impl Neumaier {
     fn value(&self) -> f64 {
         self.sum + self.comp
     }
+}
+
+/// The shoelace area evaluated exactly in rationals, rounded to f64 once (0 only when the
+/// exact area is below half the smallest subnormal).
+fn exact_area(vertices: &[Point]) -> f64 {
+    use crate::numeric::rational_from_f64;
+    use num_traits::ToPrimitive;
+    let n = vertices.len();
+    let mut sum = crate::numeric::Rational::from_integer(0.into());
+    for i in 0..n {
+        let (a, b) = (&vertices[i], &vertices[(i + 1) % n]);
+        sum += rational_from_f64(a.x) * rational_from_f64(b.y)
+            - rational_from_f64(b.x) * rational_from_f64(a.y);
+    }
+    (sum / crate::numeric::Rational::from_integer(2.into()))
+        .to_f64()
+        .unwrap_or(0.0)
+        .max(0.0)
 }
 
 /// Andrew's monotone chain (exact orientation), counter-clockwise, no collinear points.

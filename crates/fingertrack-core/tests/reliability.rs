@@ -305,12 +305,11 @@ fn grip_on_a_subnormal_edge_has_finite_poses() {
     }
 }
 
-/// Fuzz finding (polygon, 916 runs), **open**: the diameter of this convex quadrilateral is
+/// Fuzz finding (polygon, 916 runs), fixed (exact caliper advance): the diameter of this convex quadrilateral is
 /// its edge 3 (5.597e-175, from v3 to v0: the largest of the 6 vertex distances), but
 /// `Polygon::diameter` returns 4.238e-175 (edge 2). Its hull has a 7e-192 edge (v1, v2)
 /// among 1e-175 ones. Input: fuzz/regressions/polygon/diameter_below_edge.
 #[test]
-#[ignore = "BUG (polygon.rs, core-perf): Polygon::diameter misses the longest chord (24% low)"]
 fn diameter_is_the_largest_vertex_distance_on_a_hull_with_a_tiny_edge() {
     let v = [
         [3.1587301655876523e-176, 1.8952380993525914e-175],
@@ -354,12 +353,11 @@ fn certificate_of_a_long_triangle_is_finite() {
     }
 }
 
-/// Fuzz finding (polygon, 36 550 runs), **open**: a CCW sliver triangle (exact area about
+/// Fuzz finding (polygon, 36 550 runs), fixed (exact fallback): a CCW sliver triangle (exact area about
 /// 1e-327, which rounds to 0) has `area() = -9.63e-316`: negative. The fused
 /// multiply-add error terms of the 1e-299-scale products fall in the subnormal range and
 /// are inexact. Expected `area() >= 0` (0 here). Input: fuzz/regressions/polygon/negative_area.
 #[test]
-#[ignore = "BUG (polygon.rs, core-perf): Polygon::area is negative (-9.6e-316) on a CCW sliver"]
 fn area_of_a_ccw_sliver_is_not_negative() {
     let p = Polygon::new(&[
         [-8.0, -1.2000000000000027e-299],
