@@ -617,7 +617,10 @@ fn graph_records_match_pair_of() {
 fn convex_fast_paths_equal_brute_force_at_extreme_scales() {
     let mut r = SplitMix64::new(17);
     let mut checked = 0;
-    for (k, e) in [-1060i32, -600, -320, 320, 600, 900].into_iter().enumerate() {
+    for (k, e) in [-1060i32, -600, -320, 320, 600, 900]
+        .into_iter()
+        .enumerate()
+    {
         let s = 2f64.powi(e / 2) * 2f64.powi(e - e / 2);
         for seed in 0..12u64 {
             let v = if seed % 2 == 0 {
@@ -635,7 +638,11 @@ fn convex_fast_paths_equal_brute_force_at_extreme_scales() {
             }
             assert!(!p.is_well_scaled());
             assert_eq!(strict_pairs(&p).unwrap(), brute_strict(&p), "2^{e} {w:?}");
-            assert_eq!(literal_pairs_convex(&p).unwrap(), brute_literal(&p), "2^{e}");
+            assert_eq!(
+                literal_pairs_convex(&p).unwrap(),
+                brute_literal(&p),
+                "2^{e}"
+            );
             checked += 1;
         }
     }
