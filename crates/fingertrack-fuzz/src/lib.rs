@@ -35,10 +35,10 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 /// A known defect of `Polygon::diameter` (see `check_polygon`), tolerated while true.
-pub const KNOWN_DIAMETER_BUG: bool = true;
+pub const KNOWN_DIAMETER_BUG: bool = false;
 
 /// A known defect of `Polygon::area` (see `check_polygon`), tolerated while true.
-pub const KNOWN_AREA_SIGN_BUG: bool = true;
+pub const KNOWN_AREA_SIGN_BUG: bool = false;
 
 /// Special doubles the decoder picks from.
 pub const SPECIAL: [f64; 24] = [
