@@ -399,6 +399,12 @@ def test_pose_agrees_with_world_solver(spec: Any, phis: list[float]) -> None:
 @given(grips(st.one_of(triangles(100), obtuse_triangles(100), convex_polygons(3, 6))))
 def test_limits_and_blocks_agree_with_world_root_find(spec: Any) -> None:
     P, fixed, k = spec
+    # the numerical world solver is ill-conditioned when the fixed edges are nearly
+    # parallel (the apex far away: a singular Jacobian, block angles of 1e-16 it cannot
+    # resolve); the library's exact answers there are covered by the exact grip tests
+    (a0, b0), (a1, b1) = P.edge(fixed[0][0]), P.edge(fixed[1][0])
+    d0, d1 = b0 - a0, b1 - a1
+    assume(abs(d0[0] * d1[1] - d0[1] * d1[0]) > 1e-3 * np.linalg.norm(d0) * np.linalg.norm(d1))
     g = ft.Grip(P, fixed=fixed, tracker=k)
     w = World(P, fixed, k)
     for d, sign in (("ccw", 1.0), ("cw", -1.0)):
