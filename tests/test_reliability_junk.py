@@ -445,12 +445,6 @@ def test_protocols_junk(
     call(pr.force_closure, P, [(0, start), (1, (0.5, 0.5)), (2, start)])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG (plot.py, plot's file): ft.plot.draw(T, step='a') raises a plain TypeError "
-    "('<=' between int and str), step=None the same, step=0.5 an IndexError, width_max='w' a "
-    "plain TypeError; expected InvalidInputTypeError / InvalidInputError naming the option",
-)
 @pytest.mark.parametrize(
     "kw", [{"step": "a"}, {"step": None}, {"step": 0.5}, {"width_max": "w"}], ids=repr
 )

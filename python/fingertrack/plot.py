@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack.analysis import Analysis, RobustCycle, analyze
-from fingertrack.errors import FingertrackError, InvalidInputError
+from fingertrack.errors import FingertrackError, InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, as_polygon, edge_shadows, extended_shadow_polygon
 from fingertrack.graph import pairing_graph
 from fingertrack.grip import Grip
@@ -304,7 +304,7 @@ def draw(
     Raises
     ------
     InvalidInputError
-        A bad `shadows` or `step`.
+        A bad `shadows`, `step` or `width_max` (`InvalidInputTypeError` for a non-number).
 
     Examples
     --------
@@ -323,6 +323,13 @@ def draw(
     from matplotlib.patches import Polygon as PolygonPatch
 
     P = as_polygon(P)
+    if isinstance(step, bool) or not isinstance(step, (int, np.integer)):
+        raise InvalidInputTypeError(f"step must be an integer, got {step!r}")
+    if width_max is not None:
+        if isinstance(width_max, bool) or not isinstance(width_max, (int, float, np.number)):
+            raise InvalidInputTypeError(f"width_max must be a number or None, got {width_max!r}")
+        if not (math.isfinite(float(width_max)) and float(width_max) > 0):
+            raise InvalidInputError(f"width_max must be finite and positive, got {width_max!r}")
     need = pairs or cycle or title is None or shadows == "cycle"
     a = analysis if analysis is not None or not need else analyze(P)
     c = a.cycle if a is not None else None
