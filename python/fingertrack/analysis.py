@@ -385,6 +385,8 @@ class Analysis:
     """
 
     __slots__ = ("_cost", "_cycle", "_d", "_graph", "_step_graph", "max_length", "polygon")
+    _cost: dict[str, Any]
+    _cycle: RobustCycle | None
 
     def __init__(self, polygon: Polygon, d: dict[str, Any], max_length: int) -> None:
         self.polygon = polygon
@@ -428,20 +430,20 @@ class Analysis:
         """The certificate (a :class:`RobustCycle`) when rotatable, else None; built on first
         access."""
         try:
-            return self._cycle  # type: ignore[no-any-return]
+            return self._cycle
         except AttributeError:
             c = self._d["cycle"]
             self._cycle = None if c is None else RobustCycle._from_core(c)
-            return self._cycle  # type: ignore[no-any-return]
+            return self._cycle
 
     @property
     def cost(self) -> dict[str, Any]:
         """What the decision really cost (a new dict on first access, then the same one)."""
         try:
-            return self._cost  # type: ignore[no-any-return]
+            return self._cost
         except AttributeError:
             self._cost = dict(self._d["cost"])
-            return self._cost  # type: ignore[no-any-return]
+            return self._cost
 
     @property
     def graph(self) -> nx.Graph:
