@@ -30,7 +30,7 @@ fn open_polygon() {
 }
 
 #[test]
-#[ignore = "open: a NaN tracker contact on a triangle with 1e270 and 1e-53 coordinates (grip)"]
+#[ignore = "open grip inputs (none left at the end of session 2)"]
 fn open_grip() {
     run("grip", fingertrack_fuzz::grip);
 }

@@ -699,13 +699,18 @@ pub(crate) fn per_len2_det(v: &Vector, d: &Vector) -> f64 {
 }
 
 /// The projection `d (v.d / |d|^2)` of `v` on the line of `d`: the plain formula where
-/// nothing under- or overflows, else `u (v.u)` with the unit `u` (finite for a subnormal `d`,
-/// whose parameter `v.d / |d|^2` overflows).
+/// nothing under- or overflows, else `u (v.u)` with the unit `u` (finite for a subnormal or
+/// tiny `d`, whose parameter `v.d / |d|^2` overflows).
 pub(crate) fn project_on(v: &Vector, d: &Vector) -> Vector {
     let l2 = d.norm_squared();
     let vd = v.dot(d);
     if l2.is_normal() && vd.is_finite() && (vd == 0.0 || vd.is_normal()) {
-        return d * (vd / l2);
+        let q = vd / l2;
+        let p = d * q;
+        // q itself can overflow (a far point on the line of a tiny edge)
+        if q.is_finite() && p.x.is_finite() && p.y.is_finite() {
+            return p;
+        }
     }
     let u = unit(d);
     u * v.dot(&u)
