@@ -17,7 +17,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
-from fingertrack import errors, plot, protocols
+from fingertrack import errors, io, plot, protocols
 from fingertrack._fingertrack import __version__ as _core_version
 from fingertrack.analysis import (
     Analysis,
@@ -85,6 +85,7 @@ __all__ = [
     "extended_shadow_polygon",
     "find_robust_cycle",
     "find_robust_cycles",
+    "io",
     "pairing_graph",
     "pairing_table",
     "pizza_slice",
