@@ -6,9 +6,10 @@ import csv
 import json
 import math
 import time
-from collections.abc import Iterable, Iterator, Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Any, TypeVar
 
+import click
 import numpy as np
 
 from fingertrack.analysis import Analysis, analyze
@@ -225,3 +226,30 @@ def _csv_cells(row: dict[str, Any], fields: Sequence[str] = FIELDS) -> list[Any]
         "" if row.get(c) is None else _cell(row[c]) if c == "cycle" else _jsonable(row[c])
         for c in fields
     ]
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def analysis_options(f: _F) -> _F:
+    """The options every analysing command shares: ``--id-field``, ``--max-length`` and
+    ``--budget``."""
+    f = click.option(
+        "--budget",
+        type=click.IntRange(min=1),
+        default=None,
+        help="Expansion budget of the cycle search (verdict unknown when it runs out).",
+    )(f)
+    f = click.option(
+        "--max-length",
+        type=click.IntRange(min=1),
+        default=9,
+        show_default=True,
+        help="Longest cycle searched.",
+    )(f)
+    return click.option(
+        "--id-field",
+        default="id",
+        show_default=True,
+        help="GeoJSON property naming a feature that has no id (also a CSV id column).",
+    )(f)

@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from fingertrack.cli._common import _rows, _write
+from fingertrack.cli._common import _rows, _write, analysis_options
 from fingertrack.io import iter_polygons
 
 __all__ = ["analyze_command"]
@@ -26,25 +26,7 @@ __all__ = ["analyze_command"]
     show_default=True,
     help="Output format (jsonl and csv rows are printed as they are computed).",
 )
-@click.option(
-    "--id-field",
-    default="id",
-    show_default=True,
-    help="GeoJSON property naming a feature that has no id (also a CSV id column).",
-)
-@click.option(
-    "--max-length",
-    type=click.IntRange(min=1),
-    default=9,
-    show_default=True,
-    help="Longest cycle searched.",
-)
-@click.option(
-    "--budget",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Expansion budget of the cycle search (verdict unknown when it runs out).",
-)
+@analysis_options
 def analyze_command(
     files: tuple[Path, ...], fmt: str, id_field: str, max_length: int, budget: int | None
 ) -> None:

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fingertrack.analysis import BatchResult, analyze_batch
-from fingertrack.cli._common import BATCH_FIELDS, _csv_cells, _json_row, _one_line
+from fingertrack.cli._common import BATCH_FIELDS, _csv_cells, _json_row, _one_line, analysis_options
 from fingertrack.errors import FingertrackError
 from fingertrack.geometry import Polygon, as_coordinates
 from fingertrack.io import Item, _error_text, expand_inputs, iter_file
@@ -358,25 +358,7 @@ def _keys(lines: Iterator[str], output: Path, suffix: str) -> Iterator[tuple[_Ke
     default=None,
     help="Threads of the batch engine [default: all cores].",
 )
-@click.option(
-    "--id-field",
-    default="id",
-    show_default=True,
-    help="GeoJSON property naming a feature that has no id (also a CSV id column).",
-)
-@click.option(
-    "--max-length",
-    type=click.IntRange(min=1),
-    default=9,
-    show_default=True,
-    help="Longest cycle searched.",
-)
-@click.option(
-    "--budget",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Expansion budget of the cycle search (verdict unknown when it runs out).",
-)
+@analysis_options
 @click.option(
     "--chunk",
     type=click.IntRange(min=1),
