@@ -46,7 +46,7 @@ def analyze_command(
             yield row
 
     try:
-        _write(counted(), fmt, click.get_text_stream("stdout"))
+        _write(counted(), fmt, sys.stdout)
         sys.stdout.flush()
     except BrokenPipeError:  # e.g. `fingertrack analyze big.csv | head`: stop quietly
         devnull = os.open(os.devnull, os.O_WRONLY)
