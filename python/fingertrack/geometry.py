@@ -77,6 +77,8 @@ def as_coordinates(obj: object, what: str = "vertices") -> NDArray[np.float64]:
     ...
     fingertrack.errors.InvalidInputTypeError: vertices must hold real numbers: could not convert ...
     """
+    if type(obj) is np.ndarray and obj.dtype == np.float64:
+        return obj  # the common case, as fast as possible
     if obj is None:
         raise InvalidInputTypeError(f"{what} must be an (n, 2) array of numbers, got None")
     if isinstance(obj, np.ndarray) and obj.dtype.kind not in "fiu":
@@ -220,7 +222,7 @@ class Polygon:
     __slots__ = ("_core", "_diameter", "_edge_lengths", "_input_indices", "_vertices")
 
     _core: _fingertrack.Polygon
-    _vertices: NDArray[np.float64]
+    _vertices: NDArray[np.float64] | None
     _diameter: float | None
     _edge_lengths: NDArray[np.float64] | None
     _input_indices: NDArray[np.int64] | None
@@ -241,9 +243,7 @@ class Polygon:
 
     def _adopt(self, core: _fingertrack.Polygon) -> None:
         self._core = core
-        v = core.vertices()
-        v.flags.writeable = False
-        self._vertices = v
+        self._vertices = None  # built on first access
         self._diameter = None
         self._edge_lengths = None
         self._input_indices = None
@@ -252,7 +252,12 @@ class Polygon:
     @property
     def vertices(self) -> NDArray[np.float64]:
         """The canonical counter-clockwise vertices, a read-only ``(n, 2)`` float64 array."""
-        return self._vertices
+        v = self._vertices
+        if v is None:
+            v = self._core.vertices()
+            v.flags.writeable = False
+            self._vertices = v
+        return v
 
     @property
     def n(self) -> int:
@@ -354,22 +359,22 @@ class Polygon:
         i = int(i)
         if not 0 <= i < n:
             raise InvalidInputError(f"edge index {i} is out of range for a polygon with {n} edges")
-        return self._vertices[[i, (i + 1) % n]]
+        return self.vertices[[i, (i + 1) % n]]
 
     # ------------------------------------------------------------------ dunder
     def __repr__(self) -> str:
         if self.n <= 8:
-            return f"Polygon({self._vertices.tolist()})"
+            return f"Polygon({self.vertices.tolist()})"
         convex = "convex" if self.is_convex else "not convex"
         return f"<Polygon n={self.n}, {convex}, area={self.area:.6g}>"
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Polygon):
             return NotImplemented
-        return bool(np.array_equal(self._vertices, other._vertices))
+        return bool(np.array_equal(self.vertices, other.vertices))
 
     def __hash__(self) -> int:
-        return hash(self._vertices.tobytes())
+        return hash(self.vertices.tobytes())
 
     def __len__(self) -> int:
         return self.n
@@ -418,7 +423,7 @@ class Polygon:
         >>> Polygon([[0, 0], [6, 0], [2, 5.5]]).to_wkt()
         'POLYGON ((0 0, 6 0, 2 5.5, 0 0))'
         """
-        ring = [*self._vertices.tolist(), self._vertices[0].tolist()]
+        ring = [*self.vertices.tolist(), self.vertices[0].tolist()]
         points = ", ".join(f"{_wkt_number(x)} {_wkt_number(y)}" for x, y in ring)
         return f"POLYGON (({points}))"
 
@@ -471,7 +476,7 @@ class Polygon:
         >>> Polygon([[0, 0], [6, 0], [2, 5]]).to_geojson()
         {'type': 'Polygon', 'coordinates': [[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0], [0.0, 0.0]]]}
         """
-        ring = [*self._vertices.tolist(), self._vertices[0].tolist()]
+        ring = [*self.vertices.tolist(), self.vertices[0].tolist()]
         return {"type": "Polygon", "coordinates": [ring]}
 
     @property
@@ -513,7 +518,7 @@ class Polygon:
         """The polygon as a ``shapely.Polygon`` (needs shapely)."""
         import shapely
 
-        return shapely.Polygon(self._vertices)
+        return shapely.Polygon(self.vertices)
 
 
 def as_polygon(polygon: Polygon | ArrayLike) -> Polygon:
