@@ -909,6 +909,9 @@ def main(argv: list[str] | None = None) -> int:
         "platform": platform.platform(),
     }
     text = render(rep, cfg, machine, raw_argv, seconds)
+    profile = ROOT / "benches" / "PROFILE.md"  # the profiles of the missed goals (by hand)
+    if profile.exists():
+        text = text.rstrip() + "\n\n" + profile.read_text(encoding="utf-8").strip()
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text + "\n", encoding="utf-8")
     print("\n## Summary")
