@@ -26,6 +26,24 @@ def run(*args: str) -> tuple[int, str, str]:
     return result.exit_code, result.stdout, result.stderr
 
 
+def test_demo_without_options_writes_its_figures_to_demo_out(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The README's first line is `pip install . && fingertrack demo`: with no option the
+    demo writes the table's JSON, the PNG and the GIF (into ./demo-out)."""
+    from PIL import Image
+
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run("demo")
+    assert code == 0
+    assert "wrote" in out
+    with Image.open(tmp_path / "demo-out" / "demo.png") as im:
+        assert im.format == "PNG" and im.size[0] > 400
+    with Image.open(tmp_path / "demo-out" / "demo.gif") as im:
+        assert im.format == "GIF" and im.n_frames > 10
+    assert json.loads((tmp_path / "demo-out" / "demo.json").read_text())["rows"]
+
+
 def test_demo_prints_verdicts_and_certificates(tmp_path: Path) -> None:
     code, out, _ = run("demo", "--out", str(tmp_path / "o"))
     assert code == 0

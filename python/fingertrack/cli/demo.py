@@ -58,11 +58,12 @@ def _certificate_text(name: str, a: Analysis) -> str:
 @click.option(
     "--out",
     type=click.Path(file_okay=False, path_type=Path),
-    default=None,
+    default=Path("demo-out"),
+    show_default=True,
     help="Directory for the results: demo.json, demo.png and demo.gif.",
 )
 @click.option("--max-length", default=9, show_default=True, help="Longest cycle searched.")
-def demo(out: Path | None, max_length: int) -> None:
+def demo(out: Path, max_length: int) -> None:
     """Analyse the built-in example parts; print verdicts and certificates."""
     rows = []
     parts: dict[str, tuple[Polygon, Analysis]] = {}
@@ -77,26 +78,25 @@ def demo(out: Path | None, max_length: int) -> None:
     click.echo("\nCertificates and proofs (edges in canonical CCW order):")
     for name, (_, a) in parts.items():
         click.echo(_certificate_text(name, a))
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        doc = {
-            "rows": [{k: _jsonable(v) for k, v in r.items()} for r in rows],
-            "polygons": {name: P.vertices.tolist() for name, (P, _) in parts.items()},
-            "analyses": {name: a.to_dict() for name, (_, a) in parts.items()},
-        }
-        (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-        from fingertrack import plot
+    out.mkdir(parents=True, exist_ok=True)
+    doc = {
+        "rows": [{k: _jsonable(v) for k, v in r.items()} for r in rows],
+        "polygons": {name: P.vertices.tolist() for name, (P, _) in parts.items()},
+        "analyses": {name: a.to_dict() for name, (_, a) in parts.items()},
+    }
+    (out / "demo.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    from fingertrack import plot
 
-        plot.draw_demo(parts, out / "demo.png", extended_shadow=True)
-        first = next((k for k, (_, a) in parts.items() if a.cycle is not None), None)
-        written = ["demo.json", "demo.png"]
-        if first is not None:
-            # one lap of the first rotatable part, with its step counter and angle
-            P, a = parts[first]
-            assert a.cycle is not None
-            title = f"{first}: robust cycle {list(a.cycle.edges)}, one lap"
-            plot.animate(P, a.cycle, out / "demo.gif", samples_per_step=16, title=title)
-            written.append("demo.gif")
-        click.echo(f"\nwrote {', '.join(str(out / w) for w in written)}")
+    plot.draw_demo(parts, out / "demo.png", extended_shadow=True)
+    first = next((k for k, (_, a) in parts.items() if a.cycle is not None), None)
+    written = ["demo.json", "demo.png"]
+    if first is not None:
+        # one lap of the first rotatable part, with its step counter and angle
+        P, a = parts[first]
+        assert a.cycle is not None
+        title = f"{first}: robust cycle {list(a.cycle.edges)}, one lap"
+        plot.animate(P, a.cycle, out / "demo.gif", samples_per_step=16, title=title)
+        written.append("demo.gif")
+    click.echo(f"\nwrote {', '.join(str(out / w) for w in written)}")
     if any(r["error"] for r in rows):
         sys.exit(1)
