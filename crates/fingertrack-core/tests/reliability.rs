@@ -367,3 +367,26 @@ fn area_of_a_ccw_sliver_is_not_negative() {
     .unwrap();
     assert!(p.area() >= 0.0, "{:e}", p.area());
 }
+
+/// Junk-suite finding (session 2, at the end): the acute triangle (0,0), (0,1),
+/// (2^1023, 5e-324) cannot be rescaled exactly (its magnitudes span 2^-1074..2^1023), and its
+/// certificate's doubled forms (about 2^1024) overflowed: a grip centre (-inf, inf), an
+/// infinite landing distance and NaN schedule points. The certificate halves them before
+/// rounding now.
+#[test]
+fn certificate_of_a_triangle_at_f64_max_is_finite() {
+    let p = Polygon::new(&[[0.0, 0.0], [0.0, 1.0], [8.98846567431158e307, 5e-324]]).unwrap();
+    let cycles = fingertrack_core::cycle::find_robust_cycles(&p, 9).unwrap();
+    assert!(!cycles.is_empty());
+    for c in &cycles {
+        assert!(c.landing_distances.iter().all(|x| x.is_finite()), "{c:?}");
+        for g in &c.grip_centres {
+            assert!(g.x.is_finite() && g.y.is_finite(), "{:?}", c.grip_centres);
+        }
+        for s in &c.schedule {
+            for q in s.fixed.iter().chain([&s.tracker, &s.place]) {
+                assert!(q.point.x.is_finite() && q.point.y.is_finite(), "{s:?}");
+            }
+        }
+    }
+}

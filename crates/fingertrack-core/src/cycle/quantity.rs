@@ -484,12 +484,28 @@ impl<'a> Ctx<'a> {
         }
         precise_value(&self.radical_sum(f))
     }
+
+    /// Half the value of `f` (the certificate's forms are doubled): like [`Ctx::value`], but
+    /// halved before rounding to f64, so that a doubled form near `f64::MAX` stays finite.
+    pub(crate) fn half_value(&self, f: &Form) -> f64 {
+        let iv = f.iv();
+        let w = iv.hi - iv.lo;
+        if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-12 * iv.mid().abs().max(self.scale()) {
+            return 0.5 * iv.mid();
+        }
+        precise_value_pow2(&self.radical_sum(f), -1)
+    }
 }
 
 /// `sum q sqrt(r)` with about 180 significant bits: each term is computed in fixed point,
 /// `floor(q sqrt(r) 2^S)` in big integers (no rational normalisation), with `S` chosen from
 /// the largest term's magnitude.
 pub(crate) fn precise_value(s: &RadicalSum) -> f64 {
+    precise_value_pow2(s, 0)
+}
+
+/// `2^k sum q sqrt(r)`, rounded once (see [`precise_value`]).
+pub(crate) fn precise_value_pow2(s: &RadicalSum, k: i64) -> f64 {
     use num_bigint::BigInt;
     use num_traits::{Signed, ToPrimitive, Zero};
     // magnitude of the largest term (binary exponent), from the exact numbers
@@ -528,7 +544,7 @@ pub(crate) fn precise_value(s: &RadicalSum) -> f64 {
     let bits = acc.bits() as i64;
     let drop = (bits - 64).max(0);
     let top = (&acc >> drop as usize).to_f64().unwrap_or(f64::NAN);
-    let e = (drop - shift as i64).clamp(-4000, 4000) as i32;
+    let e = (drop - shift as i64 + k).clamp(-4000, 4000) as i32;
     // scale in two steps so that neither factor under- or overflows on its own
     let half = e / 2;
     top * 2f64.powi(half) * 2f64.powi(e - half)

@@ -485,7 +485,7 @@ pub(crate) fn certify(
         .iter()
         .map(|st| rho0x2.combine(i64::from(st.s), &st.c, 2))
         .collect();
-    let rho: Vec<f64> = rho2.iter().map(|f| 0.5 * ctx.value(f)).collect();
+    let rho: Vec<f64> = rho2.iter().map(|f| ctx.half_value(f)).collect();
     let mut apexes = Vec::with_capacity(m);
     let mut grip = Vec::with_capacity(m);
     let mut angles = Vec::with_capacity(m);
@@ -498,7 +498,7 @@ pub(crate) fn certify(
         // F_k on line E_k at coordinate Pos(i,j) + sig_i rho_k
         let mut coord2 = ctx.form(Prim::Pos(i as u32, j as u32), 2);
         coord2.add_form(&rho2[k], i64::from(st.nd.sig_i));
-        let coord = 0.5 * ctx.value(&coord2);
+        let coord = ctx.half_value(&coord2);
         let t = super::quantity::unit(&d);
         grip.push(v + t * coord);
         angles.push(st.nd.theta);
@@ -521,7 +521,7 @@ pub(crate) fn certify(
                 } else {
                     b.form.combine(2, &rho2[k], -1)
                 };
-                let mut v = 0.5 * ctx.value(&margin2);
+                let mut v = ctx.half_value(&margin2);
                 if margin2.iv().sign().is_none() && ctx.sign(&margin2) == Some(0) {
                     v = 0.0;
                 }
@@ -585,8 +585,8 @@ pub(crate) fn certify(
             match last.ends(ctx) {
                 Some((lo, hi)) => {
                     let s = i64::from(st.s);
-                    let a = 0.5 * ctx.value(&lo.form.combine(2 * s, &st.c, 2));
-                    let b = 0.5 * ctx.value(&hi.form.combine(2 * s, &st.c, 2));
+                    let a = ctx.half_value(&lo.form.combine(2 * s, &st.c, 2));
+                    let b = ctx.half_value(&hi.form.combine(2 * s, &st.c, 2));
                     Some((a.min(b), a.max(b)))
                 }
                 _ => None,
