@@ -12,11 +12,9 @@ profile's ``max_examples``.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import tempfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +29,7 @@ from hypothesis.extra import numpy as hnp
 import fingertrack as ft
 from fingertrack import errors as fe
 from fingertrack.cli import main as cli_main
+from fingertrack.testing import assert_no_nan, call_checked
 
 BASE = settings.default.max_examples
 JUNK = settings(
@@ -148,79 +147,9 @@ def polygons(draw) -> ft.Polygon:
 
 
 # -------------------------------------------------------------------------- checks
-def _no_nan(obj: Any, path: str = "out", seen: set[int] | None = None) -> None:
-    """Walk an output and fail on any NaN (numpy arrays, floats, containers, graphs)."""
-    seen = set() if seen is None else seen
-    if id(obj) in seen:
-        return
-    seen.add(id(obj))
-    if isinstance(obj, float):
-        assert not math.isnan(obj), f"NaN at {path}"
-    elif isinstance(obj, np.ndarray):
-        if obj.dtype.kind in "fc":
-            assert not np.isnan(obj).any(), f"NaN in array at {path}"
-        elif obj.dtype == object:
-            for k, v in enumerate(obj.ravel()):
-                _no_nan(v, f"{path}[{k}]", seen)
-    elif isinstance(obj, np.floating):
-        assert not np.isnan(obj), f"NaN at {path}"
-    elif isinstance(obj, dict):
-        for k, v in obj.items():
-            _no_nan(v, f"{path}[{k!r}]", seen)
-    elif isinstance(obj, (list, tuple)):
-        for k, v in enumerate(obj):
-            _no_nan(v, f"{path}[{k}]", seen)
-    elif isinstance(obj, nx.Graph):
-        for n, d in obj.nodes(data=True):
-            _no_nan(d, f"{path}.nodes[{n!r}]", seen)
-        for u, v, d in obj.edges(data=True):
-            _no_nan(d, f"{path}.edges[{u!r},{v!r}]", seen)
-    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        to_dict = getattr(obj, "to_dict", None)
-        if callable(to_dict):
-            _no_nan(to_dict(), f"{path}.to_dict()", seen)
-        else:
-            _no_nan(dataclasses.asdict(obj), path, seen)
-
-
-def _snapshot(args: tuple[Any, ...]) -> list[tuple[np.ndarray, np.ndarray]]:
-    out: list[tuple[np.ndarray, np.ndarray]] = []
-
-    def walk(a: Any, depth: int = 0) -> None:
-        if isinstance(a, np.ndarray):
-            out.append((a, a.copy()))
-        elif isinstance(a, (list, tuple)) and depth < 4:
-            for x in a:
-                walk(x, depth + 1)
-
-    walk(args)
-    return out
-
-
-def _unchanged(snap: list[tuple[np.ndarray, np.ndarray]]) -> None:
-    for a, before in snap:
-        assert a.shape == before.shape and a.dtype == before.dtype
-        assert np.array_equal(a, before, equal_nan=a.dtype.kind in "fc"), "input changed in place"
-
-
-def call(f: Callable[..., Any], *args: Any, nan_ok: bool = False, **kwargs: Any) -> Any:
-    """Call f; allow a result or a fingertrack error; check NaN-freedom and inputs.
-
-    ``nan_ok`` skips the NaN walk for outputs with a documented NaN sentinel (the caller
-    checks where the NaNs sit)."""
-    snap = _snapshot((args, tuple(kwargs.values())))
-    try:
-        out = f(*args, **kwargs)
-    except fe.InternalError as e:  # a caught panic is a bug
-        raise AssertionError(f"InternalError (caught panic): {e}") from e
-    except fe.FingertrackError as e:
-        _unchanged(snap)
-        assert str(e), "an error without a message"
-        return e
-    _unchanged(snap)
-    if not nan_ok:
-        _no_nan(out)
-    return out
+# the outcome checks shared with test_reliability_junk.py (fingertrack.testing)
+_no_nan = assert_no_nan
+call = call_checked
 
 
 # -------------------------------------------------------------------------- tests

@@ -14,10 +14,10 @@ options and ``force_closure``. Sizes follow the hypothesis profile (``ci`` by de
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import tempfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +31,7 @@ import fingertrack as ft
 from fingertrack import errors as fe
 from fingertrack.cli import main as cli_main
 from fingertrack.io import Item, iter_polygons, read_polygons
+from fingertrack.testing import assert_no_nan, call_checked
 
 BASE = settings.default.max_examples
 SOME = settings(
@@ -71,63 +72,10 @@ scalar_junk = st.one_of(
 
 
 # -------------------------------------------------------------------------- checks
-def _no_nan(obj: Any, path: str = "out", depth: int = 0) -> None:
-    if depth > 12:
-        return
-    if isinstance(obj, float):
-        assert not math.isnan(obj), f"NaN at {path}"
-    elif isinstance(obj, np.ndarray):
-        if obj.dtype.kind in "fc":
-            assert not np.isnan(obj).any(), f"NaN in array at {path}"
-    elif isinstance(obj, np.floating):
-        assert not np.isnan(obj), f"NaN at {path}"
-    elif isinstance(obj, dict):
-        for k, v in obj.items():
-            _no_nan(v, f"{path}[{k!r}]", depth + 1)
-    elif isinstance(obj, (list, tuple)):
-        for k, v in enumerate(obj):
-            _no_nan(v, f"{path}[{k}]", depth + 1)
-    elif hasattr(obj, "to_dict") and callable(obj.to_dict):
-        _no_nan(obj.to_dict(), f"{path}.to_dict()", depth + 1)
-
-
-def _freeze(args: tuple[Any, ...]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Make every numpy input read-only and remember a copy of it."""
-    out: list[tuple[np.ndarray, np.ndarray]] = []
-
-    def walk(a: Any, depth: int = 0) -> None:
-        if isinstance(a, np.ndarray):
-            out.append((a, a.copy()))
-            a.flags.writeable = False
-        elif isinstance(a, (list, tuple)) and depth < 4:
-            for x in a:
-                walk(x, depth + 1)
-
-    walk(args)
-    return out
-
-
-def _unchanged(snap: list[tuple[np.ndarray, np.ndarray]]) -> None:
-    for a, before in snap:
-        assert a.shape == before.shape and a.dtype == before.dtype
-        assert np.array_equal(a, before, equal_nan=a.dtype.kind in "fc"), "input changed"
-
-
-def call(f: Callable[..., Any], *args: Any, nan_ok: bool = False, **kwargs: Any) -> Any:
-    """Call f: a result (NaN-free unless ``nan_ok``) or a fingertrack error (returned)."""
-    snap = _freeze((args, tuple(kwargs.values())))
-    try:
-        out = f(*args, **kwargs)
-    except fe.InternalError as e:
-        raise AssertionError(f"InternalError (caught panic): {e}") from e
-    except fe.FingertrackError as e:
-        _unchanged(snap)
-        assert str(e), "an error without a message"
-        return e
-    _unchanged(snap)
-    if not nan_ok:
-        _no_nan(out)
-    return out
+# the outcome checks shared with test_junk.py (fingertrack.testing); numpy inputs are made
+# read-only first; plain records (fingertrack.io.Item: the input as read) are not walked
+_no_nan = functools.partial(assert_no_nan, fields=False)
+call = functools.partial(call_checked, freeze=True, fields=False)
 
 
 def _non_numeric(x: Any) -> bool:

@@ -1,4 +1,5 @@
-"""Hypothesis strategies for polygons (needs ``hypothesis``, from the ``test`` extra).
+"""Hypothesis strategies for polygons (needs ``hypothesis``, from the ``test`` extra), and
+the outcome checks of the junk suites (:func:`call_checked`, :func:`assert_no_nan`).
 
 Every strategy draws coordinates as a float64 ``(n, 2)`` numpy array (not a
 :class:`~fingertrack.Polygon`), so that tests can also feed it to the validation. The
@@ -18,7 +19,10 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from hypothesis import strategies as st
@@ -26,6 +30,8 @@ from numpy.typing import NDArray
 
 __all__ = [
     "acute_triangles",
+    "assert_no_nan",
+    "call_checked",
     "convex_polygons",
     "lattice_convex_polygons",
     "obtuse_triangles",
@@ -197,3 +203,107 @@ def simple_polygons(
         return pts
 
     return build()
+
+
+# ---------------------------------------------------------------- outcome checks (junk)
+def assert_no_nan(
+    obj: Any, path: str = "out", *, fields: bool = True, _seen: set[int] | None = None
+) -> None:
+    """Fail on any NaN inside an output: floats, numpy arrays and scalars, containers,
+    networkx graphs (node and edge attributes), objects with ``to_dict()`` (the
+    certificates) and, with ``fields=True``, the fields of other dataclasses.
+
+    Examples
+    --------
+    >>> assert_no_nan({"a": [1.0, np.array([2.0])]})
+    >>> assert_no_nan([0.0, float("nan")])
+    Traceback (most recent call last):
+    ...
+    AssertionError: NaN at out[1]
+    """
+    import networkx as nx
+
+    seen = set() if _seen is None else _seen
+    if id(obj) in seen:
+        return
+    seen.add(id(obj))
+    if isinstance(obj, float):
+        assert not math.isnan(obj), f"NaN at {path}"
+    elif isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "fc":
+            assert not np.isnan(obj).any(), f"NaN in array at {path}"
+        elif obj.dtype == object:
+            for k, v in enumerate(obj.ravel()):
+                assert_no_nan(v, f"{path}[{k}]", fields=fields, _seen=seen)
+    elif isinstance(obj, np.floating):
+        assert not np.isnan(obj), f"NaN at {path}"
+    elif isinstance(obj, dict):
+        for k, v in obj.items():
+            assert_no_nan(v, f"{path}[{k!r}]", fields=fields, _seen=seen)
+    elif isinstance(obj, (list, tuple)):
+        for k, v in enumerate(obj):
+            assert_no_nan(v, f"{path}[{k}]", fields=fields, _seen=seen)
+    elif isinstance(obj, nx.Graph):
+        for n, d in obj.nodes(data=True):
+            assert_no_nan(d, f"{path}.nodes[{n!r}]", fields=fields, _seen=seen)
+        for u, v, d in obj.edges(data=True):
+            assert_no_nan(d, f"{path}.edges[{u!r},{v!r}]", fields=fields, _seen=seen)
+    elif callable(getattr(obj, "to_dict", None)):
+        assert_no_nan(obj.to_dict(), f"{path}.to_dict()", fields=fields, _seen=seen)
+    elif fields and dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        assert_no_nan(dataclasses.asdict(obj), path, fields=fields, _seen=seen)
+
+
+def call_checked(
+    f: Callable[..., Any],
+    *args: Any,
+    freeze: bool = False,
+    nan_ok: bool = False,
+    fields: bool = True,
+    **kwargs: Any,
+) -> Any:
+    """Call ``f(*args, **kwargs)`` and check the allowed outcomes of any public function:
+    a result free of NaN (unless ``nan_ok``) or a ``fingertrack.errors`` exception with a
+    message (returned, not raised); never an ``InternalError`` (a caught panic) or another
+    exception, and no numpy input changed in place. ``freeze=True`` also makes the numpy
+    inputs read-only first; ``fields`` is passed to :func:`assert_no_nan`.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> call_checked(ft.Polygon, [[0, 0], [1, 1]]).__class__.__name__
+    'TooFewVerticesError'
+    >>> call_checked(ft.Polygon, np.array([[0.0, 0], [1, 0], [0, 1]]), freeze=True).n
+    3
+    """
+    from fingertrack import errors as fe
+
+    snap: list[tuple[NDArray[Any], NDArray[Any]]] = []
+
+    def walk(a: Any, depth: int = 0) -> None:
+        if isinstance(a, np.ndarray):
+            snap.append((a, a.copy()))
+            if freeze:
+                a.flags.writeable = False
+        elif isinstance(a, (list, tuple)) and depth < 4:
+            for x in a:
+                walk(x, depth + 1)
+
+    def unchanged() -> None:
+        for a, before in snap:
+            assert a.shape == before.shape and a.dtype == before.dtype
+            assert np.array_equal(a, before, equal_nan=a.dtype.kind in "fc"), "input changed"
+
+    walk((args, tuple(kwargs.values())))
+    try:
+        out = f(*args, **kwargs)
+    except fe.InternalError as e:  # a caught panic is a bug
+        raise AssertionError(f"InternalError (caught panic): {e}") from e
+    except fe.FingertrackError as e:
+        unchanged()
+        assert str(e), "an error without a message"
+        return e
+    unchanged()
+    if not nan_ok:
+        assert_no_nan(out, fields=fields)
+    return out
