@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -128,6 +129,7 @@ def test_animate_html_and_errors(
     from matplotlib import animation
 
     monkeypatch.setattr(animation.writers, "is_available", lambda name: False)
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # no fallback binary either
     code, _, err = run("animate", str(parts), "-o", str(tmp_path / "s.mp4"))
     assert code == 1 and "needs ffmpeg" in err
 

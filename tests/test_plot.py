@@ -305,19 +305,37 @@ def test_animate_html_and_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     from matplotlib import animation
 
     monkeypatch.setattr(animation.writers, "is_available", lambda name: False)
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # no fallback binary either
     with pytest.raises(ft.InvalidInputError, match="needs ffmpeg"):
         plot.animate(P, c, tmp_path / "b.mp4")
     assert not (tmp_path / "b.mp4").exists()
 
 
-@pytest.mark.skipif(
-    not matplotlib.animation.writers.is_available("ffmpeg"), reason="ffmpeg not installed"
-)
 def test_animate_mp4(tmp_path: Path) -> None:
+    """An .mp4 through ffmpeg (the system's, or imageio-ffmpeg's from the test extra): an ISO
+    media file (`ftyp` box) whose frame count, read back by ffmpeg itself, is the animation's;
+    the user's rcParams are left as they were."""
+    pytest.importorskip("imageio_ffmpeg")
+    import subprocess
+
     P = ft.Polygon(TV1)
     out = tmp_path / "a.mp4"
+    before = dict(matplotlib.rcParams)
     plot.animate(P, ft.find_robust_cycle(P), out, samples_per_step=2, dpi=30)
-    assert out.stat().st_size > 0
+    assert dict(matplotlib.rcParams) == before
+    head = out.read_bytes()[:12]
+    assert head[4:8] == b"ftyp"
+    exe = plot._ffmpeg_path()
+    assert exe is not None
+    probe = subprocess.run(
+        [exe, "-i", str(out), "-map", "0:v:0", "-c", "copy", "-f", "null", "-"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    frames = [line for line in probe.stderr.splitlines() if line.startswith("frame=")]
+    n_frames = int(frames[-1].split("frame=")[1].split()[0])
+    assert n_frames == _expected_frames(3, 1, 2)
 
 
 @pytest.mark.parametrize("scale", [1e-300, 1e-12, 1e12, 1e300])

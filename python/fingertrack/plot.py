@@ -823,15 +823,34 @@ def _check_animation_path(path: Path) -> str:
             f"cannot write an animation as {path.suffix or 'a file without suffix'!r}: "
             f"use one of {', '.join(ANIMATION_FORMATS)}"
         )
-    if suffix == ".mp4":
-        from matplotlib import animation
-
-        if not animation.writers.is_available("ffmpeg"):
-            raise InvalidInputError(
-                "writing .mp4 needs ffmpeg, which was not found (matplotlib's "
-                "rcParams['animation.ffmpeg_path']); install ffmpeg or write a .gif or .html"
-            )
+    if suffix == ".mp4" and _ffmpeg_path() is None:
+        raise InvalidInputError(
+            "writing .mp4 needs ffmpeg, which was not found (neither matplotlib's "
+            "rcParams['animation.ffmpeg_path'] nor the imageio-ffmpeg package); install "
+            'ffmpeg or `pip install "fingertrack[mp4]"`, or write a .gif or .html'
+        )
     return suffix
+
+
+def _ffmpeg_path() -> str | None:
+    """The ffmpeg executable to write ``.mp4`` with: matplotlib's own setting
+    (``rcParams['animation.ffmpeg_path']``, found on ``PATH``) when it works, else the binary
+    shipped by the optional ``imageio-ffmpeg`` package (``fingertrack[mp4]``), else None.
+    The user's rcParams are never changed."""
+    import matplotlib
+    from matplotlib import animation
+
+    if animation.writers.is_available("ffmpeg"):
+        return str(matplotlib.rcParams["animation.ffmpeg_path"])
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    try:
+        exe = str(imageio_ffmpeg.get_ffmpeg_exe())
+    except (RuntimeError, OSError):
+        return None
+    return exe if Path(exe).is_file() else None
 
 
 def animate(
@@ -1013,7 +1032,11 @@ def animate(
         elif suffix == ".html":
             out.write_text(anim.to_jshtml(fps=fps, default_mode="loop"), encoding="utf-8")
         else:
+            import matplotlib
             from matplotlib.animation import FFMpegWriter
 
-            anim.save(str(out), writer=FFMpegWriter(fps=fps), dpi=dpi)
+            exe = _ffmpeg_path()
+            # the ffmpeg found above, for this save only (the user's rcParams stay as they are)
+            with matplotlib.rc_context({"animation.ffmpeg_path": exe}):
+                anim.save(str(out), writer=FFMpegWriter(fps=fps), dpi=dpi)
     return anim

@@ -216,7 +216,7 @@ def _verdict(a: Any) -> str:
     required=True,
     type=click.Path(dir_okay=False, path_type=Path),
     callback=_suffix,
-    help="The animation: .gif, .html or .mp4 (needs ffmpeg).",
+    help="The animation: .gif, .html or .mp4 (needs ffmpeg, or the fingertrack[mp4] extra).",
 )
 @_with_select
 @click.option(
