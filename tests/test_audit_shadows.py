@@ -1,0 +1,222 @@
+"""Audit of SPEC 2 (canonical order) and SPEC 4 (exits, shadows, extended shadow polygon)
+against an independent exact reference (tests/test_audit_ref.py).
+
+The reference finds the first exit of each normal ray from the *closed* polygon by brute
+force over every edge in ``fractions.Fraction`` arithmetic (candidate crossings, then an
+exact point-in-closed-polygon test between consecutive candidates), so it needs no
+convexity, and it checks the shadow of a non-convex polygon by its exact area, the integral
+of the exit function ``s*`` over the edge. Inputs the existing tests do not use: non-convex
+lattice polygons (many exits land exactly on vertices, normals graze reflex vertices or run
+along edges, right angles at reflex vertices), plus hand-made corner cases.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import fingertrack as ft
+from fingertrack.testing import convex_polygons, simple_polygons
+
+
+def _load_ref() -> Any:
+    name = "fingertrack_audit_ref"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            name, Path(__file__).with_name("test_audit_ref.py")
+        )
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+ref = _load_ref()
+
+
+@st.composite
+def lattice_star_polygons(draw: st.DrawFn, lo: int = 4, hi: int = 10, r: int = 6) -> list:
+    """Simple, mostly non-convex lattice polygons: distinct grid points sorted by angle
+    about an off-lattice centre (star-shaped, so simple unless three points are collinear
+    through a straight vertex, which Polygon rejects: those draws are discarded)."""
+    n = draw(st.integers(lo, hi))
+    pts = draw(
+        st.lists(
+            st.tuples(st.integers(-r, r), st.integers(-r, r)), min_size=n, max_size=n, unique=True
+        )
+    )
+    pts.sort(key=lambda p: math.atan2(p[1] - 0.0567, p[0] - 0.1234))
+    try:
+        ft.Polygon(pts)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    return pts
+
+
+def shoelace(a: np.ndarray) -> float:
+    x, y = a[:, 0], a[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def check_exits_and_shadows(coords: Any, areas: bool = True) -> None:
+    P = ft.Polygon(coords)
+    v = ref.canonical(coords)
+    assert [(float(a), float(b)) for a, b in v] == [tuple(p) for p in P.vertices.tolist()]
+    scale = P.diameter
+    shadows = ft.edge_shadows(P)
+    assert [s.edge for s in shadows] == list(range(P.n))
+    for s in shadows:
+        for ex, right in ((s.exit_left, False), (s.exit_right, True)):
+            pt, sv = ref.endpoint_exit(v, s.edge, right)
+            k, at_vertex = ref.exit_edge_halfopen(v, pt)
+            assert (ex.edge, ex.at_vertex) == (k, at_vertex), (s.edge, right, ex)
+            assert ex.point[0] == pytest.approx(float(pt[0]), abs=1e-12 * scale)
+            assert ex.point[1] == pytest.approx(float(pt[1]), abs=1e-12 * scale)
+            d = ref.sub(v[(s.edge + 1) % P.n], v[s.edge])
+            length = math.hypot(float(d[0]), float(d[1]))
+            assert ex.distance == pytest.approx(float(sv) * length, abs=1e-12 * scale)
+            if at_vertex is not None:
+                assert ex.point == (float(v[at_vertex][0]), float(v[at_vertex][1]))
+        if areas:
+            exact = float(ref.shadow_area(v, s.edge))
+            got = abs(shoelace(s.vertices)) if len(s.vertices) >= 3 else 0.0
+            assert got == pytest.approx(exact, rel=1e-9, abs=1e-12 * scale * scale)
+
+
+@settings(max_examples=120, deadline=None)
+@given(lattice_star_polygons())
+def test_exits_and_shadow_areas_exact_on_nonconvex_lattice_polygons(coords: list) -> None:
+    check_exits_and_shadows(coords)
+
+
+@settings(max_examples=40, deadline=None)
+@given(simple_polygons(4, 12))
+def test_exits_exact_on_float_simple_polygons(coords: np.ndarray) -> None:
+    check_exits_and_shadows(coords, areas=False)
+
+
+@settings(max_examples=40, deadline=None)
+@given(lattice_star_polygons(), st.sampled_from(["bvh", "scan"]))
+def test_general_exit_methods_equal_the_exact_reference(coords: list, method: str) -> None:
+    P = ft.Polygon(coords)
+    v = ref.canonical(coords)
+    for s in ft.edge_shadows(P, method):  # type: ignore[arg-type]
+        for ex, right in ((s.exit_left, False), (s.exit_right, True)):
+            pt, _ = ref.endpoint_exit(v, s.edge, right)
+            assert (ex.edge, ex.at_vertex) == ref.exit_edge_halfopen(v, pt)
+
+
+@pytest.mark.parametrize(
+    "coords",
+    [
+        # SPEC 5: exits exactly at a vertex (e0-e2 touch only at endpoints)
+        [(0, 0), (1, 0), (2, 1), (1, 3)],
+        # right angles at convex vertices (the exit is the vertex) and a reflex right angle
+        [(0, 0), (4, 0), (4, 1), (2, 1), (2, 3), (0, 3)],
+        # a normal from v_1 runs along edge (2,1)-(2,3) and grazes the reflex vertex
+        [(0, 0), (2, 0), (2, 1), (3, 1), (3, 3), (0, 3)],
+        # comb: normals graze reflex vertices exactly
+        [
+            (0, 0),
+            (6, 0),
+            (6, 4),
+            (5, 4),
+            (5, 1),
+            (4, 1),
+            (4, 4),
+            (2, 4),
+            (2, 1),
+            (1, 1),
+            (1, 4),
+            (0, 4),
+        ],
+        # clockwise input with a closing vertex and an integer dtype
+        np.array([(0, 0), (0, 3), (1, 3), (1, 1), (3, 1), (3, 0), (0, 0)], dtype=np.int32),
+        # a triangle at a tiny and at a huge scale
+        [(0.0, 0.0), (3e-300, 0.0), (1e-300, 2e-300)],
+        [(0.0, 0.0), (3e300, 0.0), (1e300, 2e300)],
+    ],
+)
+def test_exit_corner_cases(coords: Any) -> None:
+    huge = isinstance(coords, list) and abs(coords[1][0]) > 1e100
+    check_exits_and_shadows(coords, areas=not huge)
+
+
+def _ref_extended(v: list) -> tuple[list, list, list]:
+    """SPEC 4's extended shadow polygon from the exact exits: insert every exit, merge
+    exact duplicates and exits at vertices, sort along each edge, start from v_0."""
+    n = len(v)
+    pts = {ref.endpoint_exit(v, i, right)[0] for i in range(n) for right in (False, True)}
+    out, orig, par = [], [], []
+    for k in range(n):
+        a, b = v[k], v[(k + 1) % n]
+        d = ref.sub(b, a)
+        D = ref.dot(d, d)
+        out.append(a)
+        orig.append(k)
+        par.append(k)
+        ts = sorted(
+            {
+                ref.dot(ref.sub(p, a), d) / D
+                for p in pts
+                if p not in (a, b) and ref.on_segment(p, a, b)
+            }
+        )
+        for t in ts:
+            out.append(ref.add(a, ref.mul(t, d)))
+            orig.append(-1)
+            par.append(k)
+    return out, orig, par
+
+
+def check_extended(coords: Any) -> None:
+    P = ft.Polygon(coords)
+    v = ref.canonical(coords)
+    X = ft.extended_shadow_polygon(P)
+    out, orig, par = _ref_extended(v)
+    assert len(X.vertices) == len(out) <= 3 * P.n
+    assert X.original.tolist() == orig
+    assert X.parent_edge.tolist() == par
+    assert X.inserted.tolist() == [o < 0 for o in orig]
+    ref_xy = np.array([[float(a), float(b)] for a, b in out])
+    assert np.abs(ref_xy - X.vertices).max() <= 1e-12 * P.diameter
+    m = len(out)
+    flags = [
+        any(
+            out[k] != out[kk] and tuple(map(float, out[k])) == tuple(map(float, out[kk]))
+            for kk in ((k - 1) % m, (k + 1) % m)
+        )
+        for k in range(m)
+    ]
+    assert X.flagged.tolist() == flags
+
+
+@settings(max_examples=80, deadline=None)
+@given(lattice_star_polygons())
+def test_extended_shadow_polygon_exact_on_nonconvex_lattice_polygons(coords: list) -> None:
+    check_extended(coords)
+
+
+@settings(max_examples=30, deadline=None)
+@given(convex_polygons(3, 12))
+def test_extended_shadow_polygon_exact_on_float_convex_polygons(coords: np.ndarray) -> None:
+    check_extended(coords)
+
+
+def test_extended_shadow_polygon_merges_coincident_exits() -> None:
+    # a rectangle with a symmetric roof: exits of the normals at v_1 and v_2 (right angles)
+    # are the vertices themselves, the two base normals exit at the roof's vertices exactly
+    coords = [(0, 0), (2, 0), (2, 1), (1, 2), (0, 1)]
+    check_extended(coords)
+    X = ft.extended_shadow_polygon(coords)
+    # the normal at v_0=(0,0) of e0 runs to (0,1) = v_4 (a vertex: merged, no insertion)
+    assert not X.inserted[X.original == 4].any()
