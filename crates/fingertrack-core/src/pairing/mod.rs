@@ -44,6 +44,7 @@
 mod convex;
 mod filter;
 mod general;
+mod small;
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -314,6 +315,10 @@ pub fn pairing_graph(p: &Polygon, opts: &PairingOptions) -> Result<Vec<Pair>> {
 /// assert!(strict_pairs(&s).unwrap().is_empty()); // right angles and parallel edges only
 /// ```
 pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
+    // small convex polygons: all pairs behind a certified dot-product prefilter (batch)
+    if p.is_convex() && p.is_well_scaled() && p.n() <= small::SMALL_N {
+        return Ok(small::strict_pairs_small(p));
+    }
     if !p.is_convex() {
         return literal_pairs_with(p, Method::AllPairs, |i, j| {
             filter::strict_pairable(p, i, j).then_some((i, j))
