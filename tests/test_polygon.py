@@ -250,12 +250,24 @@ def test_type_errors() -> None:
             ft.Polygon(bad)  # type: ignore[arg-type]
 
 
-def test_extension_rejects_non_arrays() -> None:
-    # the Rust layer checks the dtype itself, whatever the Python layer did
-    with pytest.raises(errors.InvalidInputTypeError, match="must be a numpy array, got list"):
-        ft._fingertrack.Polygon([[0, 0], [1, 0], [0, 1]])  # type: ignore[arg-type]
+def test_extension_constructor_is_the_polygon_constructor() -> None:
+    # ft.Polygon(...) runs the extension's constructor: the core class reads nested lists
+    # itself and hands what it does not read to the Python conversion (the same typed errors)
+    raw = ft._fingertrack.Polygon([[0, 0], [1, 0], [0, 1]])
+    assert type(raw) is ft._fingertrack.Polygon and raw.n == 3
+    assert ft.Polygon(raw).vertices.tolist() == [[0, 0], [1, 0], [0, 1]]
     with pytest.raises(errors.InvalidInputTypeError, match="dtype <U1"):
         ft._fingertrack.Polygon(np.array([["a", "b"]]))
+    with pytest.raises(errors.InvalidInputTypeError, match="could not convert string"):
+        ft._fingertrack.Polygon([[0, 0], [1, "a"], [0, 1]])
+
+
+def test_extension_array_readers_reject_non_arrays() -> None:
+    # the Rust layer checks the dtype itself, whatever the Python layer did
+    with pytest.raises(errors.InvalidInputTypeError, match="must be a numpy array, got list"):
+        ft._fingertrack.analyze_batch([[0, 0], [1, 0], [0, 1]], np.array([0, 3]))  # type: ignore[arg-type]
+    with pytest.raises(errors.InvalidInputTypeError, match="dtype <U1"):
+        ft._fingertrack.analyze_batch(np.array([["a", "b"]]), np.array([0, 1]))
 
 
 def test_index_of_error_is_in_caller_numbering_for_clockwise_input() -> None:

@@ -135,4 +135,4 @@ def test_the_checks_can_fail() -> None:
     assert isinstance(fn, ast.FunctionDef)
     assert _stub_params(fn, drop_self=False) != _runtime_params(_fingertrack.analyze)
     assert inspect.isdatadescriptor(inspect.getattr_static(_fingertrack.Polygon, "n"))
-    assert not inspect.isdatadescriptor(inspect.getattr_static(_fingertrack.Polygon, "vertices"))
+    assert not inspect.isdatadescriptor(inspect.getattr_static(_fingertrack.Polygon, "_vertices"))

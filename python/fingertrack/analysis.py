@@ -293,7 +293,7 @@ def _search(
 ) -> tuple[Polygon, dict[str, Any]]:
     max_length, budget = _check_search(max_length, budget)
     P = as_polygon(polygon)
-    return P, _fingertrack.search_cycles(P._core, max_length, budget)
+    return P, _fingertrack.search_cycles(P, max_length, budget)
 
 
 def find_robust_cycles(
@@ -356,132 +356,13 @@ def find_robust_cycle(
     return cycles[0] if cycles else None
 
 
-class Analysis:
-    """The verdict of :func:`analyze` with its certificate or proof.
-
-    The fields are read from the core's answer when first accessed (the certificate, the
-    cost dict and the graphs are built on demand), so that :func:`analyze` costs little more
-    than the core's work.
-
-    Attributes
-    ----------
-    verdict : {"rotatable", "not_rotatable", "unknown"}
-        ``"rotatable"`` only with a certificate (:attr:`cycle`), ``"not_rotatable"`` only
-        with a proof, ``"unknown"`` otherwise.
-    reason : str
-        A code of :data:`REASONS`.
-    reason_text : str
-        One sentence explaining the reason.
-    cycle : RobustCycle or None
-        The certificate when rotatable.
-    n_pairs, n_nodes, n_arcs : int
-        Strict pairs, step graph nodes (ordered strict pairs) and arcs.
-    cost : dict
-        What the decision really cost (expansions, exact fallbacks, fixed-point updates...).
-    polygon : Polygon
-        The part analysed.
-    max_length : int
-        The length bound of the search.
-    """
-
-    __slots__ = ("_cost", "_cycle", "_d", "_graph", "_step_graph", "max_length", "polygon")
-    _cost: dict[str, Any]
-    _cycle: RobustCycle | None
-
-    def __init__(self, polygon: Polygon, d: dict[str, Any], max_length: int) -> None:
-        self.polygon = polygon
-        self._d = d
-        self.max_length = max_length
-        self._graph: nx.Graph | None = None
-        self._step_graph: nx.DiGraph | None = None
-
-    @property
-    def verdict(self) -> str:
-        """``"rotatable"``, ``"not_rotatable"`` or ``"unknown"``."""
-        return self._d["verdict"]  # type: ignore[no-any-return]
-
-    @property
-    def reason(self) -> str:
-        """A code of :data:`REASONS`."""
-        return self._d["reason"]  # type: ignore[no-any-return]
-
-    @property
-    def reason_text(self) -> str:
-        """One sentence explaining :attr:`reason`."""
-        return self._d["reason_text"]  # type: ignore[no-any-return]
-
-    @property
-    def n_pairs(self) -> int:
-        """Number of strict pairs."""
-        return self._d["n_pairs"]  # type: ignore[no-any-return]
-
-    @property
-    def n_nodes(self) -> int:
-        """Step graph nodes (ordered strict pairs)."""
-        return self._d["n_nodes"]  # type: ignore[no-any-return]
-
-    @property
-    def n_arcs(self) -> int:
-        """Step graph arcs."""
-        return self._d["n_arcs"]  # type: ignore[no-any-return]
-
-    @property
-    def cycle(self) -> RobustCycle | None:
-        """The certificate (a :class:`RobustCycle`) when rotatable, else None; built on first
-        access."""
-        try:
-            return self._cycle
-        except AttributeError:
-            c = self._d["cycle"]
-            self._cycle = None if c is None else RobustCycle._from_core(c)
-            return self._cycle
-
-    @property
-    def cost(self) -> dict[str, Any]:
-        """What the decision really cost (a new dict on first access, then the same one)."""
-        try:
-            return self._cost
-        except AttributeError:
-            self._cost = dict(self._d["cost"])
-            return self._cost
-
-    @property
-    def graph(self) -> nx.Graph:
-        """The strict pairing graph (:func:`fingertrack.pairing_graph`), built on first access
-        (so that analysing a huge polygon creates no per-edge Python objects)."""
-        if self._graph is None:
-            from fingertrack.graph import pairing_graph
-
-            self._graph = pairing_graph(self.polygon)
-        return self._graph
-
-    @property
-    def step_graph(self) -> nx.DiGraph:
-        """The step graph (:func:`step_graph`), built on first access."""
-        if self._step_graph is None:
-            self._step_graph = step_graph(self.polygon)
-        return self._step_graph
-
-    def __repr__(self) -> str:
-        c = self._d["cycle"]
-        cycle = "" if c is None else f", cycle={[int(e) for e in c['edges']]}"
-        return f"<Analysis {self.verdict} ({self.reason}){cycle}>"
-
-    def to_dict(self) -> dict[str, Any]:
-        """The analysis as a JSON-friendly dict (without the graphs)."""
-        cycle = self.cycle
-        return {
-            "verdict": self.verdict,
-            "reason": self.reason,
-            "reason_text": self.reason_text,
-            "cycle": None if cycle is None else cycle.to_dict(),
-            "n_pairs": self.n_pairs,
-            "n_nodes": self.n_nodes,
-            "n_arcs": self.n_arcs,
-            "max_length": self.max_length,
-            "cost": dict(self.cost),
-        }
-
+#: The verdict of :func:`analyze` with its certificate or proof: a class of the extension
+#: (built by the core's answer with no Python code per call; its fields are read from that
+#: answer when accessed, the certificate, the cost dict and the graphs on first access).
+#: Attributes: ``verdict``, ``reason``, ``reason_text``, ``cycle`` (:class:`RobustCycle` or
+#: None), ``n_pairs``, ``n_nodes``, ``n_arcs``, ``cost``, ``polygon``, ``max_length``,
+#: ``graph``, ``step_graph``; ``to_dict()``.
+Analysis = _fingertrack.Analysis
 
 _core_analyze = _fingertrack.analyze
 
@@ -522,11 +403,9 @@ def analyze(
     >>> ft.analyze([[0, 0], [10, 0], [-2, 3]]).verdict              # obtuse
     'not_rotatable'
     """
-    # fast path: the defaults (or a plain int in range) and a Polygon need no conversion
-    if type(max_length) is not int or not 1 <= max_length <= 64 or budget is not None:
-        max_length, budget = _check_search(max_length, budget)
-    P = polygon if type(polygon) is Polygon else as_polygon(polygon)
-    return Analysis(P, _core_analyze(P._core, max_length, budget), max_length)
+    # the extension checks the options (plain ints in range directly, anything else with
+    # _check_search), converts the polygon (as Polygon(polygon) does) and builds the Analysis
+    return _core_analyze(polygon, max_length, budget)
 
 
 def step_graph(polygon: Polygon | ArrayLike) -> nx.DiGraph:
@@ -551,7 +430,7 @@ def step_graph(polygon: Polygon | ArrayLike) -> nx.DiGraph:
     ('ccw', 1)
     """
     P = as_polygon(polygon)
-    c = _fingertrack.step_graph_columns(P._core)
+    c = _fingertrack.step_graph_columns(P)
     G = nx.DiGraph(polygon=P)
     nodes = list(zip(c["i"].tolist(), c["j"].tolist(), strict=True))
     sense = c["sense"].tolist()

@@ -103,6 +103,17 @@ def as_coordinates(obj: object, what: str = "vertices") -> NDArray[np.float64]:
         ) from None
 
 
+def _vertices_array(vertices: object) -> NDArray[np.float64]:
+    """The general conversion of :class:`Polygon`'s input (called by the extension for what
+    it does not read itself: anything but a float64 numpy array or nested lists and tuples of
+    floats and ints): an object with ``__geo_interface__`` gives its exterior ring, anything
+    else goes through :func:`as_coordinates` (whose typed errors name the bad value)."""
+    geo = getattr(vertices, "__geo_interface__", None)
+    if isinstance(geo, Mapping):
+        vertices = _exterior_of_geojson(geo)
+    return as_coordinates(vertices)
+
+
 def _exterior_of_geojson(obj: Mapping[str, Any]) -> Any:
     """The exterior ring of a GeoJSON Polygon (or Feature of one, or a LinearRing)."""
     kind = obj.get("type")
@@ -172,7 +183,7 @@ def _wkt_number(x: float) -> str:
     return repr(x)
 
 
-class Polygon:
+class Polygon(_fingertrack.Polygon):
     """A simple polygon, validated and stored counter-clockwise (SPEC 1-2).
 
     Edge ``i`` joins ``vertices[i]`` and ``vertices[(i + 1) % n]``; its inward normal is the
@@ -219,65 +230,18 @@ class Polygon:
     3
     """
 
-    __slots__ = ("_core", "_diameter", "_edge_lengths", "_input_indices", "_vertices")
-
-    _core: _fingertrack.Polygon
-    _vertices: NDArray[np.float64] | None
-    _diameter: float | None
-    _edge_lengths: NDArray[np.float64] | None
-    _input_indices: NDArray[np.int64] | None
-
-    def __init__(self, vertices: ArrayLike | Polygon, merge_collinear: bool = False) -> None:
-        if isinstance(vertices, Polygon):
-            self._adopt(vertices._core)
-            self._diameter = vertices._diameter
-            return
-        if isinstance(vertices, _fingertrack.Polygon):
-            self._adopt(vertices)
-            return
-        geo = getattr(vertices, "__geo_interface__", None)
-        if isinstance(geo, Mapping):
-            vertices = _exterior_of_geojson(geo)
-        coords = as_coordinates(vertices)
-        self._adopt(_fingertrack.Polygon(coords, bool(merge_collinear)))
-
-    def _adopt(self, core: _fingertrack.Polygon) -> None:
-        self._core = core
-        self._vertices = None  # built on first access
-        self._diameter = None
-        self._edge_lengths = None
-        self._input_indices = None
+    # No state and no constructor here: ``Polygon(...)`` runs the extension's constructor
+    # directly (``_fingertrack.Polygon.__new__``: the conversion of numpy arrays and nested
+    # lists, the general conversion by :func:`_vertices_array` for anything else, and the
+    # validation), so that building a polygon runs no Python code. A polygon passed in is
+    # returned as it is (it is immutable), a core polygon is wrapped without validation.
+    __slots__ = ()
 
     # ------------------------------------------------------------------ properties
     @property
     def vertices(self) -> NDArray[np.float64]:
         """The canonical counter-clockwise vertices, a read-only ``(n, 2)`` float64 array."""
-        v = self._vertices
-        if v is None:
-            v = self._core.vertices()
-            v.flags.writeable = False
-            self._vertices = v
-        return v
-
-    @property
-    def n(self) -> int:
-        """Number of vertices (and of edges)."""
-        return self._core.n
-
-    @property
-    def is_convex(self) -> bool:
-        """Whether the polygon is convex, decided exactly (robust orientation tests)."""
-        return self._core.is_convex
-
-    @property
-    def area(self) -> float:
-        """The area (positive; shoelace formula in float64)."""
-        return self._core.area
-
-    @property
-    def input_reversed(self) -> bool:
-        """Whether the input was clockwise and has been reversed to counter-clockwise."""
-        return self._core.input_reversed
+        return self._vertices()
 
     @property
     def diameter(self) -> float:
@@ -288,9 +252,7 @@ class Polygon:
         >>> Polygon([[0, 0], [3, 0], [3, 4]]).diameter
         5.0
         """
-        if self._diameter is None:
-            self._diameter = self._core.diameter()
-        return self._diameter
+        return self._diameter()
 
     @property
     def edge_lengths(self) -> NDArray[np.float64]:
@@ -301,20 +263,12 @@ class Polygon:
         >>> Polygon([[0, 0], [3, 0], [3, 4]]).edge_lengths.tolist()
         [3.0, 4.0, 5.0]
         """
-        if self._edge_lengths is None:
-            lengths = self._core.edge_lengths()
-            lengths.flags.writeable = False
-            self._edge_lengths = lengths
-        return self._edge_lengths
+        return self._edge_lengths()
 
     @property
     def input_indices(self) -> NDArray[np.int64]:
         """``input_index(i)`` for every canonical edge ``i``, a read-only int64 array."""
-        if self._input_indices is None:
-            idx = self._core.input_indices()
-            idx.flags.writeable = False
-            self._input_indices = idx
-        return self._input_indices
+        return self._input_indices()
 
     def input_index(self, i: int) -> int:
         """The caller's index of canonical edge `i`.
@@ -345,7 +299,7 @@ class Polygon:
         >>> P.n, [P.input_index(i) for i in range(P.n)]
         (4, [1, 2, 3, 4])
         """
-        return self._core.input_index(int(i))
+        return super().input_index(int(i))
 
     def edge(self, i: int) -> NDArray[np.float64]:
         """The endpoints ``[v_i, v_{i+1}]`` of canonical edge `i`, a ``(2, 2)`` array.
@@ -767,7 +721,7 @@ def edge_shadows(polygon: Polygon | ArrayLike, method: ExitMethod = "auto") -> l
     if not isinstance(method, str):
         raise InvalidInputTypeError(f"method must be a str, got {method!r}")
     P = as_polygon(polygon)
-    c = _fingertrack.shadow_columns(P._core, method)
+    c = _fingertrack.shadow_columns(P, method)
     outline = _readonly_array(c["outline"])
     offsets = c["offsets"].tolist()
     left, right = _exits(c, "left"), _exits(c, "right")
@@ -787,7 +741,7 @@ def extended_shadow_polygon(polygon: Polygon | ArrayLike) -> ExtendedShadowPolyg
     True
     """
     P = as_polygon(polygon)
-    c = _fingertrack.extended_shadow_columns(P._core)
+    c = _fingertrack.extended_shadow_columns(P)
     return ExtendedShadowPolygon(**{k: _readonly_array(v) for k, v in c.items()})
 
 

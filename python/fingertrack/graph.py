@@ -154,7 +154,7 @@ def pairing_table(
     _check_options(rule, method)
     P = as_polygon(polygon)
     cols = _fingertrack.pairing_columns(
-        P._core, rule, method, bool(restricted), _min_theta(min_theta)
+        P, rule, method, bool(restricted), _min_theta(min_theta)
     )
     for a in cols.values():
         a.flags.writeable = False

@@ -1,16 +1,20 @@
 //! numpy <-> core conversion: every shape and dtype check of the bindings lives here.
 //!
 //! Inputs are numpy arrays (the Python layer converts lists with
-//! `numpy.asarray(x, dtype=numpy.float64)` first). An `(n, 2)` array of any real dtype is
-//! accepted (non-`float64` ones are converted, on a copy), any memory layout is read through
-//! its strides, and the caller's array is never modified.
+//! `numpy.asarray(x, dtype=numpy.float64)` first), except for the vertices of a polygon
+//! ([`vertices`]), which also reads nested lists and tuples of floats and ints directly and
+//! hands anything else to the Python layer's conversion. An `(n, 2)` array of any real dtype
+//! is accepted (non-`float64` ones are converted, on a copy), any memory layout is read
+//! through its strides, and the caller's array is never modified.
 
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyReadonlyArray1, PyReadonlyArray2,
-    PyUntypedArray, PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1,
+    PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyFloat, PyInt, PyList, PyTuple};
 
 use fingertrack_core::geometry::Point;
 
@@ -68,6 +72,9 @@ fn as_float_array<'py>(
 /// `InvalidInputTypeError` for a non-array or a non-numeric dtype; `InvalidInputError`
 /// naming the shape for any shape other than `(n, 2)`.
 pub fn coords(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 2]>> {
+    if let Some(rows) = native_f64_rows(obj) {
+        return Ok(rows);
+    }
     let arr = as_float_array(obj, what)?;
     let shape = arr.shape().to_vec();
     if shape == [0] {
@@ -82,6 +89,86 @@ pub fn coords(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 2]>> {
     let typed: PyReadonlyArray2<'_, f64> = arr.extract()?;
     let view = typed.as_array();
     Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+/// The rows of a C-contiguous numpy array of shape `(n, 2)` and native-endian `float64`
+/// dtype, copied in one pass; None for any other object (read by the general path).
+fn native_f64_rows(obj: &Bound<'_, PyAny>) -> Option<Vec<[f64; 2]>> {
+    let arr = obj.downcast::<PyArray2<f64>>().ok()?;
+    if arr.shape()[1] != 2 || !arr.is_c_contiguous() {
+        return None;
+    }
+    let flat = arr.to_vec().ok()?;
+    Some(flat.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
+}
+
+/// One coordinate of a nested list: a `float` or an `int` (not a subclass such as `bool`),
+/// as `numpy.asarray(..., dtype=float64)` converts it; None for anything else (or an `int`
+/// too large for a float).
+fn list_number(x: &Bound<'_, PyAny>) -> Option<f64> {
+    if let Ok(f) = x.downcast_exact::<PyFloat>() {
+        return Some(f.value());
+    }
+    if x.downcast_exact::<PyInt>().is_ok() {
+        return x.extract::<f64>().ok();
+    }
+    None
+}
+
+fn list_row(row: &Bound<'_, PyAny>) -> Option<[f64; 2]> {
+    if let Ok(l) = row.downcast_exact::<PyList>() {
+        if l.len() == 2 {
+            return Some([
+                list_number(&l.get_item(0).ok()?)?,
+                list_number(&l.get_item(1).ok()?)?,
+            ]);
+        }
+    } else if let Ok(t) = row.downcast_exact::<PyTuple>() {
+        if t.len() == 2 {
+            return Some([
+                list_number(&t.get_item(0).ok()?)?,
+                list_number(&t.get_item(1).ok()?)?,
+            ]);
+        }
+    }
+    None
+}
+
+/// The rows of a list or tuple of 2-element lists or tuples of floats and ints (the plain
+/// types, exactly); None for anything else, which the general conversion handles.
+fn nested_rows(obj: &Bound<'_, PyAny>) -> Option<Vec<[f64; 2]>> {
+    if let Ok(l) = obj.downcast_exact::<PyList>() {
+        l.iter().map(|r| list_row(&r)).collect()
+    } else if let Ok(t) = obj.downcast_exact::<PyTuple>() {
+        t.iter().map(|r| list_row(&r)).collect()
+    } else {
+        None
+    }
+}
+
+/// `fingertrack.geometry._vertices_array`: the general conversion of the Python layer
+/// (`__geo_interface__`, `numpy.asarray` with its typed errors).
+static VERTICES_ARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// The vertices of a polygon as `[x, y]` rows: a numpy `float64` array or nested lists and
+/// tuples of floats and ints are read directly; anything else goes through the Python
+/// layer's conversion (`fingertrack.geometry._vertices_array`: `__geo_interface__`,
+/// `numpy.asarray`, the typed errors naming the bad value) and then [`coords`]. Both ways give
+/// the same rows.
+///
+/// # Errors
+/// As [`coords`], and the Python layer's conversion errors.
+pub fn vertices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
+    if let Some(rows) = native_f64_rows(obj) {
+        return Ok(rows);
+    }
+    if let Some(rows) = nested_rows(obj) {
+        return Ok(rows);
+    }
+    let py = obj.py();
+    let convert = VERTICES_ARRAY.import(py, "fingertrack.geometry", "_vertices_array")?;
+    let arr = convert.call1((obj,))?;
+    coords(&arr, "vertices")
 }
 
 /// Reads a one-dimensional array of non-negative integers (e.g. ring offsets).

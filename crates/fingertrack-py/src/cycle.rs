@@ -7,9 +7,12 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyInt, PyList, PyString, PyType};
 
-use fingertrack_core::analysis::{analyze as core_analyze, AnalysisOptions};
+use fingertrack_core::analysis::{
+    analyze as core_analyze, Analysis as CoreAnalysis, AnalysisOptions, Reason, Verdict,
+};
 use fingertrack_core::cycle::{
     search_cycles as core_search, step_graph as core_step_graph, Contact, LapMap, Proof,
     RobustCycle, SearchOptions, SearchStats,
@@ -160,33 +163,333 @@ fn search_cycles<'py>(
     })
 }
 
-/// The verdict: `{"verdict", "reason", "reason_text", "cycle" (dict | None), "n_pairs",
-/// "n_nodes", "n_arcs", "cost" (dict)}`.
+/// Polygons with more vertices than this are analysed with the GIL released (for fewer,
+/// releasing and re-acquiring it would cost about as much as the analysis).
+const DETACH_VERTICES: usize = 16;
+
+static POLYGON_CLASS: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static CHECK_SEARCH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static ROBUST_CYCLE: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static STEP_GRAPH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static PAIRING_GRAPH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// `max_length` and `budget` as the core takes them: plain ints in range directly, anything
+/// else through `fingertrack.analysis._check_search` (its typed errors name the bad value).
+fn search_options(
+    max_length: &Bound<'_, PyAny>,
+    budget: &Bound<'_, PyAny>,
+) -> PyResult<(usize, Option<u64>)> {
+    let plain = |x: &Bound<'_, PyAny>| x.downcast_exact::<PyInt>().is_ok();
+    if plain(max_length) && (budget.is_none() || plain(budget)) {
+        if let Ok(m) = max_length.extract::<usize>() {
+            let b = if budget.is_none() {
+                Some(None)
+            } else {
+                budget.extract::<u64>().ok().map(Some)
+            };
+            if let (1..=64, Some(b)) = (m, b) {
+                return Ok((m, b));
+            }
+        }
+    }
+    let check = CHECK_SEARCH.import(max_length.py(), "fingertrack.analysis", "_check_search")?;
+    check.call1((max_length, budget))?.extract()
+}
+
+/// `polygon` as a `fingertrack.Polygon`: itself when it is one, else `Polygon(polygon)`.
+fn as_polygon<'py>(polygon: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let cls = POLYGON_CLASS.import(polygon.py(), "fingertrack.geometry", "Polygon")?;
+    if polygon.is_instance(cls)? {
+        Ok(polygon.clone())
+    } else {
+        cls.call1((polygon,))
+    }
+}
+
+/// The verdict of `fingertrack.analyze` with its certificate or proof (SPEC 6 "Verdict").
+///
+/// The fields are read from the core's answer when accessed; the certificate, the cost dict
+/// and the graphs are built on first access (then the same objects are returned), so that
+/// :func:`analyze` costs little more than the core's work.
+///
+/// Attributes
+/// ----------
+/// verdict : {"rotatable", "not_rotatable", "unknown"}
+///     ``"rotatable"`` only with a certificate (:attr:`cycle`), ``"not_rotatable"`` only
+///     with a proof, ``"unknown"`` otherwise.
+/// reason : str
+///     A code of :data:`REASONS`.
+/// reason_text : str
+///     One sentence explaining the reason.
+/// cycle : RobustCycle or None
+///     The certificate when rotatable.
+/// n_pairs, n_nodes, n_arcs : int
+///     Strict pairs, step graph nodes (ordered strict pairs) and arcs.
+/// cost : dict
+///     What the decision really cost (expansions, exact fallbacks, fixed-point updates...).
+/// polygon : Polygon
+///     The part analysed.
+/// max_length : int
+///     The length bound of the search.
+/// graph : networkx.Graph
+///     The strict pairing graph (:func:`fingertrack.pairing_graph`), built on first access.
+/// step_graph : networkx.DiGraph
+///     The step graph (:func:`fingertrack.step_graph`), built on first access.
+#[pyclass(name = "Analysis", module = "fingertrack.analysis", frozen)]
+pub struct PyAnalysis {
+    polygon: Py<PyAny>,
+    max_length: usize,
+    result: CoreAnalysis,
+    reason_text: PyOnceLock<Py<PyString>>,
+    cycle: PyOnceLock<Py<PyAny>>,
+    cost: PyOnceLock<Py<PyDict>>,
+    graph: PyOnceLock<Py<PyAny>>,
+    step_graph: PyOnceLock<Py<PyAny>>,
+}
+
+#[pymethods]
+impl PyAnalysis {
+    /// ``"rotatable"``, ``"not_rotatable"`` or ``"unknown"``.
+    #[getter]
+    fn verdict<'py>(&self, py: Python<'py>) -> &Bound<'py, PyString> {
+        match self.result.verdict {
+            Verdict::Rotatable => intern!(py, "rotatable"),
+            Verdict::NotRotatable => intern!(py, "not_rotatable"),
+            Verdict::Unknown => intern!(py, "unknown"),
+        }
+    }
+
+    /// A code of :data:`REASONS`.
+    #[getter]
+    fn reason<'py>(&self, py: Python<'py>) -> &Bound<'py, PyString> {
+        match self.result.reason {
+            Reason::CycleFound => intern!(py, "cycle_found"),
+            Reason::NoStrictPairs => intern!(py, "no_strict_pairs"),
+            Reason::AcyclicStepGraph => intern!(py, "acyclic_step_graph"),
+            Reason::EmptyFixedPoint => intern!(py, "empty_fixed_point"),
+            Reason::SearchBound { .. } => intern!(py, "search_bound"),
+            Reason::BudgetExhausted { .. } => intern!(py, "budget_exhausted"),
+            Reason::ExactBudgetExhausted => intern!(py, "exact_budget_exhausted"),
+        }
+    }
+
+    /// One sentence explaining :attr:`reason`.
+    #[getter]
+    fn reason_text<'py>(&self, py: Python<'py>) -> Bound<'py, PyString> {
+        self.reason_text
+            .get_or_init(py, || {
+                PyString::new(py, &self.result.reason.sentence()).unbind()
+            })
+            .bind(py)
+            .clone()
+    }
+
+    /// Number of strict pairs.
+    #[getter]
+    fn n_pairs(&self) -> usize {
+        self.result.n_pairs
+    }
+
+    /// Step graph nodes (ordered strict pairs).
+    #[getter]
+    fn n_nodes(&self) -> usize {
+        self.result.n_nodes
+    }
+
+    /// Step graph arcs.
+    #[getter]
+    fn n_arcs(&self) -> usize {
+        self.result.n_arcs
+    }
+
+    /// The part analysed (a :class:`Polygon`).
+    #[getter]
+    fn polygon<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.polygon.bind(py).clone()
+    }
+
+    /// The length bound of the search.
+    #[getter]
+    fn max_length(&self) -> usize {
+        self.max_length
+    }
+
+    /// The certificate (a :class:`RobustCycle`) when rotatable, else None; built on first
+    /// access.
+    #[getter]
+    fn cycle<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let c = self.cycle.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                match &self.result.cycle {
+                    None => Ok(py.None()),
+                    Some(c) => {
+                        let cls = ROBUST_CYCLE.import(py, "fingertrack.analysis", "RobustCycle")?;
+                        let d = cycle_dict(py, c)?;
+                        Ok(cls.call_method1(intern!(py, "_from_core"), (d,))?.unbind())
+                    }
+                }
+            })?;
+            Ok(c.bind(py).clone())
+        })
+    }
+
+    /// What the decision really cost (a new dict on first access, then the same one).
+    #[getter]
+    fn cost<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let d = self
+                .cost
+                .get_or_try_init(py, || stats_dict(py, &self.result.cost).map(Bound::unbind))?;
+            Ok(d.bind(py).clone())
+        })
+    }
+
+    /// The strict pairing graph (:func:`fingertrack.pairing_graph`), built on first access
+    /// (so that analysing a huge polygon creates no per-edge Python objects).
+    #[getter]
+    fn graph<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let g = self.graph.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+            let f = PAIRING_GRAPH.import(py, "fingertrack.graph", "pairing_graph")?;
+            Ok(f.call1((self.polygon.bind(py),))?.unbind())
+        })?;
+        Ok(g.bind(py).clone())
+    }
+
+    /// The step graph (:func:`step_graph`), built on first access.
+    #[getter]
+    fn step_graph<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let g = self
+            .step_graph
+            .get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                let f = STEP_GRAPH.import(py, "fingertrack.analysis", "step_graph")?;
+                Ok(f.call1((self.polygon.bind(py),))?.unbind())
+            })?;
+        Ok(g.bind(py).clone())
+    }
+
+    /// The pairing graph if it was built, else None (lets the tests see the laziness).
+    #[getter]
+    fn _graph<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
+        self.graph.get(py).map(|g| g.bind(py).clone())
+    }
+
+    /// The step graph if it was built, else None (lets the tests see the laziness).
+    #[getter]
+    fn _step_graph<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
+        self.step_graph.get(py).map(|g| g.bind(py).clone())
+    }
+
+    /// The analysis as a JSON-friendly dict (without the graphs).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item(intern!(py, "verdict"), self.verdict(py))?;
+        d.set_item(intern!(py, "reason"), self.reason(py))?;
+        d.set_item(intern!(py, "reason_text"), self.reason_text(py))?;
+        let cycle = self.cycle(py)?;
+        if cycle.is_none() {
+            d.set_item(intern!(py, "cycle"), py.None())?;
+        } else {
+            d.set_item(
+                intern!(py, "cycle"),
+                cycle.call_method0(intern!(py, "to_dict"))?,
+            )?;
+        }
+        d.set_item(intern!(py, "n_pairs"), self.result.n_pairs)?;
+        d.set_item(intern!(py, "n_nodes"), self.result.n_nodes)?;
+        d.set_item(intern!(py, "n_arcs"), self.result.n_arcs)?;
+        d.set_item(intern!(py, "max_length"), self.max_length)?;
+        d.set_item(intern!(py, "cost"), self.cost(py)?.copy()?)?;
+        Ok(d)
+    }
+
+    /// The analysis itself (its fields are immutable).
+    fn __copy__<'py>(slf: &Bound<'py, Self>) -> Bound<'py, Self> {
+        slf.clone()
+    }
+
+    /// The analysis itself (its fields are immutable).
+    fn __deepcopy__<'py>(slf: &Bound<'py, Self>, _memo: &Bound<'py, PyAny>) -> Bound<'py, Self> {
+        slf.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        let cycle = match &self.result.cycle {
+            None => String::new(),
+            Some(c) => format!(", cycle={:?}", c.edges),
+        };
+        format!(
+            "<Analysis {} ({}){cycle}>",
+            self.result.verdict.as_str(),
+            self.result.reason.code()
+        )
+    }
+}
+
+/// An optional argument that keeps whatever the caller passed (None included), so that it
+/// can be checked as the Python layer checks it.
+pub enum Arg<'py> {
+    /// Not passed: the default.
+    Default,
+    /// Passed (possibly None).
+    Given(Bound<'py, PyAny>),
+}
+
+impl<'py> FromPyObject<'py> for Arg<'py> {
+    fn extract_bound(ob: &Bound<'py, PyAny>) -> PyResult<Self> {
+        Ok(Arg::Given(ob.clone()))
+    }
+}
+
+/// `fingertrack.analyze`: the verdict (SPEC 6) as an :class:`Analysis`. `polygon` is a
+/// `fingertrack.Polygon` (used as it is) or anything `Polygon` accepts; `max_length` and
+/// `budget` are checked as `fingertrack.analysis._check_search` does (before the polygon).
 #[pyfunction]
-#[pyo3(signature = (polygon, max_length = 9, budget = None))]
+#[pyo3(
+    signature = (polygon, max_length = Arg::Default, budget = Arg::Default),
+    text_signature = "(polygon, max_length=9, budget=None)"
+)]
 fn analyze<'py>(
     py: Python<'py>,
-    polygon: PyRef<'py, PyPolygon>,
-    max_length: usize,
-    budget: Option<u64>,
-) -> PyResult<Bound<'py, PyDict>> {
+    polygon: &Bound<'py, PyAny>,
+    max_length: Arg<'py>,
+    budget: Arg<'py>,
+) -> PyResult<Bound<'py, PyAnalysis>> {
     guard(|| {
-        let p = polygon.inner.clone();
+        let (max_length, budget) = match (max_length, budget) {
+            (Arg::Default, Arg::Default) => (9, None),
+            (m, b) => {
+                let m = match m {
+                    Arg::Default => 9usize.into_pyobject(py)?.into_any(),
+                    Arg::Given(m) => m,
+                };
+                let b = match b {
+                    Arg::Default => py.None().into_bound(py),
+                    Arg::Given(b) => b,
+                };
+                search_options(&m, &b)?
+            }
+        };
+        let p = as_polygon(polygon)?;
+        let inner = p.downcast::<PyPolygon>()?.get().inner.clone();
         let opts = AnalysisOptions { max_length, budget };
-        let a = core(py.detach(|| core_analyze(&p, &opts)))?;
-        let d = PyDict::new(py);
-        d.set_item(intern!(py, "verdict"), a.verdict.as_str())?;
-        d.set_item(intern!(py, "reason"), a.reason.code())?;
-        d.set_item(intern!(py, "reason_text"), a.reason.sentence())?;
-        match &a.cycle {
-            Some(c) => d.set_item(intern!(py, "cycle"), cycle_dict(py, c)?)?,
-            None => d.set_item(intern!(py, "cycle"), py.None())?,
-        }
-        d.set_item(intern!(py, "n_pairs"), a.n_pairs)?;
-        d.set_item(intern!(py, "n_nodes"), a.n_nodes)?;
-        d.set_item(intern!(py, "n_arcs"), a.n_arcs)?;
-        d.set_item(intern!(py, "cost"), stats_dict(py, &a.cost)?)?;
-        Ok(d)
+        let result = if inner.n() > DETACH_VERTICES {
+            core(py.detach(|| core_analyze(&inner, &opts)))?
+        } else {
+            core(core_analyze(&inner, &opts))?
+        };
+        Bound::new(
+            py,
+            PyAnalysis {
+                polygon: p.unbind(),
+                max_length,
+                result,
+                reason_text: PyOnceLock::new(),
+                cycle: PyOnceLock::new(),
+                cost: PyOnceLock::new(),
+                graph: PyOnceLock::new(),
+                step_graph: PyOnceLock::new(),
+            },
+        )
     })
 }
 
@@ -252,6 +555,7 @@ fn step_graph_columns<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(search_cycles, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_class::<PyAnalysis>()?;
     m.add_function(wrap_pyfunction!(step_graph_columns, m)?)?;
     Ok(())
 }
