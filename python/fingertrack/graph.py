@@ -153,9 +153,7 @@ def pairing_table(
     """
     _check_options(rule, method)
     P = as_polygon(polygon)
-    cols = _fingertrack.pairing_columns(
-        P, rule, method, bool(restricted), _min_theta(min_theta)
-    )
+    cols = _fingertrack.pairing_columns(P, rule, method, bool(restricted), _min_theta(min_theta))
     for a in cols.values():
         a.flags.writeable = False
     return PairTable(**cols, rule=rule, method=method, restricted=bool(restricted))
