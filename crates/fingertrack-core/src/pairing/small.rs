@@ -14,6 +14,7 @@
 //! band-range method lists them.
 
 use super::filter;
+use crate::geometry::Point;
 use crate::polygon::Polygon;
 use crate::predicates::static_bound_decides;
 
@@ -40,6 +41,7 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
     for i in 0..n {
         let (xi, yi) = (dx[i], dy[i]);
         let (a, b) = (&v[i], &v[if i + 1 == n { 0 } else { i + 1 }]);
+        let mut seen_negative = false;
         for j in i + 1..n {
             let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
             let p1 = xi * dx[j];
@@ -54,10 +56,17 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
             } else {
                 filter::dot_sign(a, b, c, d)
             };
-            // theta >= pi/2: not strict
+            // theta >= pi/2: not strict. The directions of a convex polygon turn
+            // monotonically by 2 pi in all, so the j with d_i . d_j < 0 (turn from d_i in
+            // (pi/2, 3 pi/2)) are consecutive: after them every later j has a
+            // nonnegative sign (exact signs, so this skip is exact too)
             if dot >= 0 {
+                if seen_negative {
+                    break;
+                }
                 continue;
             }
+            seen_negative = true;
             if j == i + 1 || (i == 0 && j == n - 1) {
                 // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
                 found[m] = (i as u8, j as u8);
@@ -87,7 +96,13 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
             {
                 continue;
             }
-            if filter::strict_pairable(p, i, j) {
+            // the same-ray conditions by the static stage of `filter`'s same-ray test; the
+            // complete filtered rule (which repeats every step) only when it cannot decide
+            let pass = match same_ray_static_pair(a, b, c, d, fi, fj) {
+                Some(x) => x,
+                None => filter::strict_pairable(p, i, j),
+            };
+            if pass {
                 found[m] = (i as u8, j as u8);
                 m += 1;
             }
@@ -97,6 +112,79 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
         .iter()
         .map(|&(i, j)| (usize::from(i), usize::from(j)))
         .collect()
+}
+
+/// The unit roundoff `u = 2^-53`.
+const U: f64 = f64::EPSILON / 2.0;
+/// Below this magnitude the static bound is not used (underflow), as in `filter`.
+const SAME_RAY_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
+
+/// A copy of `filter::same_ray_static` (the same operations and bound; see its proof
+/// there): the sign of `V = L_x L_y + |dot| sqrt(L_x L_y) - |F_x| |D|` when
+/// `|V| > 40 u (L_x L_y + F_m sqrt(L_x L_y))`, None otherwise.
+#[inline(always)]
+fn same_ray_static(lilj: f64, root: f64, dot: f64, dd: f64, f: f64, fm: f64) -> Option<i8> {
+    let v = lilj + dot.abs() * root - f.abs() * dd;
+    let bound = 40.0 * U * (lilj + fm * root);
+    if !(v.is_finite() && bound.is_finite() && bound >= SAME_RAY_MIN_MAGNITUDE) {
+        return None;
+    }
+    if v > bound {
+        Some(1)
+    } else if -v > bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
+/// The last step of the strict rule (both same-ray conditions) by the static stage of
+/// `filter`'s same-ray test, for edges `a b` and `c d` with far ends `fi`, `fj` along
+/// their rays: `Some(answer)` when both signs are certified or one is certified negative
+/// (exactly the cases in which `filter::strict_pairable` answers from that stage), None
+/// otherwise (the caller runs the complete rule).
+#[inline]
+fn same_ray_static_pair(
+    a: &Point,
+    b: &Point,
+    c: &Point,
+    d: &Point,
+    fi: &Point,
+    fj: &Point,
+) -> Option<bool> {
+    let (dix, diy) = (b.x - a.x, b.y - a.y);
+    let (djx, djy) = (d.x - c.x, d.y - c.y);
+    let dd = (dix * djy - diy * djx).abs();
+    let dot = dix * djx + diy * djy;
+    let (li, lj) = (dix * dix + diy * diy, djx * djx + djy * djy);
+    let lilj = li * lj;
+    let root = lilj.sqrt();
+    let (ex, ey) = (c.x - fi.x, c.y - fi.y);
+    let si = same_ray_static(
+        lilj,
+        root,
+        dot,
+        dd,
+        ex * djy - ey * djx,
+        (ex * djy).abs() + (ey * djx).abs(),
+    );
+    if si == Some(-1) {
+        return Some(false);
+    }
+    let (ex, ey) = (a.x - fj.x, a.y - fj.y);
+    let sj = same_ray_static(
+        lilj,
+        root,
+        dot,
+        dd,
+        ex * diy - ey * dix,
+        (ex * diy).abs() + (ey * dix).abs(),
+    );
+    match (si, sj) {
+        (_, Some(-1)) => Some(false),
+        (Some(_), Some(_)) => Some(true),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
