@@ -1,0 +1,193 @@
+"""Audit of SPEC 7 (protocols as data): every step of every plan is re-simulated in the
+world frame (tests/test_audit_ref.py): the step's two fixed fingers are world points, the
+pose at each sampled angle solves their two contact constraints, and then
+
+* the plan's start and end poses are those of the simulation,
+* every foot (both fixed fingers and the tracker at the foot of the grip centre) stays on
+  its closed edge throughout the step,
+* the fixed fingers do not move in the world, and the tracker starts at the foot of G,
+* fingers keep their world points across step boundaries (a finger in contact never jumps),
+* a finger placed by a hand-off is where the next step's tracker starts,
+* the rotation of each step is the change of pose, and poses chain without gaps.
+
+Applied to Algorithm 2.1 / 2.2, the robust triangle protocol, the robust protocol on every
+certified cycle of the long-cycle fixtures (m = 5..9, four fingers), and Algorithm 3.1's
+target rotations on random convex parts. The role rules (SPEC 7) are checked from the data:
+Algorithm 2.1's tracker cycles through the three fingers, Algorithm 2.2 frees the finger
+that has been fixed longest.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import fingertrack as ft
+from fingertrack.testing import acute_triangles
+
+
+def _load_ref() -> Any:
+    name = "fingertrack_audit_ref"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            name, Path(__file__).with_name("test_audit_ref.py")
+        )
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+ref = _load_ref()
+
+
+def _world(pose: dict, p: Any) -> tuple[float, float]:
+    q = ref.apply(ref.rot(pose["phi"]), p)
+    return (q[0] + pose["t"][0], q[1] + pose["t"][1])
+
+
+def check_plan(coords: Any, plan: Any, samples: int = 12) -> None:
+    v = [tuple(map(float, p)) for p in ref.canonical(coords)]
+    scale = max(math.dist(a, b) for a in v for b in v)
+    tol = 1e-9 * scale
+    d = plan.to_dict()
+    steps = d["steps"]
+    assert len(steps) == len(plan.steps)
+    pos: dict[int, tuple[float, float]] = {}
+    placed: dict[int, Any] = {}
+    prev = None
+    total = 0.0
+    for s in steps:
+        (f0, f1), tr = s["fixed"], s["tracker"]
+        sp, ep = s["start_pose"], s["end_pose"]
+        if prev is not None:
+            assert sp["phi"] == prev["end_pose"]["phi"]
+            assert math.dist(sp["t"], prev["end_pose"]["t"]) <= tol
+        W = [_world(sp, p) for p in s["start_contacts"]]
+        fixed = [(f0["edge"], W[0]), (f1["edge"], W[1])]
+        for phi, pose in ((sp["phi"], sp), (ep["phi"], ep)):
+            t, _, _ = ref.world_pose(v, fixed, phi)
+            assert math.dist(t, pose["t"]) <= tol, (s["index"], "pose")
+        assert ep["phi"] - sp["phi"] == pytest.approx(s["rotation"], abs=1e-12)
+        total += s["rotation"]
+        for q in range(samples + 1):
+            phi = sp["phi"] + (ep["phi"] - sp["phi"]) * q / samples
+            t, objs, G = ref.world_pose(v, fixed, phi)
+            g = ref.apply(ref.rot(-phi), (G[0] - t[0], G[1] - t[1]))
+            for e, p in ((f0["edge"], objs[0]), (f1["edge"], objs[1]), (tr["edge"], g)):
+                par = ref.foot_param(v, e, p)
+                assert -1e-9 <= par <= 1 + 1e-9, (s["index"], q, e, par)
+            if q == 0:
+                foot = ref.foot(v, tr["edge"], g)
+                assert math.dist(foot, s["start_contacts"][2]) <= tol, (s["index"], "tracker")
+                assert math.dist(ref.apply(ref.rot(phi), g), (G[0] - t[0], G[1] - t[1])) <= tol
+                assert math.dist(g, s["grip_centre_start"]) <= tol
+            if q == samples:
+                assert math.dist(g, s["grip_centre_end"]) <= tol
+        E = [_world(ep, p) for p in s["end_contacts"]]
+        assert math.dist(E[0], W[0]) <= tol and math.dist(E[1], W[1]) <= tol
+        starts = {f0["finger"]: W[0], f1["finger"]: W[1], tr["finger"]: W[2]}
+        assert len(starts) == 3
+        for finger, w in starts.items():
+            if finger in pos:
+                assert math.dist(pos[finger], w) <= tol, (s["index"], "finger jumped", finger)
+            if finger in placed:
+                assert math.dist(_world(sp, placed.pop(finger)), w) <= tol
+        pos = {f0["finger"]: E[0], f1["finger"]: E[1], tr["finger"]: E[2]}
+        h = s.get("handoff")
+        if h is not None and h.get("place") is not None:
+            assert h["place"]["finger"] not in pos
+            placed[h["place"]["finger"]] = h["place"]["point"]
+            ref_foot = ref.foot(v, h["place"]["edge"], h["place"]["point"])
+            assert math.dist(ref_foot, h["place"]["point"]) <= tol  # on its edge's line
+            assert -1e-9 <= ref.foot_param(v, h["place"]["edge"], h["place"]["point"]) <= 1 + 1e-9
+            if h.get("release") is not None:
+                pos.pop(h["release"], None)
+        prev = s
+    assert d["total_rotation"] == pytest.approx(total, abs=1e-12 * max(1, len(steps)))
+
+
+@settings(max_examples=15, deadline=None)
+@given(acute_triangles(1000))
+def test_triangle_algorithms_replay_in_the_world(tri: Any) -> None:
+    try:
+        P = ft.Polygon(tri)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    assume(P.area > 1e2)
+    # Algorithm 2.1 is the clockwise robust protocol, 2.2 the counter-clockwise one
+    # (their docstrings); Theorem 2.14: from the incircle touch point they never fail
+    p3 = ft.protocols.three_finger(P, steps=6, direction="cw")
+    assert p3.ok and p3.fingers == 3, p3.failure
+    check_plan(tri, p3)
+    # Algorithm 2.1 (fixed): the tracker goes through all three fingers in turn
+    trackers = [s.tracker[0] for s in p3.steps]
+    assert trackers == [0, 1, 2, 0, 1, 2]
+    p4 = ft.protocols.four_finger(P, steps=8, direction="ccw")
+    assert p4.ok and p4.fingers == 4, p4.failure
+    check_plan(tri, p4)
+    # Algorithm 2.2: roles push, fixed, fixed, free rotate; the freed finger was fixed longest
+    fixed_since: dict[int, int] = {}
+    for k, s in enumerate(p4.to_dict()["steps"]):
+        for f in s["fixed"]:
+            fixed_since.setdefault(f["finger"], k)
+        released = s["handoff"]["release"]
+        others = [f["finger"] for f in s["fixed"] if f["finger"] != released]
+        assert released in [f["finger"] for f in s["fixed"]]
+        assert all(fixed_since[released] <= fixed_since[o] for o in others)
+        fixed_since.pop(released)
+    assert {s.tracker[0] for s in p4.steps} == {0, 1, 2, 3}
+    # the other directions are not robust protocols and may stop: the steps before the
+    # failure are still valid (Plan docstring)
+    for plan in (
+        ft.protocols.three_finger(P, steps=6, direction="ccw"),
+        ft.protocols.four_finger(P, steps=8, direction="cw"),
+    ):
+        check_plan(tri, plan)
+        if not plan.ok:
+            assert plan.failure is not None and plan.failure.step == len(plan.steps)
+    pr = ft.protocols.robust(P, laps=2)
+    assert pr.ok
+    check_plan(tri, pr)
+
+
+def test_robust_protocol_on_every_long_cycle_fixture() -> None:
+    data = json.loads((Path(__file__).parent / "fixtures" / "cycles_long.json").read_text())
+    seen = set()
+    for rec in data.values():
+        V = rec["vertices"]
+        for c in ft.find_robust_cycles(V):
+            plan = ft.protocols.robust(V, c, laps=2)
+            assert plan.ok, (c.edges, plan.failure)
+            assert plan.fingers == c.fingers
+            assert plan.total_rotation == pytest.approx(
+                (1 if c.direction == "ccw" else -1) * 2 * c.rotation_per_lap, rel=1e-12
+            )
+            check_plan(V, plan, samples=6)
+            seen.add(len(c.edges))
+    assert {3, 5, 6, 7, 9} <= seen
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(5, 12), st.integers(0, 2**31), st.floats(-7.0, 7.0))
+def test_polygon_rotation_plans_replay_in_the_world(n: int, seed: int, target: float) -> None:
+    P = ft.random_convex_polygon(n, seed=seed)
+    coords = P.vertices.tolist()
+    assume(abs(target) > 1e-3)
+    try:
+        plan = ft.protocols.polygon_rotation(P, target)
+    except ft.errors.FingertrackError:
+        assume(False)
+    if not plan.ok:
+        return
+    check_plan(coords, plan, samples=6)
+    assert plan.total_rotation == pytest.approx(target, abs=1e-9)
