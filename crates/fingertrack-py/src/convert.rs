@@ -98,8 +98,13 @@ fn native_f64_rows(obj: &Bound<'_, PyAny>) -> Option<Vec<[f64; 2]>> {
     if arr.shape()[1] != 2 || !arr.is_c_contiguous() {
         return None;
     }
-    let flat = arr.to_vec().ok()?;
-    Some(flat.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
+    let rows = |flat: &[f64]| flat.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
+    if arr.shape()[0] <= 64 {
+        // a copy without the borrow bookkeeping (cheaper for a few vertices)
+        return Some(rows(&arr.to_vec().ok()?));
+    }
+    let view = arr.try_readonly().ok()?;
+    Some(rows(view.as_slice().ok()?))
 }
 
 /// One coordinate of a nested list: a `float` or an `int` (not a subclass such as `bool`),
