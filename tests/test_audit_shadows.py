@@ -220,3 +220,17 @@ def test_extended_shadow_polygon_merges_coincident_exits() -> None:
     X = ft.extended_shadow_polygon(coords)
     # the normal at v_0=(0,0) of e0 runs to (0,1) = v_4 (a vertex: merged, no insertion)
     assert not X.inserted[X.original == 4].any()
+
+
+def test_extended_shadow_polygon_flags_distinct_exits_that_round_together() -> None:
+    """SPEC 4: distinct points that round to the same f64 are kept and flagged. The normals
+    of e0 at (1, 0) and of e1 (rising by 2^-60) at the same vertex exit the top edge at
+    x = 1 and x = 1 - 2^-60; the normal of e1 at (2, 2^-60) exits at 2 - 2^-60(1 - 2^-60),
+    next to the vertex (2, 1): both pairs are one float apart from nothing."""
+    e = 2.0**-60
+    P = [(0, 0), (1, 0), (2, e), (2, 1), (0, 1)]
+    check_extended(P)
+    X = ft.extended_shadow_polygon(P)
+    assert len(X.vertices) == 9
+    assert X.flagged.tolist() == [False, False, False, True, True, True, True, False, False]
+    check_exits_and_shadows(P)
