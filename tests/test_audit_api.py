@@ -1,0 +1,342 @@
+"""Audit of SPEC 9 (public names, signatures, defaults, return shapes, error classes) and
+SPEC 10 (the command line, run as a subprocess on files written here, rows compared with
+``ft.analyze`` on polygons parsed independently of ``ft.io``)."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import inspect
+import io
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import pytest
+
+import fingertrack as ft
+
+
+def _load_ref() -> Any:
+    name = "fingertrack_audit_ref"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            name, Path(__file__).with_name("test_audit_ref.py")
+        )
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+ref = _load_ref()
+TRI = [[0, 0], [6, 0], [2, 5]]
+HEX = [[12, 0], [102, 0], [108, 15], [48, 90], [36, 90], [4, 10]]
+
+
+def params(f: Any) -> dict[str, Any]:
+    return {k: p.default for k, p in inspect.signature(f).parameters.items() if k not in ("self",)}
+
+
+E = inspect.Parameter.empty
+
+
+@pytest.mark.parametrize(
+    ("name", "expected"),
+    [
+        ("Polygon", {"vertices": E, "merge_collinear": False}),
+        ("edge_shadows", {"polygon": E}),
+        ("extended_shadow_polygon", {"polygon": E}),
+        (
+            "pairing_graph",
+            {"polygon": E, "rule": "strict", "method": "auto", "restricted": False},
+        ),
+        ("step_graph", {"polygon": E}),
+        ("find_robust_cycles", {"polygon": E, "max_length": 9}),
+        ("find_robust_cycle", {"polygon": E}),
+        ("analyze", {"polygon": E, "max_length": 9, "budget": None}),
+        ("analyze_batch", {"coords": E, "offsets": None, "workers": None}),
+        ("random_convex_polygon", {"n": E, "seed": None}),
+        ("replay", {"laps": 1, "samples_per_step": 64}),
+    ],
+)
+def test_spec9_signatures_and_defaults(name: str, expected: dict) -> None:
+    got = params(getattr(ft, name))
+    for k, v in expected.items():
+        assert k in got, (name, k)
+        assert got[k] == v, (name, k, got[k])
+    # SPEC order of the positional parameters
+    order = [k for k in got if k in expected]
+    assert order == list(expected)
+
+
+def test_spec9_object_attributes() -> None:
+    P = ft.Polygon(HEX)
+    for a in ("vertices", "n", "is_convex", "area", "input_reversed", "input_index"):
+        assert hasattr(P, a)
+    for a in ("from_wkt", "from_geojson", "from_shapely", "to_geojson", "to_wkt"):
+        assert callable(getattr(P, a))
+    assert P.vertices.shape == (6, 2) and P.n == 6
+    s = ft.edge_shadows(P)[0]
+    assert {"edge", "vertices", "exit_left", "exit_right"} <= set(dir(s))
+    X = ft.extended_shadow_polygon(P)
+    assert len(X.parent_edge) == len(X.vertices)  # one entry per fragment (closed ring)
+    G = ft.pairing_graph(P)
+    assert isinstance(G, nx.Graph) and sorted(G.nodes) == list(range(6))
+    v = ref.canonical(HEX)
+    for i in range(6):
+        d = ref.sub(v[(i + 1) % 6], v[i])
+        assert G.nodes[i]["length"] == pytest.approx(math.hypot(float(d[0]), float(d[1])))
+    for *_, d in G.edges(data=True):
+        assert {"apex", "theta", "rho_interval", "length_interval"} <= set(d)
+    S = ft.step_graph(P)
+    assert isinstance(S, nx.DiGraph)
+    for _, d in S.nodes(data=True):
+        assert {"sense", "apex", "rho_interval"} <= set(d)
+    for *_, d in S.edges(data=True):
+        assert "tracker" in d
+    c = ft.find_robust_cycle(P)
+    m = len(c.edges)
+    assert c.apexes.shape == (m, 2) and c.step_angles.shape == (m,)
+    assert c.landing_distances.shape == (m,) and c.grip_centres.shape == (m, 2)
+    for a in ("edges", "direction", "rotation_per_lap", "slack", "schedule", "to_dict"):
+        assert hasattr(c, a)
+    json.dumps(c.to_dict())
+    a = ft.analyze(P)
+    for x in ("verdict", "cycle", "graph", "reason", "to_dict"):
+        assert hasattr(a, x)
+    assert isinstance(a.graph, nx.Graph)
+    json.dumps(a.to_dict())
+    T = ft.replay(P, c)
+    N = len(T.phi)
+    assert N == m * 64  # samples_per_step=64, every step's start and end included
+    assert T.t.shape == (N, 2) and T.contacts.shape == (N, 3, 2)
+    assert T.contact_edges.shape == (N, 3) and T.step.shape == (N,)
+    g = ft.Grip(P, fixed=[(0, (50.0, 0.0)), (4, (20.0, 50.0))], tracker=2)
+    for x in ("centre", "apex", "circle", "pose", "contacts", "icr", "pusher_circle"):
+        assert hasattr(g, x)
+    assert set(g.limits()) == {"ccw", "cw"}
+    for d in ("ccw", "cw"):
+        b = g.block_angle(d)
+        assert b is None or b >= 0
+    assert g.contacts(0.1).shape == (3, 2)
+    for f in ("three_finger", "four_finger", "polygon_rotation", "robust"):
+        assert callable(getattr(ft.protocols, f))
+    assert callable(ft.plot.draw) and callable(ft.plot.animate)
+
+
+def test_spec9_error_hierarchy() -> None:
+    er = ft.errors
+    assert issubclass(er.InvalidPolygonError, ValueError)
+    assert issubclass(er.InvalidPolygonError, er.FingertrackError)
+    for c in (
+        "TooFewVerticesError",
+        "NonFiniteCoordinateError",
+        "DuplicateVertexError",
+        "CollinearVerticesError",
+        "SelfIntersectionError",
+        "ZeroAreaError",
+    ):
+        assert issubclass(getattr(er, c), er.InvalidPolygonError)
+    for c in ("InvalidInputError", "InvalidGripError", "NotConvexError", "InternalError"):
+        assert issubclass(getattr(er, c), er.FingertrackError)
+    assert issubclass(er.InvalidInputError, ValueError)
+    assert issubclass(er.InvalidInputTypeError, er.InvalidInputError)
+    assert issubclass(er.InvalidInputTypeError, TypeError)
+    assert ft.FingertrackError is er.FingertrackError
+
+
+@pytest.mark.parametrize(
+    ("coords", "cls", "text"),
+    [
+        ([(0, 0), (1, 0)], "TooFewVerticesError", "got 2"),
+        ([(0, 0), (1, math.nan), (0, 1)], "NonFiniteCoordinateError", "vertex 1"),
+        ([(0, 0), (1, 0), (1, 1), (1, 0), (0, 1)], "DuplicateVertexError", "1 and 3"),
+        ([(0, 0), (1, 0), (2, 0), (1, 1)], "CollinearVerticesError", "vertex 1"),
+        ([(0, 0), (1, 1), (1, 0), (0, 1)], "SelfIntersectionError", "edge 0 and edge 2"),
+        ([(0, 0), (1, 0), (2, 0)], "ZeroAreaError", "zero area"),
+        ([(0, 0, 0), (1, 0, 0), (0, 1, 0)], "InvalidInputError", r"\(3, 3\)"),
+    ],
+)
+def test_errors_are_typed_and_name_the_bad_value(coords: Any, cls: str, text: str) -> None:
+    with pytest.raises(getattr(ft.errors, cls), match=text):
+        ft.Polygon(coords)
+
+
+@pytest.mark.parametrize("n", [3, 4, 7, 30, 200])
+def test_random_convex_polygon_is_a_strictly_convex_lattice_polygon(n: int) -> None:
+    for seed in (0, 1, 2**63 + 5):
+        P = ft.random_convex_polygon(n, seed=seed)
+        assert P.n == n
+        v = np.asarray(P.vertices)
+        assert (v == np.round(v)).all()  # integer lattice
+        assert ref.is_convex([ref.fr(p) for p in v])  # strictly convex, decided exactly
+        assert not P.input_reversed
+        again = ft.random_convex_polygon(n, seed=seed)
+        assert np.array_equal(again.vertices, v)
+    assert ft.random_convex_polygon(n).n == n
+
+
+# ----------------------------------------------------------------------------- CLI
+def run(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "fingertrack", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def _expected(coords: list) -> dict:
+    a = ft.analyze(coords)
+    return {
+        "verdict": a.verdict,
+        "cycle": list(a.cycle.edges) if a.cycle else None,
+        "n_pairs": a.n_pairs,
+        "n": ft.Polygon(coords).n,
+        "convex": ft.Polygon(coords).is_convex,
+    }
+
+
+def _polygons() -> list[list]:
+    out = [TRI, HEX, [[0, 0], [1, 0], [1, 1], [0, 1]]]
+    out.append([[0, 0], [2, 5], [6, 0]])  # clockwise
+    out.append([[0.6, 0], [5.1, 0], [5.4, 0.75], [2.4, 4.5], [1.8, 4.5], [0.2, 0.5]])
+    out.append([[0, 0], [6, 0], [6, 4], [5, 4], [5, 1], [1, 1], [1, 4], [0, 4]])  # a U
+    for seed in range(3):
+        out.append(ft.random_convex_polygon(9, seed=seed).vertices.tolist())
+    return out
+
+
+def test_cli_analyze_every_format_matches_analyze(tmp_path: Path) -> None:
+    polys = _polygons()
+    (tmp_path / "list.json").write_text(json.dumps(polys))
+    (tmp_path / "parts.wkt").write_text(
+        "\n".join(
+            "POLYGON ((" + ", ".join(f"{x!r} {y!r}" for x, y in [*p, p[0]]) + "))" for p in polys
+        )
+        + "\n"
+    )
+    fc = {
+        "type": "FeatureCollection",
+        "features": [
+            {
+                "type": "Feature",
+                "id": f"f{k}",
+                "properties": {"name": f"part-{k}"},
+                "geometry": {"type": "Polygon", "coordinates": [[*p, p[0]]]},
+            }
+            for k, p in enumerate(polys)
+        ],
+    }
+    (tmp_path / "parts.geojson").write_text(json.dumps(fc))
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["id", "x", "y"])
+    for k, p in enumerate(polys):
+        for x, y in p:
+            w.writerow([f"c{k}", repr(float(x)), repr(float(y))])
+    (tmp_path / "parts.csv").write_text(buf.getvalue())
+    expected = [_expected(p) for p in polys]
+    ids = {
+        "list.json": [f"list.json:{k}" for k in range(len(polys))],
+        "parts.wkt": [f"parts.wkt:{k}" for k in range(len(polys))],
+        "parts.geojson": [f"f{k}" for k in range(len(polys))],
+        "parts.csv": [f"c{k}" for k in range(len(polys))],
+    }
+    files = list(ids)
+    r = run("analyze", *files, "--format", "jsonl", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    rows = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
+    assert [row["id"] for row in rows] == [i for f in files for i in ids[f]]
+    for row, exp in zip(rows, expected * len(files), strict=True):
+        for k, v in exp.items():
+            assert row[k] == v, (row["id"], k, row[k], v)
+        assert row["error"] is None
+    # SPEC 10: Feature.id first, else the property named by --id-field (default "id")
+    for f in fc["features"]:
+        f["properties"]["id"] = "prop-" + f.pop("id")
+    (tmp_path / "noid.geojson").write_text(json.dumps(fc))
+    r = run("analyze", "noid.geojson", "--format", "json", cwd=tmp_path)
+    assert r.returncode == 0
+    assert [row["id"] for row in json.loads(r.stdout)] == [f"prop-f{k}" for k in range(len(polys))]
+    r = run("analyze", "noid.geojson", "--format", "json", "--id-field", "name", cwd=tmp_path)
+    assert r.returncode == 0
+    assert [row["id"] for row in json.loads(r.stdout)] == [f"part-{k}" for k in range(len(polys))]
+    # csv output: same verdicts
+    r = run("analyze", "list.json", "--format", "csv", cwd=tmp_path)
+    got = list(csv.DictReader(io.StringIO(r.stdout)))
+    assert [g["verdict"] for g in got] == [e["verdict"] for e in expected]
+
+
+def test_cli_batch_rows_fields_and_exit_status(tmp_path: Path) -> None:
+    polys = _polygons()
+    bad = [[[0, 0], [1, 0]], [[0, 0], [1, 1], [1, 0], [0, 1]], [[0, 0], [1, 0], "x"]]
+    (tmp_path / "mixed.json").write_text(json.dumps(polys + bad))
+    (tmp_path / "good.json").write_text(json.dumps(polys))
+    for suffix in ("jsonl", "csv"):
+        out = tmp_path / f"out.{suffix}"
+        r = run("batch", "mixed.json", "-o", out.name, "--workers", "2", cwd=tmp_path)
+        assert r.returncode == 1, r.stderr  # some failed
+        assert "Traceback" not in r.stderr
+        if suffix == "jsonl":
+            rows = [json.loads(line) for line in out.read_text().splitlines()]
+        else:
+            rows = list(csv.DictReader(io.StringIO(out.read_text())))
+        assert len(rows) == len(polys) + len(bad)
+        fields = [
+            "id",
+            "source",
+            "n",
+            "convex",
+            "verdict",
+            "cycle",
+            "rotation_per_lap",
+            "slack",
+            "n_pairs",
+            "seconds",
+            "error",
+        ]
+        assert set(fields) <= set(rows[0])
+        rows.sort(key=lambda row: int(str(row["id"]).rsplit(":", 1)[1]))
+        for k, p in enumerate(polys):
+            exp = _expected(p)
+            assert rows[k]["verdict"] == exp["verdict"]
+            if suffix == "jsonl":
+                assert rows[k]["cycle"] == exp["cycle"] and rows[k]["error"] is None
+                if exp["cycle"]:
+                    c = ft.find_robust_cycle(p)
+                    assert rows[k]["rotation_per_lap"] == pytest.approx(c.rotation_per_lap)
+                    assert rows[k]["slack"] == pytest.approx(c.slack)
+        for k in range(len(polys), len(rows)):
+            assert rows[k]["error"]
+    r = run("batch", "good.json", "-o", "g.jsonl", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    for args in (("batch", "good.json"), ("batch", "good.json", "-o", "x.txt"), ("frobnicate",)):
+        r = run(*args, cwd=tmp_path)
+        assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_cli_bad_files_never_traceback(tmp_path: Path) -> None:
+    (tmp_path / "empty.json").write_text("")
+    (tmp_path / "bin.wkt").write_bytes(b"\x00\xff\xfe POLYGON ((")
+    (tmp_path / "deep.json").write_text("[" * 5000 + "]" * 5000)
+    (tmp_path / "nan.json").write_text("[[0, 0], [NaN, 1], [1, 0]]")
+    (tmp_path / "big.json").write_text("[[0, 0], [1e400, 1], [1, 0]]")
+    (tmp_path / "obj.geojson").write_text('{"type": "Feature", "geometry": {"type": "Point"}}')
+    (tmp_path / "hdr.csv").write_text("x,y\n0,0\n1,0\n0,1\n")
+    files = ["empty.json", "bin.wkt", "deep.json", "nan.json", "big.json", "obj.geojson", "hdr.csv"]
+    r = run("analyze", *files, "--format", "jsonl", "missing.json", cwd=tmp_path)
+    assert r.returncode == 1
+    assert "Traceback" not in r.stderr and "Traceback" not in r.stdout
+    rows = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
+    assert len(rows) == len(files) + 1
+    assert all(row["error"] for row in rows)
