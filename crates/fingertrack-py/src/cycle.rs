@@ -348,23 +348,27 @@ impl PyAnalysis {
     /// (so that analysing a huge polygon creates no per-edge Python objects).
     #[getter]
     fn graph<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let g = self.graph.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-            let f = PAIRING_GRAPH.import(py, "fingertrack.graph", "pairing_graph")?;
-            Ok(f.call1((self.polygon.bind(py),))?.unbind())
-        })?;
-        Ok(g.bind(py).clone())
+        guard(|| {
+            let g = self.graph.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                let f = PAIRING_GRAPH.import(py, "fingertrack.graph", "pairing_graph")?;
+                Ok(f.call1((self.polygon.bind(py),))?.unbind())
+            })?;
+            Ok(g.bind(py).clone())
+        })
     }
 
     /// The step graph (:func:`step_graph`), built on first access.
     #[getter]
     fn step_graph<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let g = self
-            .step_graph
-            .get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-                let f = STEP_GRAPH.import(py, "fingertrack.analysis", "step_graph")?;
-                Ok(f.call1((self.polygon.bind(py),))?.unbind())
-            })?;
-        Ok(g.bind(py).clone())
+        guard(|| {
+            let g = self
+                .step_graph
+                .get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                    let f = STEP_GRAPH.import(py, "fingertrack.analysis", "step_graph")?;
+                    Ok(f.call1((self.polygon.bind(py),))?.unbind())
+                })?;
+            Ok(g.bind(py).clone())
+        })
     }
 
     /// The pairing graph if it was built, else None (lets the tests see the laziness).
@@ -381,25 +385,27 @@ impl PyAnalysis {
 
     /// The analysis as a JSON-friendly dict (without the graphs).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item(intern!(py, "verdict"), self.verdict(py))?;
-        d.set_item(intern!(py, "reason"), self.reason(py))?;
-        d.set_item(intern!(py, "reason_text"), self.reason_text(py))?;
-        let cycle = self.cycle(py)?;
-        if cycle.is_none() {
-            d.set_item(intern!(py, "cycle"), py.None())?;
-        } else {
-            d.set_item(
-                intern!(py, "cycle"),
-                cycle.call_method0(intern!(py, "to_dict"))?,
-            )?;
-        }
-        d.set_item(intern!(py, "n_pairs"), self.result.n_pairs)?;
-        d.set_item(intern!(py, "n_nodes"), self.result.n_nodes)?;
-        d.set_item(intern!(py, "n_arcs"), self.result.n_arcs)?;
-        d.set_item(intern!(py, "max_length"), self.max_length)?;
-        d.set_item(intern!(py, "cost"), self.cost(py)?.copy()?)?;
-        Ok(d)
+        guard(|| {
+            let d = PyDict::new(py);
+            d.set_item(intern!(py, "verdict"), self.verdict(py))?;
+            d.set_item(intern!(py, "reason"), self.reason(py))?;
+            d.set_item(intern!(py, "reason_text"), self.reason_text(py))?;
+            let cycle = self.cycle(py)?;
+            if cycle.is_none() {
+                d.set_item(intern!(py, "cycle"), py.None())?;
+            } else {
+                d.set_item(
+                    intern!(py, "cycle"),
+                    cycle.call_method0(intern!(py, "to_dict"))?,
+                )?;
+            }
+            d.set_item(intern!(py, "n_pairs"), self.result.n_pairs)?;
+            d.set_item(intern!(py, "n_nodes"), self.result.n_nodes)?;
+            d.set_item(intern!(py, "n_arcs"), self.result.n_arcs)?;
+            d.set_item(intern!(py, "max_length"), self.max_length)?;
+            d.set_item(intern!(py, "cost"), self.cost(py)?.copy()?)?;
+            Ok(d)
+        })
     }
 
     /// The analysis itself (its fields are immutable).
