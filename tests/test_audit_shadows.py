@@ -24,7 +24,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fingertrack as ft
-from fingertrack.testing import convex_polygons, simple_polygons
+from fingertrack.testing import convex_polygons, lattice_convex_polygons, simple_polygons
 
 
 def _load_ref() -> Any:
@@ -234,3 +234,53 @@ def test_extended_shadow_polygon_flags_distinct_exits_that_round_together() -> N
     assert len(X.vertices) == 9
     assert X.flagged.tolist() == [False, False, False, True, True, True, True, False, False]
     check_exits_and_shadows(P)
+
+
+def _convex_outline(v: list, i: int) -> list:
+    """SPEC 4 for convex polygons: e_i, the normal at v_{i+1} up to v_i^R, the boundary
+    chain between the exits, the exit v_i^L back down to v_i (exact points; exact
+    duplicates merged)."""
+    n = len(v)
+    exit_l, _ = ref.endpoint_exit(v, i, False)
+    exit_r, _ = ref.endpoint_exit(v, i, True)
+
+    def pos(p: Any) -> tuple:
+        k, _ = ref.exit_edge_halfopen(v, p)
+        a, b = v[k], v[(k + 1) % n]
+        d = ref.sub(b, a)
+        return ((k - (i + 1)) % n, ref.dot(ref.sub(p, a), d) / ref.dot(d, d))
+
+    lo, hi = pos(exit_r), pos(exit_l)
+    assert lo <= hi
+    between = [v[k] for k in range(n) if lo < ((k - (i + 1)) % n, 0) < hi]
+    between.sort(key=lambda p: (v.index(p) - (i + 1)) % n)
+    out: list = []
+    for p in [v[i], v[(i + 1) % n], exit_r, *between, exit_l]:
+        if not out or out[-1] != p:
+            out.append(p)
+    if len(out) > 1 and out[-1] == out[0]:
+        out.pop()
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.one_of(convex_polygons(3, 12), lattice_convex_polygons(3, 12)))
+def test_convex_shadow_outlines_exactly(coords: Any) -> None:
+    P = ft.Polygon(coords)
+    assume(P.is_convex)
+    v = ref.canonical(coords)
+    tol = 1e-12 * P.diameter
+
+    def squeeze(pts: np.ndarray) -> np.ndarray:
+        # an exit within rounding of a vertex (the regular octagon's exits land 1e-16 past
+        # a vertex) is one outline vertex in f64: merge points closer than the tolerance
+        out = [p for k, p in enumerate(pts) if k == 0 or np.abs(p - pts[k - 1]).max() > tol]
+        if len(out) > 1 and np.abs(out[-1] - out[0]).max() <= tol:
+            out.pop()
+        return np.array(out)
+
+    for s in ft.edge_shadows(P):
+        exp = squeeze(np.array([[float(a), float(b)] for a, b in _convex_outline(v, s.edge)]))
+        got = squeeze(np.asarray(s.vertices))
+        assert got.shape == exp.shape, (s.edge, s.vertices.tolist(), exp.tolist())
+        assert np.abs(got - exp).max() <= tol
