@@ -165,6 +165,69 @@ const SMALL_GRAPH: usize = 64;
 fn small_continuation_acyclic(p: &Polygon, ordered: &[(u32, u32)]) -> (bool, usize) {
     let m = ordered.len();
     debug_assert!(m <= SMALL_GRAPH);
+    let mut succ = [0u64; SMALL_GRAPH];
+    let arcs = match continuation_masks(p, ordered, &mut succ) {
+        Some(arcs) => arcs,
+        None => continuation_masks_searched(p, ordered, &mut succ),
+    };
+    peel_sinks(m, &succ, arcs)
+}
+
+/// The successor masks of [`small_continuation_acyclic`] by edge-indexed masks (polygons
+/// whose paired edges are below 64): the successors of `(i, j)` are the nodes `(j, k)` of
+/// the same sense, i.e. `out_of[j] & of_sense[sense(i, j)]`. The excluded `(j, i)` has the
+/// opposite sense (`sense(j, i) = -sense(i, j)`, never 0 for a strict pair: `None` if one
+/// were 0), so the masks are the arcs of [`continuation_graph`]. Returns the arc count.
+fn continuation_masks(
+    p: &Polygon,
+    ordered: &[(u32, u32)],
+    succ: &mut [u64; SMALL_GRAPH],
+) -> Option<usize> {
+    if ordered.last().is_some_and(|&(i, _)| i >= 64) {
+        return None; // (sorted: the last first edge is the largest edge of any node)
+    }
+    let mut sense = [0i8; SMALL_GRAPH];
+    let mut out_of = [0u64; 64];
+    let mut of_sense = [0u64; 2];
+    // plus[i] bit j: sense(i, j) = +1, for i < j
+    let mut plus = [0u64; 64];
+    for (a, &(i, j)) in ordered.iter().enumerate() {
+        // sense(i, j) = -sign det(d_i, d_j) = -sense(j, i): one exact sign per unordered
+        // pair; (j, i), j < i, comes earlier in the sorted list (both orders are listed)
+        let s = if i < j {
+            let s = -super::quantity::det_sign(p, i as usize, j as usize);
+            if s == 0 {
+                return None;
+            }
+            if s > 0 {
+                plus[i as usize] |= 1u64 << j;
+            }
+            s
+        } else if (plus[j as usize] >> i) & 1 == 1 {
+            -1
+        } else {
+            1
+        };
+        sense[a] = s;
+        out_of[i as usize] |= 1u64 << a;
+        of_sense[usize::from(s > 0)] |= 1u64 << a;
+    }
+    let mut arcs = 0usize;
+    for (a, &(_, j)) in ordered.iter().enumerate() {
+        let mask = out_of[j as usize] & of_sense[usize::from(sense[a] > 0)];
+        arcs += mask.count_ones() as usize;
+        succ[a] = mask;
+    }
+    Some(arcs)
+}
+
+/// The successor masks of [`small_continuation_acyclic`] by searching the sorted list (any
+/// edge indices). Returns the arc count.
+fn continuation_masks_searched(
+    p: &Polygon,
+    ordered: &[(u32, u32)],
+    succ: &mut [u64; SMALL_GRAPH],
+) -> usize {
     // sense(i, j) = -sign det(d_i, d_j) = -sense(j, i): one exact sign per unordered pair
     let mut sense = [0i8; SMALL_GRAPH];
     for (a, &(i, j)) in ordered.iter().enumerate() {
@@ -177,7 +240,6 @@ fn small_continuation_acyclic(p: &Polygon, ordered: &[(u32, u32)]) -> (bool, usi
             }
         }
     }
-    let mut succ = [0u64; SMALL_GRAPH];
     let mut arcs = 0usize;
     for (a, &(i, j)) in ordered.iter().enumerate() {
         let start = ordered.partition_point(|&(x, _)| x < j);
@@ -193,6 +255,12 @@ fn small_continuation_acyclic(p: &Polygon, ordered: &[(u32, u32)]) -> (bool, usi
         arcs += mask.count_ones() as usize;
         succ[a] = mask;
     }
+    arcs
+}
+
+/// Acyclicity of the `m`-node graph of successor masks `succ` by peeling sinks, with the
+/// arc count passed through.
+fn peel_sinks(m: usize, succ: &[u64; SMALL_GRAPH], arcs: usize) -> (bool, usize) {
     let mut alive: u64 = if m == 64 { u64::MAX } else { (1u64 << m) - 1 };
     loop {
         let mut peeled = 0u64;
@@ -1188,6 +1256,11 @@ mod tests {
                 small_continuation_acyclic(p, &ordered),
                 (acyclic, cto.len())
             );
+            let (mut s1, mut s2) = ([0u64; SMALL_GRAPH], [0u64; SMALL_GRAPH]);
+            let a2 = continuation_masks_searched(p, &ordered, &mut s2);
+            if let Some(a1) = continuation_masks(p, &ordered, &mut s1) {
+                assert_eq!((a1, s1), (a2, s2));
+            }
             cyclic += usize::from(!acyclic);
         }
         assert!(cyclic > 100, "{cyclic}");

@@ -490,6 +490,9 @@ pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
 
 /// The ordered pairs `(i, j)` and `(j, i)` of the unordered pairs, sorted.
 pub(crate) fn ordered_pairs(pairs: &[(usize, usize)]) -> Vec<(u32, u32)> {
+    if let Some(v) = ordered_pairs_small(pairs) {
+        return v;
+    }
     let mut ordered: Vec<(u32, u32)> = Vec::with_capacity(2 * pairs.len());
     for &(i, j) in pairs {
         ordered.push((i as u32, j as u32));
@@ -498,6 +501,39 @@ pub(crate) fn ordered_pairs(pairs: &[(usize, usize)]) -> Vec<(u32, u32)> {
     ordered.sort_unstable();
     ordered.dedup();
     ordered
+}
+
+/// Largest edge index + 1 of [`ordered_pairs_small`].
+const SMALL_EDGES: usize = 64;
+
+/// [`ordered_pairs`] without sorting, for strictly increasing pairs `i < j` of edges below
+/// [`SMALL_EDGES`] (the output of [`crate::pairing::strict_pairs`]); `None` otherwise. A
+/// counting sort by the first edge, stable in the input order: bucket `x` receives the
+/// reversed `(x, i)` of the pairs `(i, x)`, `i < x`, in increasing `i`, all before the
+/// `(x, j)` of the pairs `(x, j)`, `x < j`, in increasing `j` (lexicographic input order),
+/// so every bucket is sorted and the result equals the sorted list.
+fn ordered_pairs_small(pairs: &[(usize, usize)]) -> Option<Vec<(u32, u32)>> {
+    let mut count = [0u32; SMALL_EDGES + 1];
+    let mut prev: Option<(usize, usize)> = None;
+    for &(i, j) in pairs {
+        if !(i < j && j < SMALL_EDGES) || prev.is_some_and(|q| q >= (i, j)) {
+            return None;
+        }
+        prev = Some((i, j));
+        count[i + 1] += 1;
+        count[j + 1] += 1;
+    }
+    for e in 0..SMALL_EDGES {
+        count[e + 1] += count[e];
+    }
+    let mut out = vec![(0u32, 0u32); 2 * pairs.len()];
+    for &(i, j) in pairs {
+        out[count[i] as usize] = (i as u32, j as u32);
+        count[i] += 1;
+        out[count[j] as usize] = (j as u32, i as u32);
+        count[j] += 1;
+    }
+    Some(out)
 }
 
 /// Index of `(i, j)` in the sorted list.
@@ -877,6 +913,42 @@ mod tests {
     use crate::cycle::quantity::{coeff, sq_len};
     use crate::numeric::radical::RadicalSum;
     use crate::numeric::rational_from_f64;
+
+    /// The counting-sort path of `ordered_pairs` equals sorting and deduplicating, on
+    /// random sets of pairs; unsorted, repeated or large inputs take the sorting path.
+    #[test]
+    fn ordered_pairs_without_sorting_equals_sorted() {
+        let mut r = crate::random::SplitMix64::new(5);
+        let sorted = |pairs: &[(usize, usize)]| {
+            let mut o: Vec<(u32, u32)> = pairs
+                .iter()
+                .flat_map(|&(i, j)| [(i as u32, j as u32), (j as u32, i as u32)])
+                .collect();
+            o.sort_unstable();
+            o.dedup();
+            o
+        };
+        let mut fast = 0;
+        for _ in 0..3000 {
+            let n = 3 + r.below(70) as usize;
+            let k = r.below(40) as usize;
+            let mut pairs: Vec<(usize, usize)> = (0..k)
+                .map(|_| {
+                    let i = r.below(n as u64) as usize;
+                    let j = r.below(n as u64) as usize;
+                    (i.min(j), i.max(j))
+                })
+                .filter(|&(i, j)| i < j)
+                .collect();
+            if r.below(4) != 0 {
+                pairs.sort_unstable();
+                pairs.dedup();
+            }
+            fast += usize::from(ordered_pairs_small(&pairs).is_some());
+            assert_eq!(ordered_pairs(&pairs), sorted(&pairs), "{pairs:?}");
+        }
+        assert!(fast > 1000, "{fast}");
+    }
 
     /// Is the exact value `q sqrt(D_e)` inside the f64 enclosure `iv` (decided exactly)?
     fn contains(p: &Polygon, iv: Interval, q: Rational, e: usize) -> bool {
