@@ -273,3 +273,49 @@ def test_on_edge_tol_is_relative_to_the_edge_length() -> None:
         assert g.contacts(0.0)[0][1] == 0.0
         with pytest.raises(ft.errors.InvalidGripError):
             ft.Grip(T, fixed=[(0, (2.5 * s, 6.0 * s * 1e-9)), (2, Q_on)], tracker=1)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    st.tuples(st.integers(1, 40), st.integers(1, 40), st.integers(1, 60)),
+    st.floats(0.05, 0.95),
+    st.floats(0.05, 0.95),
+)
+def test_block_angles_and_reachability_theorem(tri: tuple, s: float, u: float) -> None:
+    """SPEC 3 (Prop 2.12 / Cor 2.13 corrected): with P on AB, Q on AC and triangle APQ
+    acute at P and Q, CW rotation reaches G = P after pi/2 - angle(AQP) and CCW reaches
+    G = Q after pi/2 - angle(APQ); the CW event is reachable iff |PQ| <= h_B and angle
+    B <= pi/2 (or |PQ| = h_B), the CCW one iff |PQ| <= h_C and angle C <= pi/2."""
+    b, cy, cx = tri
+    A, B, C = (0.0, 0.0), (float(b), 0.0), (float(cx), float(cy))
+    T = [A, B, C]
+    P = (s * B[0], 0.0)
+    Q = (u * C[0], u * C[1])
+
+    def ang(o: Any, p: Any, q: Any) -> float:
+        a = (p[0] - o[0], p[1] - o[1])
+        c = (q[0] - o[0], q[1] - o[1])
+        return math.atan2(abs(_cross(a, c)), a[0] * c[0] + a[1] * c[1])
+
+    aqp, apq = ang(Q, A, P), ang(P, A, Q)
+    if ang(A, B, C) >= math.pi / 2 - 1e-6 or max(aqp, apq) >= math.pi / 2 - 1e-6:
+        return  # G not inside angle A
+    pq = math.dist(P, Q)
+    h_b = abs(_cross((C[0] - A[0], C[1] - A[1]), (B[0] - A[0], B[1] - A[1]))) / math.dist(A, C)
+    h_c = abs(_cross((B[0] - A[0], B[1] - A[1]), (C[0] - A[0], C[1] - A[1]))) / math.dist(A, B)
+    angle_b, angle_c = ang(B, A, C), ang(C, A, B)
+    g = ft.Grip(T, fixed=[(0, P), (2, Q)], tracker=1)
+    for direction, h, corner, expected in (
+        ("cw", h_b, angle_b, math.pi / 2 - aqp),
+        ("ccw", h_c, angle_c, math.pi / 2 - apq),
+    ):
+        if abs(pq - h) < 1e-9 * h or abs(corner - math.pi / 2) < 1e-9:
+            continue
+        reachable = pq <= h and corner <= math.pi / 2
+        got = g.block_angle(direction)
+        lim = g.limits()[direction]
+        if abs(lim - expected) < 1e-9:
+            continue  # simultaneous with a limit: angle_tol decides
+        assert (got is not None) == reachable, (direction, got, expected, lim)
+        if got is not None:
+            assert got == pytest.approx(expected, abs=1e-10)
