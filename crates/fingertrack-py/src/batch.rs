@@ -52,10 +52,14 @@ fn error_row(code: u8, class: &'static str, message: String) -> Row {
     }
 }
 
-fn analyse_ring(ring: &[[f64; 2]], opts: &AnalysisOptions) -> Row {
-    let start = Instant::now();
+/// Analyses one ring and times it with one clock reading: `last` is the reading at the end
+/// of the previous ring of the same worker (or at the worker's start), and becomes this
+/// ring's end.
+fn analyse_ring(ring: &[[f64; 2]], opts: &AnalysisOptions, last: &mut Instant) -> Row {
     let mut row = analyse_ring_untimed(ring, opts);
-    row.seconds = start.elapsed().as_secs_f64();
+    let now = Instant::now();
+    row.seconds = now.duration_since(*last).as_secs_f64();
+    *last = now;
     row
 }
 
@@ -153,13 +157,18 @@ fn analyze_batch<'py>(
                 (0..rings)
                     .into_par_iter()
                     .with_min_len(MIN_RINGS_PER_TASK)
-                    .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts))
+                    .map_init(Instant::now, |last, r| {
+                        analyse_ring(&xy[off[r]..off[r + 1]], &opts, last)
+                    })
                     .collect()
             };
             match workers {
-                Some(1) => Ok((0..rings)
-                    .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts))
-                    .collect()),
+                Some(1) => {
+                    let mut last = Instant::now();
+                    Ok((0..rings)
+                        .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts, &mut last))
+                        .collect())
+                }
                 Some(w) => {
                     let pool = rayon::ThreadPoolBuilder::new()
                         .num_threads(w)
