@@ -304,6 +304,12 @@ def test_block_angles_and_reachability_theorem(tri: tuple, s: float, u: float) -
     h_b = abs(_cross((C[0] - A[0], C[1] - A[1]), (B[0] - A[0], B[1] - A[1]))) / math.dist(A, C)
     h_c = abs(_cross((B[0] - A[0], B[1] - A[1]), (C[0] - A[0], C[1] - A[1]))) / math.dist(A, B)
     angle_b, angle_c = ang(B, A, C), ang(C, A, B)
+    valid = expected_validity(T, 0, 2, 1, P, Q)
+    if not valid:
+        if valid is False:  # the tracker's foot is off BC at pose 0
+            with pytest.raises(ft.errors.InvalidGripError):
+                ft.Grip(T, fixed=[(0, P), (2, Q)], tracker=1)
+        return
     g = ft.Grip(T, fixed=[(0, P), (2, Q)], tracker=1)
     for direction, h, corner, expected in (
         ("cw", h_b, angle_b, math.pi / 2 - aqp),
