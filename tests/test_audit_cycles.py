@@ -551,3 +551,112 @@ def test_long_cycle_fixtures_certificates_order_and_replay() -> None:
             check_certificate(V, c)
             check_replay(V, c, laps=1, samples=4)
     assert {5, 6, 7, 9} <= lengths
+
+
+# ----------------------------------------------- closed walks by brute force (any polygon)
+def walk_feasible(v: list, E: list, scale: float) -> tuple[bool | None, str | None]:
+    """Independent feasibility of an odd closed walk (SPEC 6, exact form of Thm 3.7): x*
+    from the alternating sums, x_{k+1} in I_k (rho > 0), the tracker's foot on E_{k+2}
+    throughout step k, the three inward normals positively spanning. (None, None) for a
+    margin within 1e-7 of zero (left to the exact search)."""
+    m, n = len(E), len(v)
+    infos = []
+    for k in range(m):
+        a, b = E[k], E[(k + 1) % m]
+        info = pair_info(v, a, b) if a != b and E[(k + 2) % m] != a else None
+        if info is None:
+            return False, None
+        infos.append(info)
+    senses = {
+        ref.sign(ref.det(infos[k]["ray"][E[k]], infos[k]["ray"][E[(k + 1) % m]])) for k in range(m)
+    }
+    if len(senses) != 1:
+        return False, None
+    sense = senses.pop()
+    V = [fl(i["V"]) for i in infos]
+    ell = [math.dist(V[k - 1], V[k]) for k in range(m)]
+    x = [0.5 * sum((-1) ** i * ell[(j + i) % m] for i in range(m)) for j in range(m)]
+    vf = [fl(p) for p in v]
+    margins = []
+    for k in range(m):
+        lo, hi = infos[k]["rho_interval"]
+        rho = x[(k + 1) % m]
+        margins += [rho - lo, hi - rho, rho]
+        ua = unit(infos[k]["ray"][E[k]])
+        ub = unit(infos[k]["ray"][E[(k + 1) % m]])
+        kt = E[(k + 2) % m]
+        d = (vf[(kt + 1) % n][0] - vf[kt][0], vf[(kt + 1) % n][1] - vf[kt][1])
+        tlo, thi = tracker_bounds(V[k], ua, ub, sense, vf[kt], d)
+        margins += [rho - tlo, thi - rho]
+        ns = [ref.perp(ref.sub(v[(e + 1) % n], v[e])) for e in (E[k], E[(k + 1) % m], kt)]
+        cr = [ref.det(ns[i], ns[i - 2]) for i in range(3)]
+        if not (all(q > 0 for q in cr) or all(q < 0 for q in cr)):
+            return False, None
+    if min(abs(q) for q in margins) <= 1e-7 * scale:
+        return None, None
+    return min(margins) > 0, ("ccw" if sense > 0 else "cw")
+
+
+def odd_walks_by_brute_force(coords: Any, max_length: int = 5) -> tuple[set, int]:
+    v = ref.canonical(coords)
+    n = len(v)
+    scale = diameter(v)
+    nbr = {i: [j for j in range(n) if j != i and pair_info(v, i, j)] for i in range(n)}
+    found, ties = set(), 0
+
+    def canon(E: list) -> tuple:
+        return min(tuple(E[j:] + E[:j]) for j in range(len(E)) if E[j] == min(E))
+
+    def walk(path: list) -> None:
+        nonlocal ties
+        if len(path) % 2 == 1 and len(path) >= 3 and path[0] in nbr[path[-1]]:
+            ok, direction = walk_feasible(v, path, scale)
+            if ok is None:
+                ties += 1
+            elif ok:
+                found.add((canon(path), direction))
+        if len(path) < max_length:
+            for j in nbr[path[-1]]:
+                if len(path) < 2 or j != path[-2]:
+                    walk([*path, j])
+
+    for s in range(n):
+        walk([s])
+    return found, ties
+
+
+@st.composite
+def lattice_star_polygons(draw: st.DrawFn) -> list:
+    n = draw(st.integers(5, 9))
+    pts = draw(
+        st.lists(
+            st.tuples(st.integers(-8, 8), st.integers(-8, 8)), min_size=n, max_size=n, unique=True
+        )
+    )
+    pts.sort(key=lambda p: math.atan2(p[1] - 0.0567, p[0] - 0.1234))
+    try:
+        ft.Polygon(pts)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    return pts
+
+
+@settings(max_examples=40, deadline=None)
+@given(lattice_star_polygons())
+def test_odd_walks_equal_a_brute_force_on_lattice_polygons(pts: list) -> None:
+    """Every feasible closed walk of odd length <= 5 found by brute force over the strict
+    pairs (with the independent feasibility test) is reported, and nothing else; a
+    not_rotatable verdict never meets a feasible walk of length <= 7."""
+    found, ties = odd_walks_by_brute_force(pts, 5)
+    got = {
+        (tuple(c.edges), c.direction)
+        for c in ft.find_robust_cycles(pts, max_length=5)
+        if len(c.edges) % 2 == 1
+    }
+    if ties == 0:
+        assert got == found
+    a = ft.analyze(pts)
+    if a.verdict == "not_rotatable":
+        assert not odd_walks_by_brute_force(pts, 7)[0]
+    if found:
+        assert a.verdict == "rotatable"
