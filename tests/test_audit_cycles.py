@@ -660,3 +660,17 @@ def test_odd_walks_equal_a_brute_force_on_lattice_polygons(pts: list) -> None:
         assert not odd_walks_by_brute_force(pts, 7)[0]
     if found:
         assert a.verdict == "rotatable"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="audit: SPEC 6 says find_robust_cycles returns *each* feasible closed walk of "
+    "length <= max_length once per (edge sequence up to rotation, direction); powers of a "
+    "shorter walk (the triangle's 6-walk (0,2,1,0,2,1), an even walk with an identity lap: "
+    "TV3's 6-periodic starts) are distinct edge sequences but are skipped (analysis.py "
+    "docstring; the search in crates/fingertrack-core/src/cycle/)",
+)
+def test_powers_of_a_cycle_are_reported_as_closed_walks() -> None:
+    T = [(0, 0), (6, 0), (2, 5)]
+    walks = {(c.edges, c.direction) for c in ft.find_robust_cycles(T, max_length=9)}
+    assert ((0, 2, 1, 0, 2, 1), "ccw") in walks
