@@ -116,6 +116,35 @@ def check_plan(coords: Any, plan: Any, samples: int = 12) -> None:
     assert d["total_rotation"] == pytest.approx(total, abs=1e-12 * max(1, len(steps)))
 
 
+def check_plan_replay(coords: Any, plan: Any, samples: int = 5) -> None:
+    """SPEC 7: replay accepts a Plan; its trajectory is the plan, sampled: per step the
+    role-ordered contact edges, the plan's start and end poses, the fixed fingers at the
+    plan's world points, poses and the tracker from the world-frame simulation."""
+    v = [tuple(map(float, p)) for p in ref.canonical(coords)]
+    tol = 1e-9 * max(math.dist(a, b) for a in v for b in v)
+    T = ft.replay(coords, plan, samples_per_step=samples)
+    steps = plan.to_dict()["steps"]
+    assert sorted(set(T.step.tolist())) == list(range(len(steps)))
+    for b, s in enumerate(steps):
+        idx = [q for q in range(len(T.step)) if T.step[q] == b]
+        assert len(idx) == samples
+        (f0, f1), tr = s["fixed"], s["tracker"]
+        assert (T.contact_edges[idx] == [f0["edge"], f1["edge"], tr["edge"]]).all()
+        assert T.phi[idx[0]] == pytest.approx(s["start_pose"]["phi"], abs=1e-12)
+        assert T.phi[idx[-1]] == pytest.approx(s["end_pose"]["phi"], abs=1e-12)
+        W = [_world(s["start_pose"], p) for p in s["start_contacts"]]
+        fixed = [(f0["edge"], W[0]), (f1["edge"], W[1])]
+        for q in idx:
+            phi = float(T.phi[q])
+            t, _, G = ref.world_pose(v, fixed, phi)
+            assert math.dist(t, T.t[q]) <= tol
+            assert math.dist(T.contacts[q][0], W[0]) <= tol
+            assert math.dist(T.contacts[q][1], W[1]) <= tol
+            g = ref.apply(ref.rot(-phi), (G[0] - t[0], G[1] - t[1]))
+            M = ref.apply(ref.rot(phi), ref.foot(v, tr["edge"], g))
+            assert math.dist(T.contacts[q][2], (M[0] + t[0], M[1] + t[1])) <= tol
+
+
 @settings(max_examples=15, deadline=None)
 @given(acute_triangles(1000))
 def test_triangle_algorithms_replay_in_the_world(tri: Any) -> None:
@@ -158,6 +187,8 @@ def test_triangle_algorithms_replay_in_the_world(tri: Any) -> None:
     pr = ft.protocols.robust(P, laps=2)
     assert pr.ok
     check_plan(tri, pr)
+    for plan in (p3, p4, pr):
+        check_plan_replay(tri, plan)
 
 
 def test_robust_protocol_on_every_long_cycle_fixture() -> None:
@@ -190,4 +221,5 @@ def test_polygon_rotation_plans_replay_in_the_world(n: int, seed: int, target: f
     if not plan.ok:
         return
     check_plan(coords, plan, samples=6)
+    check_plan_replay(coords, plan)
     assert plan.total_rotation == pytest.approx(target, abs=1e-9)
