@@ -340,3 +340,51 @@ def test_cli_bad_files_never_traceback(tmp_path: Path) -> None:
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
     assert len(rows) == len(files) + 1
     assert all(row["error"] for row in rows)
+
+
+def test_cli_random_writes_the_seeded_polygon(tmp_path: Path) -> None:
+    r = run("random", "--n", "9", "--seed", "5", "-o", "part.json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    got = np.array(json.loads((tmp_path / "part.json").read_text()), dtype=float)
+    assert np.array_equal(got, ft.random_convex_polygon(9, seed=5).vertices)
+
+
+# docs/cli.md's table of BatchResult.error_code (SPEC 9: the error classes in SPEC order)
+ERROR_RINGS = [
+    ([[0, 0], [1, 0]], 1, "TooFewVerticesError"),
+    ([[0, 0], [1, math.inf], [0, 1]], 2, "NonFiniteCoordinateError"),
+    ([[0, 0], [1, 0], [1, 1], [1, 0], [0, 1]], 3, "DuplicateVertexError"),
+    ([[0, 0], [1, 0], [2, 0], [1, 1]], 4, "CollinearVerticesError"),
+    ([[0, 0], [1, 1], [1, 0], [0, 1]], 5, "SelfIntersectionError"),
+    ([[0, 0], [1, 0], [2, 0]], 6, "ZeroAreaError"),
+]
+
+
+def test_batch_rows_equal_analyze_and_error_codes_follow_spec_order() -> None:
+    good = _polygons()
+    rings = good + [r for r, _, _ in ERROR_RINGS]
+    for flat in (False, True):
+        if flat:
+            coords = np.concatenate([np.asarray(r, dtype=float) for r in rings])
+            offsets = np.cumsum([0] + [len(r) for r in rings])
+            B = ft.analyze_batch(coords, offsets, workers=2)
+        else:
+            B = ft.analyze_batch(rings, workers=1)
+        assert B.verdict.dtype == np.uint8
+        codes = {"not_rotatable": 0, "rotatable": 1, "unknown": 2}
+        for k, p in enumerate(good):
+            a = ft.analyze(p)
+            assert B.verdict[k] == codes[a.verdict] and B.error_code[k] == 0
+            assert B.n_pairs[k] == a.n_pairs
+            cyc = tuple(B.cycle_edges[B.cycle_offsets[k] : B.cycle_offsets[k + 1]].tolist())
+            assert cyc == (a.cycle.edges if a.cycle else ())
+            if a.cycle:
+                assert B.rotation_per_lap[k] == pytest.approx(a.cycle.rotation_per_lap)
+        errors = {row: (cls, msg) for row, cls, msg in B.errors}
+        for j, (ring, code, cls) in enumerate(ERROR_RINGS):
+            k = len(good) + j
+            assert B.verdict[k] == 255 and B.error_code[k] == code
+            assert errors[k][0] == cls
+            with pytest.raises(getattr(ft.errors, cls)) as exc:
+                ft.Polygon(ring)
+            assert errors[k][1] == str(exc.value)
