@@ -276,3 +276,19 @@ def test_step_graph_nodes_and_arcs_against_the_reference() -> None:
                     assert abs(got[1] - rng[1]) <= 1e-9 * scale
                 else:
                     assert rng[1] - rng[0] <= 1e-9 * scale, (a, b, rng)
+
+
+@pytest.mark.parametrize("make", [ft.arc_over_long_edge, ft.pizza_slice])
+@pytest.mark.parametrize("n", [7, 24])
+def test_adversarial_families_exits_and_pairs_exact(make: Any, n: int) -> None:
+    """SPEC 4/5's adversarial families (exits that do not advance monotonically): every
+    exit method and every pairing method against the exact brute force."""
+    P = make(n)
+    coords = P.vertices.tolist()
+    v = ref.canonical(coords)
+    for method in ("auto", "binary_search", "sweep", "bvh", "scan"):
+        for s in ft.edge_shadows(P, method):  # type: ignore[arg-type]
+            for ex, right in ((s.exit_left, False), (s.exit_right, True)):
+                pt, _ = ref.endpoint_exit(v, s.edge, right)
+                assert (ex.edge, ex.at_vertex) == ref.exit_edge_halfopen(v, pt), method
+    check_pairing(coords)
