@@ -280,6 +280,20 @@ fn peel_sinks(m: usize, succ: &[u64; SMALL_GRAPH], arcs: usize) -> (bool, usize)
     (alive == 0, arcs)
 }
 
+/// Is the step graph (at most [`SMALL_GRAPH`] nodes) acyclic? By peeling sinks on successor
+/// masks. The graph has no self-loops (an arc `(i, j) -> (j, k)` joins different nodes), so
+/// this is exactly "every strongly connected component has one node", Tarjan's test.
+fn step_graph_acyclic_small(g: &Graph) -> bool {
+    let nn = g.nodes.len();
+    let mut succ = [0u64; SMALL_GRAPH];
+    for (v, mask) in succ.iter_mut().enumerate().take(nn) {
+        for (_, arc) in g.out_arcs(v) {
+            *mask |= 1u64 << arc.to;
+        }
+    }
+    peel_sinks(nn, &succ, 0).0
+}
+
 /// Tarjan's strongly connected components (iterative). Returns the component id of every
 /// node and, per component, its size.
 fn tarjan(n: usize, out: &[u32], to: &dyn Fn(usize) -> usize) -> (Vec<u32>, Vec<u32>) {
@@ -424,6 +438,21 @@ struct Residual {
 
 fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
     let nn = g.nodes.len();
+    if nn <= SMALL_GRAPH && step_graph_acyclic_small(g) {
+        // no cyclic component: every set is empty from the start (no arc of a cyclic
+        // component has a step set), nothing is updated; the same result as below
+        return Residual {
+            alive: vec![false; g.arcs.len()],
+            z: vec![Z::EMPTY; nn],
+            sa: vec![None; g.arcs.len()],
+            shift: vec![Interval::point(0.0); g.arcs.len()],
+            theta_max: 0.0,
+            n_cyclic: 0,
+            n_residual: 0,
+            updates: 0,
+            converged: true,
+        };
+    }
     let (comp, sizes) = tarjan(nn, &g.out, &|a| g.arcs[a].to as usize);
     let cyclic = |v: usize| sizes[comp[v] as usize] > 1;
     let n_cyclic = (0..nn).filter(|&v| cyclic(v)).count();
@@ -1264,6 +1293,37 @@ mod tests {
             cyclic += usize::from(!acyclic);
         }
         assert!(cyclic > 100, "{cyclic}");
+    }
+
+    /// The mask test of the step graph equals Tarjan's (some component of two or more
+    /// nodes), on the step graphs of lattice and random polygons.
+    #[test]
+    fn small_step_graph_test_equals_tarjan() {
+        let mut polys = lattice_polygons(2000, 17);
+        for n in 3..=12 {
+            for seed in 0..150 {
+                let v = crate::random::random_convex_polygon(n, 500 + seed).unwrap();
+                polys.push(Polygon::new(&v).unwrap());
+            }
+        }
+        let (mut cyclic, mut acyclic) = (0, 0);
+        for p in &polys {
+            let ctx = Ctx::new(p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let pairs = strict_pairs_of(p).unwrap();
+            let g = super::super::step_graph::build_graph(&ctx, &pairs);
+            if g.nodes.is_empty() || g.nodes.len() > SMALL_GRAPH {
+                continue;
+            }
+            let (comp, sizes) = tarjan(g.nodes.len(), &g.out, &|a| g.arcs[a].to as usize);
+            let want = (0..g.nodes.len()).all(|v| sizes[comp[v] as usize] <= 1);
+            assert_eq!(step_graph_acyclic_small(&g), want);
+            if want {
+                acyclic += 1;
+            } else {
+                cyclic += 1;
+            }
+        }
+        assert!(cyclic > 50 && acyclic > 50, "{cyclic} {acyclic}");
     }
 
     #[test]
