@@ -152,6 +152,25 @@ def check_certificate(coords: Any, c: Any) -> None:
         assert c.lap_map == "identity"
         lo, hi = c.free_range
         assert lo <= x[0] <= hi and x[0] == pytest.approx((lo + hi) / 2, abs=1e-10 * scale)
+        # the family x_k + (-1)^k s: every interval, tracker and rho > 0 bound is an
+        # interval of s; their intersection is the feasible range of x_0
+        vf_ = [fl(p) for p in v]
+        s_lo, s_hi = -math.inf, math.inf
+        for k in range(m):
+            j = (k + 1) % m
+            kt = E[(k + 2) % m]
+            d = (vf_[(kt + 1) % n][0] - vf_[kt][0], vf_[(kt + 1) % n][1] - vf_[kt][1])
+            tl, th = tracker_bounds(
+                V[k], unit(infos[k]["ray"][E[k]]), unit(infos[k]["ray"][E[j]]), sense, vf_[kt], d
+            )
+            ilo, ihi = infos[k]["rho_interval"]
+            bound_lo, bound_hi = max(ilo, tl, 0.0), min(ihi, th)
+            if j % 2 == 0:
+                s_lo, s_hi = max(s_lo, bound_lo - x[j]), min(s_hi, bound_hi - x[j])
+            else:
+                s_lo, s_hi = max(s_lo, x[j] - bound_hi), min(s_hi, x[j] - bound_lo)
+        assert lo == pytest.approx(x[0] + s_lo, rel=1e-6, abs=1e-6 * scale)
+        assert hi == pytest.approx(x[0] + s_hi, rel=1e-6, abs=1e-6 * scale)
     # apex distances rho_k = |V_k F_k| = x_{k+1}
     assert np.allclose(c.apex_distances, np.roll(x, -1), rtol=0, atol=1e-10 * scale)
     # blocked grip centres: on E_k at x_k from V_{k-1} along E_k's ray from V_{k-1}
