@@ -209,3 +209,32 @@ def test_integer_arrays_beyond_2_53_are_rejected_or_exact() -> None:
     P = ft.Polygon(pts)
     assert P.vertices.tolist() == [[0.0, 0.0], [float(2**60), 0.0], [0.0, float(2**60 + 4)]]
     assert P.area == pytest.approx(float(2**60) * float(2**60 + 4) / 2, rel=1e-15)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(3, 14),
+    st.integers(0, 2**32),
+    st.sampled_from([1e-300, 1e-150, 1e-8, 1.0, 3.7e9, 1e150, 1e300]),
+)
+def test_diameter_and_edge_lengths_against_exact_values(n: int, seed: int, s: float) -> None:
+    """`diameter` (the slack's unit) and `edge_lengths` within 2 ulps of the exact values
+    of the input floats (mpmath at 40 digits on exact squared distances)."""
+    import itertools
+
+    import mpmath
+
+    mpmath.mp.dps = 40
+    v = (np.asarray(ft.random_convex_polygon(n, seed=seed).vertices) * s).tolist()
+    P = ft.Polygon(v)
+    vv = P.vertices.tolist()
+
+    def dist(a: Any, b: Any) -> Any:
+        q = (Fraction(a[0]) - Fraction(b[0])) ** 2 + (Fraction(a[1]) - Fraction(b[1])) ** 2
+        return mpmath.sqrt(mpmath.mpf(q.numerator) / q.denominator)
+
+    d = max(dist(a, b) for a, b in itertools.combinations(vv, 2))
+    assert abs(P.diameter - d) <= 4.5e-16 * d
+    for i in range(P.n):
+        e = dist(vv[i], vv[(i + 1) % P.n])
+        assert abs(P.edge_lengths[i] - e) <= 4.5e-16 * e
