@@ -325,3 +325,39 @@ def test_block_angles_and_reachability_theorem(tri: tuple, s: float, u: float) -
         assert (got is not None) == reachable, (direction, got, expected, lim)
         if got is not None:
             assert got == pytest.approx(expected, abs=1e-10)
+
+
+@settings(max_examples=200, deadline=None)
+@given(grips(), st.integers(0, 50), st.floats(0.0, 1.0))
+def test_sense_is_prop_2_8_decided_exactly(args: tuple, e: int, s: float) -> None:
+    """Prop 2.8: a push at boundary point X of edge e along its inward normal n turns the
+    object with sense sign det(X - G, n), G the grip centre; decided here in exact
+    rationals (G as the exact intersection of the two normal lines)."""
+    P, v, i, j, k, Fi, Fj = args
+    if expected_validity(v, i, j, k, Fi, Fj) is not True:
+        return
+    g = ft.Grip(P, fixed=[(i, Fi), (j, Fj)], tracker=k)
+    n = len(v)
+    e %= n
+    d = _d(v, e)
+    X = (v[e][0] + s * d[0], v[e][1] + s * d[1])
+    if X in [tuple(p) for p in v]:
+        return
+    vf = [ref.fr(p) for p in v]
+    Xf = ref.fr(X)
+    # X must be exactly on the closed edge e for the exact sign to refer to that edge
+    a, b = vf[e], vf[(e + 1) % n]
+    if not ref.on_segment(Xf, a, b):
+        return
+    ni = ref.perp(ref.sub(vf[(i + 1) % n], vf[i]))
+    nj = ref.perp(ref.sub(vf[(j + 1) % n], vf[j]))
+    G = ref.line_intersection(ref.fr(Fi), ni, ref.fr(Fj), nj)
+    expected = ref.sign(ref.det(ref.sub(Xf, G), ref.perp(ref.sub(b, a))))
+    if expected == 0:
+        return
+    # the grip may have projected a contact onto its edge (on_edge_tol): G moves by 1e-16
+    margin = abs(float(ref.det(ref.sub(Xf, G), ref.perp(ref.sub(b, a)))))
+    if margin <= 1e-9 * P.diameter**2:
+        return
+    assert g.sense(X) == expected
+    assert g.sense(X, edge=e) == expected
