@@ -341,14 +341,11 @@ def test_sense_is_prop_2_8_decided_exactly(args: tuple, e: int, s: float) -> Non
     e %= n
     d = _d(v, e)
     X = (v[e][0] + s * d[0], v[e][1] + s * d[1])
-    if X in [tuple(p) for p in v]:
-        return
+    if min(math.dist(X, p) for p in v) <= 1e-9 * P.diameter:
+        return  # a vertex needs edge=
     vf = [ref.fr(p) for p in v]
     Xf = ref.fr(X)
-    # X must be exactly on the closed edge e for the exact sign to refer to that edge
-    a, b = vf[e], vf[(e + 1) % n]
-    if not ref.on_segment(Xf, a, b):
-        return
+    a, b = vf[e], vf[(e + 1) % n]  # X is within rounding of edge e (sense projects it)
     ni = ref.perp(ref.sub(vf[(i + 1) % n], vf[i]))
     nj = ref.perp(ref.sub(vf[(j + 1) % n], vf[j]))
     G = ref.line_intersection(ref.fr(Fi), ni, ref.fr(Fj), nj)
