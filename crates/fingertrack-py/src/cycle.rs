@@ -3,6 +3,8 @@
 //! Certificates go out as dicts of numpy arrays (a few per polygon); the step graph as numpy
 //! columns. Every decision is the core's; the GIL is released while it works.
 
+use std::sync::Arc;
+
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::intern;
@@ -18,6 +20,7 @@ use fingertrack_core::cycle::{
     RobustCycle, SearchOptions, SearchStats,
 };
 use fingertrack_core::geometry::Point;
+use fingertrack_core::Polygon;
 
 use crate::convert;
 use crate::errors::{core, guard};
@@ -196,13 +199,21 @@ fn search_options(
     check.call1((max_length, budget))?.extract()
 }
 
-/// `polygon` as a `fingertrack.Polygon`: itself when it is one, else `Polygon(polygon)`.
-fn as_polygon<'py>(polygon: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    let cls = POLYGON_CLASS.import(polygon.py(), "fingertrack.geometry", "Polygon")?;
-    if polygon.is_instance(cls)? {
-        Ok(polygon.clone())
-    } else {
-        cls.call1((polygon,))
+/// The core polygon of `polygon`, validated as `fingertrack.Polygon(polygon)` validates it
+/// (not again for a polygon), and `polygon` itself when it is a `fingertrack.Polygon`. For
+/// anything else the `fingertrack.Polygon` object is built only when asked for
+/// ([`PyAnalysis::polygon`]).
+fn core_polygon(polygon: &Bound<'_, PyAny>) -> PyResult<(Arc<Polygon>, Option<Py<PyAny>>)> {
+    match polygon.downcast::<PyPolygon>() {
+        Ok(p) => {
+            let cls = POLYGON_CLASS.import(polygon.py(), "fingertrack.geometry", "Polygon")?;
+            let given = p.is_instance(cls)?.then(|| polygon.clone().unbind());
+            Ok((p.get().inner.clone(), given))
+        }
+        Err(_) => Ok((
+            PyPolygon::validate(polygon.py(), polygon, false)?.inner,
+            None,
+        )),
     }
 }
 
@@ -237,7 +248,8 @@ fn as_polygon<'py>(polygon: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
 ///     The step graph (:func:`fingertrack.step_graph`), built on first access.
 #[pyclass(name = "Analysis", module = "fingertrack.analysis", frozen)]
 pub struct PyAnalysis {
-    polygon: Py<PyAny>,
+    inner: Arc<Polygon>,
+    polygon: PyOnceLock<Py<PyAny>>,
     max_length: usize,
     result: CoreAnalysis,
     reason_text: PyOnceLock<Py<PyString>>,
@@ -302,10 +314,20 @@ impl PyAnalysis {
         self.result.n_arcs
     }
 
-    /// The part analysed (a :class:`Polygon`).
+    /// The part analysed: the :class:`Polygon` given, or the one built from the input (on
+    /// first access; it shares the validated core polygon).
     #[getter]
-    fn polygon<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.polygon.bind(py).clone()
+    fn polygon<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let p = self
+                .polygon
+                .get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                    let cls = POLYGON_CLASS.import(py, "fingertrack.geometry", "Polygon")?;
+                    let core = Bound::new(py, PyPolygon::from_core(self.inner.clone()))?;
+                    Ok(cls.call1((core,))?.unbind())
+                })?;
+            Ok(p.bind(py).clone())
+        })
     }
 
     /// The length bound of the search.
@@ -351,7 +373,7 @@ impl PyAnalysis {
         guard(|| {
             let g = self.graph.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
                 let f = PAIRING_GRAPH.import(py, "fingertrack.graph", "pairing_graph")?;
-                Ok(f.call1((self.polygon.bind(py),))?.unbind())
+                Ok(f.call1((self.polygon(py)?,))?.unbind())
             })?;
             Ok(g.bind(py).clone())
         })
@@ -365,7 +387,7 @@ impl PyAnalysis {
                 .step_graph
                 .get_or_try_init(py, || -> PyResult<Py<PyAny>> {
                     let f = STEP_GRAPH.import(py, "fingertrack.analysis", "step_graph")?;
-                    Ok(f.call1((self.polygon.bind(py),))?.unbind())
+                    Ok(f.call1((self.polygon(py)?,))?.unbind())
                 })?;
             Ok(g.bind(py).clone())
         })
@@ -446,6 +468,15 @@ impl<'py> FromPyObject<'py> for Arg<'py> {
     }
 }
 
+/// A once-cell holding `value` if there is one.
+fn known<T>(py: Python<'_>, value: Option<T>) -> PyOnceLock<T> {
+    let cell = PyOnceLock::new();
+    if let Some(v) = value {
+        let _ = cell.set(py, v);
+    }
+    cell
+}
+
 /// `fingertrack.analyze`: the verdict (SPEC 6) as an :class:`Analysis`. `polygon` is a
 /// `fingertrack.Polygon` (used as it is) or anything `Polygon` accepts; `max_length` and
 /// `budget` are checked as `fingertrack.analysis._check_search` does (before the polygon).
@@ -475,8 +506,7 @@ fn analyze<'py>(
                 search_options(&m, &b)?
             }
         };
-        let p = as_polygon(polygon)?;
-        let inner = p.downcast::<PyPolygon>()?.get().inner.clone();
+        let (inner, given) = core_polygon(polygon)?;
         let opts = AnalysisOptions { max_length, budget };
         let result = if inner.n() > DETACH_VERTICES {
             core(py.detach(|| core_analyze(&inner, &opts)))?
@@ -486,7 +516,8 @@ fn analyze<'py>(
         Bound::new(
             py,
             PyAnalysis {
-                polygon: p.unbind(),
+                inner,
+                polygon: known(py, given),
                 max_length,
                 result,
                 reason_text: PyOnceLock::new(),
