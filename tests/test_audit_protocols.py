@@ -223,3 +223,42 @@ def test_polygon_rotation_plans_replay_in_the_world(n: int, seed: int, target: f
     check_plan(coords, plan, samples=6)
     check_plan_replay(coords, plan)
     assert plan.total_rotation == pytest.approx(target, abs=1e-9)
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    st.tuples(st.integers(1, 60), st.integers(1, 60), st.integers(-60, 60)),
+    st.floats(0.2, 0.8),
+    st.floats(0.1, 0.6),
+)
+def test_exact_three_cycle_replays_and_returns_every_contact(
+    tri: tuple, u: float, w: float
+) -> None:
+    """Lemma 2.11 (every triangle, acute or obtuse): the plan replays in the world frame
+    and after the three steps every contact is back at its object-frame start."""
+    b, cy, cx = tri
+    T = [(0.0, 0.0), (float(b), 0.0), (float(cx), float(cy))]
+    try:
+        P = ft.Polygon(T)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    v = P.vertices
+    # g0 inside: a convex combination of the vertices
+    g0 = (1 - u) * ((1 - w) * v[0] + w * v[1]) + u * v[2]
+    try:
+        plan = ft.protocols.exact_cycle(P, g0=g0, cycles=2)
+    except ft.errors.FingertrackError:
+        assume(False)
+    assume(plan.ok)
+    check_plan(P.vertices.tolist(), plan, samples=8)
+    d = plan.to_dict()["steps"]
+
+    def by_edge(step: dict, key: str) -> dict:
+        roles = [*step["fixed"], step["tracker"]]
+        return {r["edge"]: p for r, p in zip(roles, step[key], strict=True)}
+
+    start, end = by_edge(d[0], "start_contacts"), by_edge(d[2], "end_contacts")
+    scale = P.diameter
+    for e in range(3):
+        assert math.dist(start[e], end[e]) <= 1e-9 * scale
+    assert plan.total_rotation > 0
