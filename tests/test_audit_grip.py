@@ -187,7 +187,8 @@ def check_grip(P: Any, v: list, i: int, j: int, k: int, Fi: Any, Fj: Any) -> Non
                     adv = math.remainder(ang - a0 - phi, 2 * math.pi)
                     assert abs(adv) <= 1e-8
                 prev_angle = ang
-        b = block_reference(v, fixed, sgn, lim[name])
+        # scan a little past the limit: a block within angle_tol after the limit counts
+        b = block_reference(v, fixed, sgn, lim[name] + 1e-6)
         got = g.block_angle(name)
         if b is not None and abs(b - lim[name]) < 1e-6:
             continue  # block and limit simultaneous: angle_tol decides
