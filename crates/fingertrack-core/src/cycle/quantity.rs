@@ -144,11 +144,14 @@ fn static_sign(s: f64, mag: f64) -> i8 {
 
 /// Exact `sign det(d_a, d_b)`: the static filter on well-scaled polygons, the exact
 /// predicate ([`cross_sign`]) when it cannot decide.
-#[inline]
+#[inline(always)]
 pub(crate) fn det_sign(p: &Polygon, a: usize, b: usize) -> i8 {
-    let (a0, a1) = p.edge(a);
-    let (b0, b1) = p.edge(b);
-    if p.is_well_scaled() {
+    let v = p.vertices();
+    let n = v.len();
+    if a < n && b < n && p.is_well_scaled() {
+        // the same endpoints as `p.edge`, indexed directly
+        let (a0, a1) = (&v[a], &v[if a + 1 == n { 0 } else { a + 1 }]);
+        let (b0, b1) = (&v[b], &v[if b + 1 == n { 0 } else { b + 1 }]);
         let t1 = (a1.x - a0.x) * (b1.y - b0.y);
         let t2 = (a1.y - a0.y) * (b1.x - b0.x);
         let s = static_sign(t1 - t2, t1.abs() + t2.abs());
@@ -156,15 +159,25 @@ pub(crate) fn det_sign(p: &Polygon, a: usize, b: usize) -> i8 {
             return s;
         }
     }
+    det_sign_exact(p, a, b)
+}
+
+/// The exact fallback of [`det_sign`] (out of line).
+#[inline(never)]
+fn det_sign_exact(p: &Polygon, a: usize, b: usize) -> i8 {
+    let (a0, a1) = p.edge(a);
+    let (b0, b1) = p.edge(b);
     cross_sign(a0, a1, b0, b1)
 }
 
 /// Exact `sign (d_a . d_b)` (static filter first, as [`det_sign`]).
-#[inline]
+#[inline(always)]
 pub(crate) fn dot_sgn(p: &Polygon, a: usize, b: usize) -> i8 {
-    let (a0, a1) = p.edge(a);
-    let (b0, b1) = p.edge(b);
-    if p.is_well_scaled() {
+    let v = p.vertices();
+    let n = v.len();
+    if a < n && b < n && p.is_well_scaled() {
+        let (a0, a1) = (&v[a], &v[if a + 1 == n { 0 } else { a + 1 }]);
+        let (b0, b1) = (&v[b], &v[if b + 1 == n { 0 } else { b + 1 }]);
         let t1 = (a1.x - a0.x) * (b1.x - b0.x);
         let t2 = (a1.y - a0.y) * (b1.y - b0.y);
         let s = static_sign(t1 + t2, t1.abs() + t2.abs());
@@ -172,6 +185,14 @@ pub(crate) fn dot_sgn(p: &Polygon, a: usize, b: usize) -> i8 {
             return s;
         }
     }
+    dot_sgn_exact(p, a, b)
+}
+
+/// The exact fallback of [`dot_sgn`] (out of line).
+#[inline(never)]
+fn dot_sgn_exact(p: &Polygon, a: usize, b: usize) -> i8 {
+    let (a0, a1) = p.edge(a);
+    let (b0, b1) = p.edge(b);
     dot_sign(a0, a1, b0, b1)
 }
 

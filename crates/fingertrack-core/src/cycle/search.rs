@@ -30,8 +30,8 @@ use super::certificate::RobustCycle;
 use super::quantity::Ctx;
 use super::step_graph::Bound;
 use super::step_graph::{
-    build_graph_ordered, continuation_graph, ordered_pairs, shift_form, shift_iv, step_set,
-    step_set_enc, strict_pairs_of, Graph,
+    build_graph_ordered, continuation_graph, ordered_pairs, ordered_pairs_into, shift_form,
+    shift_iv, step_set, step_set_enc, strict_pairs_of, Graph,
 };
 use super::walk::{check_graph_walk, insert, Found};
 use crate::error::{Error, Result};
@@ -939,7 +939,15 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     // already the proof
     // (only while their number, sum of squared degrees, stays linear: high-degree edges go
     // straight to the compatibility sweep)
-    let ordered = ordered_pairs(&pairs);
+    // (the common small case in a stack buffer, without allocation)
+    let mut small_buf = [(0u32, 0u32); SMALL_GRAPH];
+    let owned: Vec<(u32, u32)>;
+    let ordered: &[(u32, u32)] = if ordered_pairs_into(&pairs, &mut small_buf) {
+        &small_buf[..2 * pairs.len()]
+    } else {
+        owned = ordered_pairs(&pairs);
+        &owned
+    };
     let mut sq_deg = 0usize;
     let mut run = 0usize;
     for (a, &(i, _)) in ordered.iter().enumerate() {
@@ -952,9 +960,9 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     }
     let cheap = sq_deg <= 16 * ordered.len() + 1024;
     let (acyclic, n_cont) = if cheap && ordered.len() <= SMALL_GRAPH {
-        small_continuation_acyclic(p, &ordered)
+        small_continuation_acyclic(p, ordered)
     } else if cheap {
-        let (cout, cto) = continuation_graph(p, &ordered);
+        let (cout, cto) = continuation_graph(p, ordered);
         let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
         let acyclic = (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1);
         (acyclic, cto.len())
@@ -969,7 +977,7 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         res.stats.fixed_point_converged = true;
         return Ok(res);
     }
-    let g = build_graph_ordered(&ctx, &ordered);
+    let g = build_graph_ordered(&ctx, ordered);
     res.stats.compat_checked = true;
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();

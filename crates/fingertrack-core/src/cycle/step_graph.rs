@@ -513,11 +513,21 @@ const SMALL_EDGES: usize = 64;
 /// `(x, j)` of the pairs `(x, j)`, `x < j`, in increasing `j` (lexicographic input order),
 /// so every bucket is sorted and the result equals the sorted list.
 fn ordered_pairs_small(pairs: &[(usize, usize)]) -> Option<Vec<(u32, u32)>> {
+    let mut out = vec![(0u32, 0u32); 2 * pairs.len()];
+    ordered_pairs_into(pairs, &mut out).then_some(out)
+}
+
+/// [`ordered_pairs_small`] into `out[..2 * pairs.len()]` (`out` at least that long); false
+/// (and `out` unspecified) when the input does not qualify.
+pub(crate) fn ordered_pairs_into(pairs: &[(usize, usize)], out: &mut [(u32, u32)]) -> bool {
+    if out.len() < 2 * pairs.len() {
+        return false;
+    }
     let mut count = [0u32; SMALL_EDGES + 1];
     let mut prev: Option<(usize, usize)> = None;
     for &(i, j) in pairs {
         if !(i < j && j < SMALL_EDGES) || prev.is_some_and(|q| q >= (i, j)) {
-            return None;
+            return false;
         }
         prev = Some((i, j));
         count[i + 1] += 1;
@@ -526,14 +536,13 @@ fn ordered_pairs_small(pairs: &[(usize, usize)]) -> Option<Vec<(u32, u32)>> {
     for e in 0..SMALL_EDGES {
         count[e + 1] += count[e];
     }
-    let mut out = vec![(0u32, 0u32); 2 * pairs.len()];
     for &(i, j) in pairs {
         out[count[i] as usize] = (i as u32, j as u32);
         count[i] += 1;
         out[count[j] as usize] = (j as u32, i as u32);
         count[j] += 1;
     }
-    Some(out)
+    true
 }
 
 /// Index of `(i, j)` in the sorted list.
