@@ -284,3 +284,42 @@ def test_convex_shadow_outlines_exactly(coords: Any) -> None:
         got = squeeze(np.asarray(s.vertices))
         assert got.shape == exp.shape, (s.edge, s.vertices.tolist(), exp.tolist())
         assert np.abs(got - exp).max() <= tol
+
+
+@settings(max_examples=40, deadline=None)
+@given(lattice_star_polygons(5, 10), st.integers(0, 2**32))
+def test_nonconvex_shadow_outline_is_the_exit_function_region(coords: list, seed: int) -> None:
+    """The outline of a non-convex shadow is a valid polygon holding x + s n for
+    0 < s < s*(x) and not x + s n for s > s*(x) (each point of the band has one foot x,
+    so beyond the first exit is outside the shadow even where the ray re-enters)."""
+    import random
+    from fractions import Fraction
+
+    shapely = pytest.importorskip("shapely")
+    rnd = random.Random(seed)
+
+    P = ft.Polygon(coords)
+    v = ref.canonical(coords)
+    n = len(v)
+    for s in ft.edge_shadows(P):
+        poly = shapely.Polygon(s.vertices)
+        assert poly.is_valid, (s.edge, s.vertices.tolist())
+        a, b = v[s.edge], v[(s.edge + 1) % n]
+        d = ref.sub(b, a)
+        nrm = ref.perp(d)
+        for _ in range(4):
+            o = ref.add(a, ref.mul(Fraction(rnd.random()), d))
+            if any(ref.det(ref.sub(w, o), nrm) == 0 for w in v):
+                continue  # the ray's line meets a vertex: a point may lie on the outline
+            sv = ref.first_exit(v, o, nrm)
+            if sv == 0:
+                continue
+            for f, inside in (
+                (Fraction(1, 2), True),
+                (Fraction(49, 50), True),
+                (Fraction(51, 50), False),
+                (Fraction(3, 2), False),
+            ):
+                p = ref.add(o, ref.mul(sv * f, nrm))
+                pt = shapely.Point(float(p[0]), float(p[1]))
+                assert poly.covers(pt) if inside else not poly.contains(pt), (s.edge, f)
