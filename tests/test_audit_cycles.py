@@ -687,7 +687,8 @@ def test_odd_walks_equal_a_brute_force_on_lattice_polygons(pts: list) -> None:
     "length <= max_length once per (edge sequence up to rotation, direction); powers of a "
     "shorter walk (the triangle's 6-walk (0,2,1,0,2,1), an even walk with an identity lap: "
     "TV3's 6-periodic starts) are distinct edge sequences but are skipped (analysis.py "
-    "docstring; the search in crates/fingertrack-core/src/cycle/)",
+    "docstring; crates/fingertrack-core/src/cycle/search.rs canonical_and_primitive: the "
+    "Ordering::Equal arm drops periodic walks)",
 )
 def test_powers_of_a_cycle_are_reported_as_closed_walks() -> None:
     T = [(0, 0), (6, 0), (2, 5)]
