@@ -568,7 +568,7 @@ def test_long_cycle_fixtures_certificates_order_and_replay() -> None:
         for c in cycles:
             lengths.add(len(c.edges))
             check_certificate(V, c)
-            check_replay(V, c, laps=1, samples=4)
+            check_replay(V, c, laps=2, samples=3)
     assert {5, 6, 7, 9} <= lengths
 
 
