@@ -260,6 +260,27 @@ def check_schedule(v: list, c: Any) -> None:
     assert len(used) == c.fingers
 
 
+def check_equilibrium(v: list, roles: tuple, contacts: Any, phi: float) -> None:
+    """What a quasi-static physics check sees: three frictionless contacts pushing along
+    the world inward normals balance (force and torque) with non-negative magnitudes."""
+    n = len(v)
+    pts = np.asarray(contacts, dtype=float)
+    ref_pt = pts.mean(axis=0)
+    size = max(np.abs(pts - ref_pt).max(), 1e-300)
+    cols = []
+    for e, p in zip(roles, pts, strict=True):
+        d = (v[(e + 1) % n][0] - v[e][0], v[(e + 1) % n][1] - v[e][1])
+        h = math.hypot(*d)
+        nw = ref.apply(ref.rot(phi), (-d[1] / h, d[0] / h))
+        r = (p - ref_pt) / size  # torque about the contacts' centroid, in units of size
+        cols.append((nw[0], nw[1], r[0] * nw[1] - r[1] * nw[0]))
+    A = np.array(cols).T  # rows: fx, fy, torque; columns: contacts
+    _, sv, vt = np.linalg.svd(A)
+    f = vt[-1] if vt[-1].sum() > 0 else -vt[-1]
+    assert sv[-1] <= 1e-7, "the three contact normals are not concurrent"
+    assert (f >= -1e-7).all(), f"a contact would have to pull: {f}"
+
+
 # -------------------------------------------------------------------- replay check
 def check_replay(coords: Any, c: Any, laps: int = 1, samples: int = 9) -> None:
     v = [fl(p) for p in ref.canonical(coords)]
@@ -295,6 +316,7 @@ def check_replay(coords: Any, c: Any, laps: int = 1, samples: int = 9) -> None:
             assert np.allclose(C[q, 2], (M[0] + tt[0], M[1] + tt[1]), atol=1e-9 * scale)
             for e, p in ((a, objs[0]), (e1, objs[1]), (e2, g_obj)):
                 assert -1e-9 <= ref.foot_param(v, e, p) <= 1 + 1e-9, (b, q, e)
+            check_equilibrium(v, (a, e1, e2), C[q], float(phi[q]))
         # at the start G sits on the finger on E_k, at the end on the finger on E_{k+1}
         _, _, G_start = ref.world_pose(v, fixed, float(phi[idx[0]]))
         _, _, G_end = ref.world_pose(v, fixed, float(phi[idx[-1]]))
