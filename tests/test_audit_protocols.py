@@ -55,6 +55,28 @@ def _world(pose: dict, p: Any) -> tuple[float, float]:
     return (q[0] + pose["t"][0], q[1] + pose["t"][1])
 
 
+def check_equilibrium(v: list, roles: tuple, contacts: Any, phi: float) -> None:
+    """Three frictionless contacts along the world inward normals balance force and
+    torque with non-negative magnitudes (a quasi-static physics check)."""
+    import numpy as np
+
+    n = len(v)
+    pts = np.asarray(contacts, dtype=float)
+    ref_pt = pts.mean(axis=0)
+    size = max(np.abs(pts - ref_pt).max(), 1e-300)
+    cols = []
+    for e, p in zip(roles, pts, strict=True):
+        d = (v[(e + 1) % n][0] - v[e][0], v[(e + 1) % n][1] - v[e][1])
+        h = math.hypot(*d)
+        nw = ref.apply(ref.rot(phi), (-d[1] / h, d[0] / h))
+        r = (p - ref_pt) / size
+        cols.append((nw[0], nw[1], r[0] * nw[1] - r[1] * nw[0]))
+    _, sv, vt = np.linalg.svd(np.array(cols).T)
+    f = vt[-1] if vt[-1].sum() > 0 else -vt[-1]
+    assert sv[-1] <= 1e-7, "the three contact normals are not concurrent"
+    assert (f >= -1e-7).all(), f"a contact would have to pull: {f}"
+
+
 def check_plan(coords: Any, plan: Any, samples: int = 12) -> None:
     v = [tuple(map(float, p)) for p in ref.canonical(coords)]
     scale = max(math.dist(a, b) for a in v for b in v)
@@ -86,6 +108,9 @@ def check_plan(coords: Any, plan: Any, samples: int = 12) -> None:
             for e, p in ((f0["edge"], objs[0]), (f1["edge"], objs[1]), (tr["edge"], g)):
                 par = ref.foot_param(v, e, p)
                 assert -1e-9 <= par <= 1 + 1e-9, (s["index"], q, e, par)
+            M = ref.apply(ref.rot(phi), ref.foot(v, tr["edge"], g))
+            M = (M[0] + t[0], M[1] + t[1])
+            check_equilibrium(v, (f0["edge"], f1["edge"], tr["edge"]), [W[0], W[1], M], phi)
             if q == 0:
                 foot = ref.foot(v, tr["edge"], g)
                 assert math.dist(foot, s["start_contacts"][2]) <= tol, (s["index"], "tracker")
