@@ -388,3 +388,26 @@ def test_batch_rows_equal_analyze_and_error_codes_follow_spec_order() -> None:
             with pytest.raises(getattr(ft.errors, cls)) as exc:
                 ft.Polygon(ring)
             assert errors[k][1] == str(exc.value)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="audit: a JSON file with a 401-digit integer coordinate makes `fingertrack "
+    "analyze` print a Python traceback (and `batch` stop with exit status 3 without the "
+    "row), SPEC 10: never a traceback for bad data, a bad polygon never stops the batch; "
+    "python/fingertrack/geometry.py as_coordinates lets OverflowError through, "
+    "cli/_common.py analyse_polygon does not catch it",
+)
+def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
+    (tmp_path / "big.json").write_text(
+        "[[[0, 0], [6, 0], [2, 5]], [[0, 0], [1" + "0" * 400 + ", 0], [0, 1]]]"
+    )
+    r = run("analyze", "big.json", "--format", "jsonl", cwd=tmp_path)
+    assert "Traceback" not in r.stderr
+    assert r.returncode == 1
+    rows = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
+    assert rows[0]["verdict"] == "rotatable" and rows[1]["error"]
+    r = run("batch", "big.json", "-o", "out.jsonl", cwd=tmp_path)
+    assert r.returncode == 1, r.stderr
+    assert len((tmp_path / "out.jsonl").read_text().splitlines()) == 2

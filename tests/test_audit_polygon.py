@@ -238,3 +238,40 @@ def test_diameter_and_edge_lengths_against_exact_values(n: int, seed: int, s: fl
     for i in range(P.n):
         e = dist(vv[i], vv[(i + 1) % P.n])
         assert abs(P.edge_lengths[i] - e) <= 4.5e-16 * e
+
+
+HUGE_INT = 10**400  # a valid JSON number; beyond the f64 range, like 1e400
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=OverflowError,
+    reason="audit: a coordinate too large for f64 given as a Python int (or Fraction) "
+    "raises a bare OverflowError, not a typed error (SPEC 2/8/9); "
+    "python/fingertrack/geometry.py as_coordinates does not catch OverflowError from "
+    "np.asarray(obj, dtype=np.float64)",
+)
+@pytest.mark.parametrize(
+    "coords",
+    [
+        [(0, 0), (HUGE_INT, 0), (0, 1)],
+        [(Fraction(0), Fraction(0)), (Fraction(HUGE_INT), Fraction(0)), (Fraction(0), 1)],
+    ],
+)
+def test_out_of_range_integer_coordinates_are_a_typed_error(coords: list) -> None:
+    # 1e400 as a float literal becomes inf: NonFiniteCoordinateError naming vertex 1 (the
+    # CSV and WKT readers give exactly that for the same digits)
+    with pytest.raises(ft.errors.FingertrackError, match="vertex 1"):
+        ft.Polygon(coords)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=OverflowError,
+    reason="audit: analyze_batch on a list of rings lets the OverflowError of one ring "
+    "escape instead of giving an error row (SPEC 9: a bad ring is a row); same root cause "
+    "(geometry.py as_coordinates)",
+)
+def test_out_of_range_integer_ring_is_a_batch_error_row() -> None:
+    B = ft.analyze_batch([[(0, 0), (6, 0), (2, 5)], [(0, 0), (HUGE_INT, 0), (0, 1)]])
+    assert B.verdicts() == ["rotatable", "error"]
