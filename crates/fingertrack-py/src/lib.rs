@@ -3,7 +3,12 @@
 //! Only `python/fingertrack/*.py` imports this module; users see `fingertrack`.
 //! Conventions: shape and dtype checks in [`convert`], core errors mapped in [`errors`],
 //! every binding body inside [`errors::guard`] (no panic reaches Python), the GIL released
-//! around real work (`py.detach`).
+//! around real work (`py.detach`; not for a small polygon's validation or analysis, where
+//! releasing and re-acquiring it, about 0.15 us, would cost as much as the work).
+//!
+//! `fingertrack.Polygon` is a stateless Python subclass of [`polygon::PyPolygon`] (its
+//! constructor is the extension's), and `fingertrack.Analysis` is [`cycle::PyAnalysis`]
+//! itself: `fingertrack.analyze(coords)` runs no Python code per call beyond its own frame.
 
 mod batch;
 mod convert;
