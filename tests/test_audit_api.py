@@ -411,3 +411,54 @@ def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
     r = run("batch", "big.json", "-o", "out.jsonl", cwd=tmp_path)
     assert r.returncode == 1, r.stderr
     assert len((tmp_path / "out.jsonl").read_text().splitlines()) == 2
+
+
+_T = [(0, 0), (6, 0), (2, 5)]
+_HUGE = 10**400
+
+
+def _grip() -> ft.Grip:
+    return ft.Grip(_T, fixed=[(0, (2.5, 0)), (2, (0.8, 2))], tracker=1)
+
+
+_OVERFLOW = pytest.mark.xfail(
+    strict=True,
+    raises=OverflowError,
+    reason="audit: a Python int beyond the f64/u64/C-long range leaks a bare OverflowError "
+    "instead of an InvalidInputError naming the value (SPEC 9 errors; STYLE 5): "
+    "analysis.py _check_search passes any budget >= 0 to the u64 binding; protocols.py "
+    "_count calls math.isfinite on the int (replay laps/samples_per_step, steps); grip.py "
+    "_real_array does not catch np.asarray's OverflowError (tolerances, angles, points); "
+    "geometry.py input_index hands the int to a C long",
+)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        pytest.param(lambda: ft.analyze(_T, budget=2**64), marks=_OVERFLOW, id="budget=2**64"),
+        pytest.param(
+            lambda: ft.find_robust_cycles(_T, budget=2**64), marks=_OVERFLOW, id="find-budget"
+        ),
+        pytest.param(
+            lambda: ft.replay(_T, ft.find_robust_cycle(_T), laps=_HUGE),
+            marks=_OVERFLOW,
+            id="replay-laps",
+        ),
+        pytest.param(
+            lambda: ft.Grip(_T, fixed=[(0, (2.5, 0)), (2, (0.8, 2))], tracker=1, on_edge_tol=_HUGE),
+            marks=_OVERFLOW,
+            id="on_edge_tol",
+        ),
+        pytest.param(lambda: _grip().pose(_HUGE), marks=_OVERFLOW, id="pose"),
+        pytest.param(lambda: ft.Polygon(_T).input_index(_HUGE), marks=_OVERFLOW, id="input_index"),
+        # the same kind of values where the wrappers already do it right
+        pytest.param(lambda: ft.analyze(_T, max_length=_HUGE), id="max_length"),
+        pytest.param(lambda: ft.pairing_graph(_T, min_theta=_HUGE), id="min_theta"),
+        pytest.param(lambda: ft.analyze_batch([_T], workers=_HUGE), id="workers"),
+        pytest.param(lambda: ft.random_convex_polygon(_HUGE), id="n"),
+    ],
+)
+def test_huge_integer_arguments_are_typed_errors(call: Any) -> None:
+    with pytest.raises(ft.errors.FingertrackError):
+        call()
