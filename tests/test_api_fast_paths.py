@@ -349,3 +349,21 @@ def test_numpy_and_plain_int_options_agree() -> None:
     assert fields(ft.analyze(HEX)) == fields(ft.analyze(HEX, 9, None))
     with pytest.raises(OverflowError):  # as before: the core's budget is a u64
         ft.analyze(HEX, 9, 2**64)
+
+
+def test_polygon_signature_and_subclass_init_are_kept() -> None:
+    import inspect
+
+    sig = inspect.signature(ft.Polygon)
+    assert list(sig.parameters) == ["vertices", "merge_collinear"]
+    assert sig.parameters["merge_collinear"].default is False
+
+    class Named(ft.Polygon):
+        def __init__(self, vertices: Any, name: str = "") -> None:
+            super().__init__(vertices)
+            self.name = name
+
+    N = Named([[0, 0], [6, 0], [2, 5]])
+    N.name = "t"
+    assert N == ft.Polygon([[0, 0], [6, 0], [2, 5]]) and isinstance(N, ft.Polygon)
+    assert ft.analyze(N).polygon is N

@@ -237,6 +237,11 @@ class Polygon(_fingertrack.Polygon):
     # returned as it is (it is immutable), a core polygon is wrapped without validation.
     __slots__ = ()
 
+    def __init__(self, vertices: ArrayLike | Polygon, merge_collinear: bool = False) -> None:
+        # Nothing to do: __new__ built the polygon from the same arguments. Defined for the
+        # signature (help, inspect) and for subclasses that call super().__init__(...).
+        pass
+
     # ------------------------------------------------------------------ properties
     @property
     def vertices(self) -> NDArray[np.float64]:
