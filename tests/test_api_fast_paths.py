@@ -195,7 +195,7 @@ def test_polygons_are_shared_not_revalidated() -> None:
     assert ft.Polygon(P) is P and ft.analyze(P).polygon is P
     assert copy.copy(P) is P and copy.deepcopy(P) is P
     core = ft._fingertrack.Polygon(np.array([[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]))
-    Q = ft.Polygon(core)
+    Q = ft.Polygon(core)  # type: ignore[arg-type]
     assert type(Q) is ft.Polygon and Q == P
     a = ft.analyze(core)  # type: ignore[arg-type]
     assert type(a.polygon) is ft.Polygon and a.polygon == P
@@ -300,8 +300,8 @@ def test_geo_interface_and_bools_in_lists_take_the_general_path() -> None:
     assert ft.analyze(geo).cycle is not None
     # bools in a list are numbers to numpy.asarray: the fast path leaves them to it
     assert ft.Polygon([[True, False], [False, True], [True, True]]).n == 3
-    assert ft.Polygon([[0, 0], [1, 0], [1, 1], [0, 1]], merge_collinear=None).n == 4
-    P = ft.Polygon([[0, 0], [1, 0], [2, 0], [1, 1]], merge_collinear=np.bool_(True))
+    assert ft.Polygon([[0, 0], [1, 0], [1, 1], [0, 1]], merge_collinear=None).n == 4  # type: ignore[arg-type]
+    P = ft.Polygon([[0, 0], [1, 0], [2, 0], [1, 1]], merge_collinear=np.bool_(True))  # type: ignore[arg-type]
     assert P.n == 3
 
 
