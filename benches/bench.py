@@ -742,7 +742,13 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
     )
     over_work = incl - work
     raw_stmt = cases[0][1]
-    raw_both = f"m.analyze(m.Polygon(sq, False){raw_stmt[len('m.analyze(core') :]}"
+    # the raw binding doing the work of ft.analyze(sq): analyze of the coordinates themselves
+    # where the binding takes them (since session 3), else raw Polygon + raw analyze
+    raw_both = f"m.analyze(sq{raw_stmt[len('m.analyze(core') :]}"
+    try:
+        eval(raw_both, g)
+    except TypeError:
+        raw_both = f"m.analyze(m.Polygon(sq, False){raw_stmt[len('m.analyze(core') :]}"
     pairs = 100 if cfg.quick else 1000
     over, over_q = paired_difference("ft.analyze(P)", raw_stmt, g, number=50, pairs=pairs)
     over_incl, over_incl_q = paired_difference(
@@ -802,7 +808,7 @@ def figure_overhead(rep: Report, cfg: Config) -> None:
     )
     rep.goals.append(
         Goal(
-            "ft.analyze(coords) above raw Polygon + raw analyze (square)",
+            f"ft.analyze(coords) above `{raw_both}` (square)",
             fmt_time(over_incl),
             "<= 1 µs",
             over_incl <= 1e-6,
