@@ -462,3 +462,103 @@ _OVERFLOW = pytest.mark.xfail(
 def test_huge_integer_arguments_are_typed_errors(call: Any) -> None:
     with pytest.raises(ft.errors.FingertrackError):
         call()
+
+
+_P = ft.Polygon(_T)
+_UNTYPED = (
+    "audit: {what} (SPEC 9: bad input is an InvalidInputError / InvalidInputTypeError "
+    "naming the value, never a bare Python exception or a silent coercion)"
+)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        pytest.param(
+            lambda: _P.input_index(None),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=TypeError,
+                reason=_UNTYPED.format(
+                    what="Polygon.input_index(None): int() TypeError "
+                    "(geometry.py Polygon.input_index calls int(i) unchecked)"
+                ),
+            ),
+            id="input_index-None",
+        ),
+        pytest.param(
+            lambda: _P.input_index(math.nan),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=ValueError,
+                reason=_UNTYPED.format(what="Polygon.input_index(nan): int() ValueError"),
+            ),
+            id="input_index-nan",
+        ),
+        pytest.param(
+            lambda: _P.input_index(1.5),
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason=_UNTYPED.format(
+                    what="Polygon.input_index(1.5) silently answers for "
+                    "edge 1 (int() truncation; also '1' and Polygon.edge(1.5))"
+                ),
+            ),
+            id="input_index-1.5",
+        ),
+        pytest.param(
+            lambda: _P.edge(None),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=TypeError,
+                reason=_UNTYPED.format(what="Polygon.edge(None): int() TypeError"),
+            ),
+            id="edge-None",
+        ),
+        pytest.param(
+            lambda: ft.analyze_batch(np.array(_T, dtype=float), [0, [1]]),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=ValueError,
+                reason=_UNTYPED.format(
+                    what="analyze_batch with ragged offsets: numpy's "
+                    "ValueError (analysis.py analyze_batch offsets conversion)"
+                ),
+            ),
+            id="batch-ragged-offsets",
+        ),
+        pytest.param(
+            lambda: ft.protocols.exact_cycle(_T, alpha=-math.inf),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=ValueError,
+                reason=_UNTYPED.format(
+                    what="exact_cycle(alpha=-inf): 'math domain error' "
+                    "from protocols.py _rot (alpha is not checked for finiteness; NaN is)"
+                ),
+            ),
+            id="exact_cycle-alpha-inf",
+        ),
+        pytest.param(
+            lambda: ft.replay(_T, ft.find_robust_cycle(_T), samples_per_step=2**63),
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=IndexError,
+                reason=_UNTYPED.format(
+                    what="replay(samples_per_step=2**63): IndexError "
+                    "from np.linspace (replay.py: no upper bound on samples_per_step)"
+                ),
+            ),
+            id="replay-samples-2**63",
+        ),
+        # neighbours that are already right
+        pytest.param(lambda: _P.input_index(3), id="input_index-out-of-range"),
+        pytest.param(lambda: ft.protocols.exact_cycle(_T, alpha=math.nan), id="alpha-nan"),
+        pytest.param(
+            lambda: ft.replay(_T, ft.find_robust_cycle(_T), samples_per_step=1), id="sps-1"
+        ),
+    ],
+)
+def test_bad_arguments_are_typed_errors(call: Any) -> None:
+    with pytest.raises(ft.errors.FingertrackError):
+        call()
