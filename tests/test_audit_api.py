@@ -562,3 +562,40 @@ _UNTYPED = (
 def test_bad_arguments_are_typed_errors(call: Any) -> None:
     with pytest.raises(ft.errors.FingertrackError):
         call()
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        pytest.param(
+            ("analyze", "tri.json", "--budget", str(2**64)),
+            "budget",
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=AssertionError,
+                reason="audit: `--budget 18446744073709551616` prints an OverflowError "
+                "traceback (exit 1) instead of a usage error (exit 2), SPEC 10; the CLI "
+                "option is an unbounded int passed to the u64 binding",
+            ),
+            id="analyze-budget-2**64",
+        ),
+        pytest.param(
+            ("random", "--n", "5", "--seed", str(2**64), "-o", "r.json"),
+            "--seed",
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=AssertionError,
+                reason="audit: the usage error for a bad --seed says 'Invalid value for "
+                "--n' (cli random: the core's error is attributed to --n)",
+            ),
+            id="random-seed-2**64",
+        ),
+        pytest.param(("random", "--n", "2", "-o", "r.json"), "--n", id="random-n-2"),
+    ],
+)
+def test_cli_bad_option_values_are_usage_errors(tmp_path: Path, args: tuple, needle: str) -> None:
+    (tmp_path / "tri.json").write_text(json.dumps(TRI))
+    r = run(*args, cwd=tmp_path)
+    assert "Traceback" not in r.stderr
+    assert r.returncode == 2
+    assert needle in r.stderr
