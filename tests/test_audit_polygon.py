@@ -275,3 +275,25 @@ def test_out_of_range_integer_coordinates_are_a_typed_error(coords: list) -> Non
 def test_out_of_range_integer_ring_is_a_batch_error_row() -> None:
     B = ft.analyze_batch([[(0, 0), (6, 0), (2, 5)], [(0, 0), (HUGE_INT, 0), (0, 1)]])
     assert B.verdicts() == ["rotatable", "error"]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="audit: booleans in a coordinate list are read as 0/1 (a bool numpy array is "
+    "rejected; as_coordinates' docstring says booleans are an error); the same makes a JSON "
+    "file's `true` a coordinate 1 in `fingertrack analyze` (SPEC 2: an array_like of finite "
+    "floats). python/fingertrack/geometry.py as_coordinates: np.asarray converts bools in "
+    "lists (the Rust list fast path already refuses them and falls back to it)",
+)
+@pytest.mark.parametrize(
+    "coords",
+    [[(0, 0), (6, 0), (2, True)], [[False, False], [6, 0], [2, 5]]],
+)
+def test_booleans_in_coordinate_lists_are_rejected(coords: list) -> None:
+    with pytest.raises(ft.errors.InvalidInputTypeError):
+        ft.Polygon(coords)
+
+
+def test_boolean_arrays_are_rejected() -> None:
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="bool"):
+        ft.Polygon(np.array([[0, 0], [1, 0], [0, 1]], dtype=bool))
