@@ -56,13 +56,13 @@ impl Prim {
     }
 }
 
-#[inline]
+#[inline(always)]
 pub(crate) fn vtx<T: Field>(p: &Polygon, e: usize) -> (T, T) {
     let v = p.vertex(e);
     (T::from_f64(v.x), T::from_f64(v.y))
 }
 
-#[inline]
+#[inline(always)]
 pub(crate) fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
     let (a, b) = p.edge(e);
     (
@@ -71,12 +71,12 @@ pub(crate) fn dvec<T: Field>(p: &Polygon, e: usize) -> (T, T) {
     )
 }
 
-#[inline]
+#[inline(always)]
 pub(crate) fn dot<T: Field>(a: &(T, T), b: &(T, T)) -> T {
     a.0.clone() * b.0.clone() + a.1.clone() * b.1.clone()
 }
 
-#[inline]
+#[inline(always)]
 pub(crate) fn det<T: Field>(a: &(T, T), b: &(T, T)) -> T {
     a.0.clone() * b.1.clone() - a.1.clone() * b.0.clone()
 }

@@ -566,7 +566,7 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
             continue;
         }
         n_residual += 1;
-        theta_max = theta_max.max(g.nodes[v].theta);
+        theta_max = theta_max.max(g.nodes[v].wedge_theta(ctx.p));
         for (a, arc) in g.out_arcs(v) {
             if !alive[a] {
                 continue;
@@ -977,7 +977,7 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         res.stats.fixed_point_converged = true;
         return Ok(res);
     }
-    let g = build_graph_ordered(&ctx, ordered);
+    let mut g = build_graph_ordered(&ctx, ordered);
     res.stats.compat_checked = true;
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();
@@ -992,6 +992,8 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     } else if fp.n_residual == 0 {
         res.proof = Proof::EmptyFixedPoint;
     } else {
+        // the angles (left out of the graph until now: most graphs end above)
+        g.fill_thetas(p);
         let mut found = dfs(&ctx, &g, &fp, opts, budget, &mut res);
         if found.is_empty() {
             // no cycle up to the bound: try to prove that there is none at all (exact fixed

@@ -83,6 +83,27 @@ pub(crate) struct NodeData {
 
 impl NodeData {
     pub(crate) fn new(p: &Polygon, i: usize, j: usize) -> Self {
+        let mut nd = Self::new_without_theta(p, i, j);
+        nd.theta = nd.wedge_theta(p);
+        nd
+    }
+
+    /// `theta_ij` in f64 (metric; the search's angle pruning and the output).
+    pub(crate) fn wedge_theta(&self, p: &Polygon) -> f64 {
+        let (i, j) = (self.i as usize, self.j as usize);
+        let ui = super::quantity::unit(&p.edge_vector(i)) * f64::from(self.sig_i);
+        let uj = super::quantity::unit(&p.edge_vector(j)) * f64::from(self.sig_j);
+        // a strict pair has 0 < theta < pi/2 exactly; keep the f64 inside that open range
+        // (nearly parallel or nearly right wedges round to its ends)
+        crate::geometry::det(&ui, &uj)
+            .abs()
+            .atan2(ui.dot(&uj))
+            .clamp(f64::from_bits(1), std::f64::consts::FRAC_PI_2.next_down())
+    }
+
+    /// [`NodeData::new`] with `theta` left NaN (to be filled by [`NodeData::wedge_theta`]
+    /// where it is needed: most step graphs are decided before any angle is used).
+    pub(crate) fn new_without_theta(p: &Polygon, i: usize, j: usize) -> Self {
         let sgn = det_sign(p, i, j);
         let (sig_i, sig_j) = (-sgn, sgn);
         // the formulas of `quantity::coeff`, with the shared subexpressions computed once
@@ -102,14 +123,6 @@ impl NodeData {
         let lo_i = (!touches_line(p, i, j)).then(|| near(sig_i, lam_i) * big_i.div(-dot_ij) * sj);
         let lo_j = (!touches_line(p, j, i)).then(|| near(sig_j, lam_j) * big_j.div(-dot_ij) * si);
         let b = |sig: i8, len: Interval, pos: Interval| if sig > 0 { len - pos } else { pos };
-        let ui = super::quantity::unit(&p.edge_vector(i)) * f64::from(sig_i);
-        let uj = super::quantity::unit(&p.edge_vector(j)) * f64::from(sig_j);
-        // a strict pair has 0 < theta < pi/2 exactly; keep the f64 inside that open range
-        // (nearly parallel or nearly right wedges round to its ends)
-        let theta = crate::geometry::det(&ui, &uj)
-            .abs()
-            .atan2(ui.dot(&uj))
-            .clamp(f64::from_bits(1), std::f64::consts::FRAC_PI_2.next_down());
         NodeData {
             i: i as u32,
             j: j as u32,
@@ -121,7 +134,7 @@ impl NodeData {
             pos_i,
             pos_j,
             lam_i,
-            theta,
+            theta: f64::NAN,
         }
     }
 
@@ -200,6 +213,13 @@ pub(crate) struct Graph {
 }
 
 impl Graph {
+    /// Computes every node's `theta` ([`NodeData::wedge_theta`]).
+    pub(crate) fn fill_thetas(&mut self, p: &Polygon) {
+        for nd in &mut self.nodes {
+            nd.theta = nd.wedge_theta(p);
+        }
+    }
+
     /// Out-arcs of `v` as `(arc index, arc)`.
     pub(crate) fn out_arcs(&self, v: usize) -> impl Iterator<Item = (usize, &ArcData)> {
         let (a, b) = (self.out[v] as usize, self.out[v + 1] as usize);
@@ -396,15 +416,18 @@ pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 
 /// Builds the internal step graph from the strict pairs.
 pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
-    build_graph_ordered(ctx, &ordered_pairs(pairs))
+    let mut g = build_graph_ordered(ctx, &ordered_pairs(pairs));
+    g.fill_thetas(ctx.p);
+    g
 }
 
-/// [`build_graph`] from the ordered pairs ([`ordered_pairs`] of the strict pairs).
+/// [`build_graph`] from the ordered pairs ([`ordered_pairs`] of the strict pairs), with the
+/// nodes' `theta` not yet computed (NaN: call [`Graph::fill_thetas`] before using them).
 pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
     let p = ctx.p;
     let nodes: Vec<NodeData> = ordered
         .iter()
-        .map(|&(i, j)| NodeData::new(p, i as usize, j as usize))
+        .map(|&(i, j)| NodeData::new_without_theta(p, i as usize, j as usize))
         .collect();
     // arcs: per middle edge j, sweep the landing intervals (in-nodes (i, j)) against the
     // start intervals (out-nodes (j, k)) along line j, per sense; exact check of candidates
