@@ -599,3 +599,54 @@ def test_cli_bad_option_values_are_usage_errors(tmp_path: Path, args: tuple, nee
     assert "Traceback" not in r.stderr
     assert r.returncode == 2
     assert needle in r.stderr
+
+
+def _xf(exc: type, what: str) -> Any:
+    return pytest.mark.xfail(strict=True, raises=exc, reason=_UNTYPED.format(what=what))
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        pytest.param(
+            lambda: ft.protocols.robust(_T, 5),
+            marks=_xf(
+                AttributeError,
+                "protocols.robust(P, cycle=5): AttributeError "
+                "'int' object has no attribute 'edges' (protocols.py robust)",
+            ),
+            id="robust-cycle-5",
+        ),
+        pytest.param(
+            lambda: ft.plot.draw(_T, analysis=5),
+            marks=_xf(AttributeError, "plot.draw(P, analysis=5): AttributeError (plot.py)"),
+            id="draw-analysis-5",
+        ),
+        pytest.param(
+            lambda: ft.plot.draw(_T, ax=5),
+            marks=_xf(AttributeError, "plot.draw(P, ax=5): AttributeError get_figure"),
+            id="draw-ax-5",
+        ),
+        pytest.param(
+            lambda: ft.plot.animate(_T, ft.find_robust_cycle(_T), fps=math.nan),
+            marks=_xf(
+                ValueError,
+                "plot.animate(fps=nan): 'cannot convert float NaN to "
+                "integer' (plot.py animate: fps unchecked)",
+            ),
+            id="animate-fps-nan",
+        ),
+        pytest.param(lambda: ft.plot.draw(_T, step=-1), id="draw-step-typed"),
+    ],
+)
+def test_bad_arguments_of_protocols_and_plots_are_typed_errors(call: Any) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    try:
+        with pytest.raises(ft.errors.FingertrackError):
+            call()
+    finally:
+        plt.close("all")
