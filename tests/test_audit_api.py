@@ -650,3 +650,26 @@ def test_bad_arguments_of_protocols_and_plots_are_typed_errors(call: Any) -> Non
             call()
     finally:
         plt.close("all")
+
+
+def test_analysis_counts_match_its_graphs() -> None:
+    for P in (ft.Polygon(HEX), ft.random_convex_polygon(30, seed=4)):
+        a = ft.analyze(P)
+        assert a.n_pairs == a.graph.number_of_edges() == ft.pairing_graph(P).number_of_edges()
+        assert a.n_nodes == a.step_graph.number_of_nodes() == ft.step_graph(P).number_of_nodes()
+        assert sorted(a.step_graph.edges) == sorted(ft.step_graph(P).edges)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="audit: Analysis.n_arcs ('Step graph arcs.') and cost['n_arcs'] count the "
+    "same-sense continuations, not the compatible arcs, whenever the continuations alone "
+    "are acyclic (8 vs 4 for random_convex_polygon(30, seed=0)); Analysis.step_graph and "
+    "ft.step_graph hold only SPEC 6's compatible arcs. cycle/search.rs SearchStats.n_arcs "
+    "documents the shortcut (compat_checked false), but compat_checked is not exposed in "
+    "Python and analysis.rs / the Python docstring say 'Step graph arcs.'",
+)
+def test_analysis_n_arcs_is_the_number_of_step_graph_arcs() -> None:
+    P = ft.random_convex_polygon(30, seed=0)
+    a = ft.analyze(P)
+    assert a.n_arcs == a.step_graph.number_of_edges() == ft.step_graph(P).number_of_edges()
