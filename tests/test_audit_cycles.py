@@ -317,6 +317,8 @@ def check_replay(coords: Any, c: Any, laps: int = 1, samples: int = 9) -> None:
             for e, p in ((a, objs[0]), (e1, objs[1]), (e2, g_obj)):
                 assert -1e-9 <= ref.foot_param(v, e, p) <= 1 + 1e-9, (b, q, e)
             check_equilibrium(v, (a, e1, e2), C[q], float(phi[q]))
+            # the world grip centre (the instantaneous centre of rotation)
+            assert math.dist(Gw, T.grip_centre[q]) <= 1e-9 * scale
         # at the start G sits on the finger on E_k, at the end on the finger on E_{k+1}
         _, _, G_start = ref.world_pose(v, fixed, float(phi[idx[0]]))
         _, _, G_end = ref.world_pose(v, fixed, float(phi[idx[-1]]))
@@ -327,6 +329,12 @@ def check_replay(coords: Any, c: Any, laps: int = 1, samples: int = 9) -> None:
         if b + 1 < laps * m:
             nxt = np.flatnonzero(steps == b + 1)[0]
             assert phi[nxt] == phi[idx[-1]] and np.allclose(t[nxt], t[idx[-1]])
+    # object-frame contacts: rot(-phi) (world - t)
+    oc = np.asarray(T.object_contacts())
+    for q in range(len(phi)):
+        for r in range(3):
+            w = ref.apply(ref.rot(-phi[q]), (C[q, r, 0] - t[q, 0], C[q, r, 1] - t[q, 1]))
+            assert math.dist(w, oc[q, r]) <= 1e-9 * scale
     # a lap turns by rotation_per_lap
     assert phi[-1] == pytest.approx(sense * laps * c.rotation_per_lap, abs=1e-11 * laps)
 
