@@ -673,3 +673,26 @@ def test_analysis_n_arcs_is_the_number_of_step_graph_arcs() -> None:
     P = ft.random_convex_polygon(30, seed=0)
     a = ft.analyze(P)
     assert a.n_arcs == a.step_graph.number_of_edges() == ft.step_graph(P).number_of_edges()
+
+
+def test_cli_demo_rows_equal_analyze_on_its_parts(tmp_path: Path) -> None:
+    """SPEC 10 demo: verdicts and certificates of the built-in parts (TV1 triangle, TV4
+    hexagon, a random convex part), and the figures, written to --out."""
+    r = run("demo", "--out", "d", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "d"
+    assert (out / "demo.png").stat().st_size > 0 and (out / "demo.gif").stat().st_size > 0
+    data = json.loads((out / "demo.json").read_text())
+    polys = data["polygons"]
+    assert polys["TV1 triangle"] == [[0, 0], [6, 0], [2, 5]]
+    assert polys["TV4 hexagon"] == HEX
+    for row in data["rows"]:
+        a = ft.analyze(polys[row["id"]])
+        assert row["verdict"] == a.verdict and row["reason"] == a.reason
+        assert row["cycle"] == (list(a.cycle.edges) if a.cycle else None)
+        if a.cycle:
+            assert row["slack"] == pytest.approx(a.cycle.slack)
+            assert row["direction"] == a.cycle.direction
+    rows = {row["id"]: row for row in data["rows"]}
+    assert rows["TV1 triangle"]["cycle"] == [0, 2, 1]
+    assert rows["TV4 hexagon"]["cycle"] == [0, 4, 2]
