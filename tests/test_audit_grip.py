@@ -155,6 +155,16 @@ def check_grip(P: Any, v: list, i: int, j: int, k: int, Fi: Any, Fj: Any) -> Non
     dk = _d(v, k)
     hk = abs(_cross(dk, (V[0] - v[k][0], V[1] - v[k][1]))) / math.hypot(*dk)
     assert h == pytest.approx(hk, rel=1e-10, abs=1e-12 * scale)
+    # Prop 2.6: D is the second intersection of the circle with the line through the apex
+    # parallel to the tracker edge (D = V when that line is tangent)
+    assert math.dist(D, centre) == pytest.approx(radius, abs=1e-9 * scale)
+    assert abs(_cross(dk, (D[0] - V[0], D[1] - V[1]))) / math.hypot(*dk) <= 1e-9 * scale
+    u = (dk[0] / math.hypot(*dk), dk[1] / math.hypot(*dk))
+    second = (
+        V[0] + 2 * ((centre[0] - V[0]) * u[0] + (centre[1] - V[1]) * u[1]) * u[0],
+        V[1] + 2 * ((centre[0] - V[0]) * u[0] + (centre[1] - V[1]) * u[1]) * u[1],
+    )
+    assert math.dist(D, second) <= 1e-9 * scale
     lim = g.limits()
     for name, sgn in (("ccw", 1), ("cw", -1)):
         L = first_limit(v, fixed, k, sgn)
