@@ -22,6 +22,15 @@
 //! (O(1) each, and no sweep at all when every query is short, as on random polygons); the
 //! sweep runs only when some band holds more, and answers only those long queries.
 //!
+//! On a well-scaled polygon ([`crate::Polygon::is_well_scaled`]) the two searches of an edge
+//! are first answered by one branch-free window of [`WINDOW`] vertices from the previous
+//! edge's answer, then by two short walks, and only then by the galloping searches: every
+//! evaluation there is the plain f64 value of `(w - a)·(b - a)` compared with thresholds
+//! certified once per edge from the coordinate extents (Shewchuk's static bound with the
+//! magnitude bounded by the extents; derivation at [`walk_edge`]); a value between its
+//! thresholds hands the edge to the exact searches. The answers are exactly those of the
+//! galloping searches.
+//!
 //! Edges are processed in parallel chunks (rayon) of 2^15: the ranges chunk by chunk, the
 //! pairs chunk by chunk (each pair passing the caller's filter, such as the strict test),
 //! concatenated in order.
@@ -169,16 +178,17 @@ fn band_ranges_chunked(v: &[Point], chunk: usize, well_scaled: bool) -> Result<B
     let mut lo = vec![0u32; n];
     let mut hi = vec![0u32; n];
     let mut acute = vec![0u8; n];
+    let ext = if well_scaled { extents(v) } else { (0.0, 0.0) };
     if n > chunk {
         lo.par_chunks_mut(chunk)
             .zip(hi.par_chunks_mut(chunk))
             .zip(acute.par_chunks_mut(chunk))
             .enumerate()
             .for_each(|(c, ((lo, hi), acute))| {
-                ranges_of_chunk(v, c * chunk, lo, hi, acute, well_scaled)
+                ranges_of_chunk(v, c * chunk, lo, hi, acute, well_scaled, ext)
             });
     } else {
-        ranges_of_chunk(v, 0, &mut lo, &mut hi, &mut acute, well_scaled);
+        ranges_of_chunk(v, 0, &mut lo, &mut hi, &mut acute, well_scaled, ext);
     }
     Ok(BandRanges { lo, hi, acute })
 }
@@ -205,15 +215,62 @@ fn ranges_of_chunk(
     hi: &mut [u32],
     acute: &mut [u8],
     well_scaled: bool,
+    ext: (f64, f64),
 ) {
     if well_scaled {
-        ranges_of_chunk_impl::<true>(v, first, lo, hi, acute)
+        ranges_of_chunk_walk(v, first, lo, hi, acute, ext)
     } else {
-        ranges_of_chunk_impl::<false>(v, first, lo, hi, acute)
+        ranges_of_chunk_impl(v, first, lo, hi, acute)
     }
 }
 
-fn ranges_of_chunk_impl<const WELL_SCALED: bool>(
+/// [`ranges_of_chunk`] for a well-scaled polygon: each edge after the chunk's first by
+/// [`walk_edge`], the galloping searches of [`search_edge`] where it gives up.
+fn ranges_of_chunk_walk(
+    v: &[Point],
+    first: usize,
+    lo: &mut [u32],
+    hi: &mut [u32],
+    acute: &mut [u8],
+    ext: (f64, f64),
+) {
+    let n = v.len();
+    let m = lo.len();
+    let mut prev: Option<(usize, usize)> = None;
+    let mut d_prev = (0.0, 0.0);
+    for k in 0..m {
+        let i = first + k;
+        let a = &v[i];
+        let b = &v[if i + 1 == n { 0 } else { i + 1 }];
+        let d = (b.x - a.x, b.y - a.y);
+        if k > 0 {
+            acute[k - 1] = acute_between::<true>(v, i - 1, d_prev, d);
+        }
+        d_prev = d;
+        let walked = match prev {
+            Some((ps, pt)) => {
+                window_edge(v, i, a, d, ext, ps, pt).or_else(|| walk_edge(v, i, a, d, ext, ps, pt))
+            }
+            None => None,
+        };
+        let (sigma, tau1) = match walked {
+            Some(r) => r,
+            None => search_edge::<true>(v, i, prev),
+        };
+        // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
+        lo[k] = (sigma - 1).max(2) as u32;
+        hi[k] = (tau1 - 1).min(n - 2) as u32;
+        prev = Some((sigma, tau1));
+    }
+    if m > 0 {
+        let i = first + m; // the edge after the chunk
+        let wrap = |k: usize| if k >= n { k - n } else { k };
+        let (a, b) = (&v[wrap(i)], &v[wrap(i + 1)]);
+        acute[m - 1] = acute_between::<true>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
+    }
+}
+
+fn ranges_of_chunk_impl(
     v: &[Point],
     first: usize,
     lo: &mut [u32],
@@ -231,40 +288,10 @@ fn ranges_of_chunk_impl<const WELL_SCALED: bool>(
         let (a, b) = (&v[i], at(i + 1));
         let d = (b.x - a.x, b.y - a.y);
         if k > 0 {
-            acute[k - 1] = acute_between::<WELL_SCALED>(v, i - 1, d_prev, d);
+            acute[k - 1] = acute_between::<false>(v, i - 1, d_prev, d);
         }
         d_prev = d;
-        // val(v_{i+o}) <= D, i.e. (v_{i+o} - v_{i+1})·d_i <= 0
-        let within_end = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, b, at(i + o)) <= 0;
-        // val(v_{i+o}) < 0
-        let behind_start = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, a, at(i + o)) < 0;
-        let (sigma, tau1) = match prev {
-            None => (
-                gallop_first(2, n - 1, n / 2, within_end),
-                gallop_first(2, n - 1, n / 2, behind_start),
-            ),
-            Some((ps, pt)) => {
-                // first the static filter alone, with no branch on its verdict: an undecided
-                // evaluation only sets `undecided`, and the search is then redone exactly
-                let undecided = std::cell::Cell::new(false);
-                let fast = |o: &Point, w: &Point| {
-                    let (s, ok) = filtered_dot::<WELL_SCALED>(d, o, w);
-                    undecided.set(undecided.get() | !ok);
-                    s
-                };
-                let low = (ps - 1).max(2);
-                // tau1 >= ps - 1; the hint is the previous tau1
-                let tau1 = gallop_first(low, n - 1, pt - 1, |o| fast(a, at(i + o)) < 0.0);
-                // sigma <= tau1; the hint is the previous sigma
-                let sigma = gallop_first(2, tau1 - 1, ps - 1, |o| fast(b, at(i + o)) <= 0.0);
-                if undecided.get() {
-                    let tau1 = gallop_first(low, n - 1, pt - 1, behind_start);
-                    (gallop_first(2, tau1 - 1, ps - 1, within_end), tau1)
-                } else {
-                    (sigma, tau1)
-                }
-            }
-        };
+        let (sigma, tau1) = search_edge::<false>(v, i, prev);
         // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
         lo[k] = (sigma - 1).max(2) as u32;
         hi[k] = (tau1 - 1).min(n - 2) as u32;
@@ -273,8 +300,341 @@ fn ranges_of_chunk_impl<const WELL_SCALED: bool>(
     if m > 0 {
         let i = first + m; // the edge after the chunk
         let (a, b) = (at(i), at(i + 1));
-        acute[m - 1] = acute_between::<WELL_SCALED>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
+        acute[m - 1] = acute_between::<false>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
     }
+}
+
+/// `(sigma_i, tau_i + 1)` of edge `i` by the galloping searches: from the middle for the
+/// chunk's first edge (`prev` None), else from the previous edge's answers `prev` within the
+/// bounds proven in [`ranges_of_chunk`].
+#[inline(never)]
+fn search_edge<const WELL_SCALED: bool>(
+    v: &[Point],
+    i: usize,
+    prev: Option<(usize, usize)>,
+) -> (usize, usize) {
+    let n = v.len();
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    let at = |k: usize| &v[wrap(k)];
+    let (a, b) = (&v[i], at(i + 1));
+    let d = (b.x - a.x, b.y - a.y);
+    // val(v_{i+o}) <= D, i.e. (v_{i+o} - v_{i+1})·d_i <= 0
+    let within_end = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, b, at(i + o)) <= 0;
+    // val(v_{i+o}) < 0
+    let behind_start = |o: usize| edge_dot_sign::<WELL_SCALED>(a, b, d, a, at(i + o)) < 0;
+    match prev {
+        None => (
+            gallop_first(2, n - 1, n / 2, within_end),
+            gallop_first(2, n - 1, n / 2, behind_start),
+        ),
+        Some((ps, pt)) => {
+            // first the static filter alone, with no branch on its verdict: an undecided
+            // evaluation only sets `undecided`, and the search is then redone exactly
+            let undecided = std::cell::Cell::new(false);
+            let fast = |o: &Point, w: &Point| {
+                let (s, ok) = filtered_dot::<WELL_SCALED>(d, o, w);
+                undecided.set(undecided.get() | !ok);
+                s
+            };
+            let low = (ps - 1).max(2);
+            // tau1 >= ps - 1; the hint is the previous tau1
+            let tau1 = gallop_first(low, n - 1, pt - 1, |o| fast(a, at(i + o)) < 0.0);
+            // sigma <= tau1; the hint is the previous sigma
+            let sigma = gallop_first(2, tau1 - 1, ps - 1, |o| fast(b, at(i + o)) <= 0.0);
+            if undecided.get() {
+                let tau1 = gallop_first(low, n - 1, pt - 1, behind_start);
+                (gallop_first(2, tau1 - 1, ps - 1, within_end), tau1)
+            } else {
+                (sigma, tau1)
+            }
+        }
+    }
+}
+
+/// Vertices of the window of [`window_edge`] (even).
+const WINDOW: usize = 8;
+
+/// The certified thresholds of [`walk_edge`] for edge direction `d`: `[D_lo, D_hi, -B, B]`
+/// (`fl(X) < D_lo` certifies `X < D`, `fl(X) > D_hi` certifies `X > D`, and `-B`, `B` the
+/// same for 0).
+#[inline(always)]
+fn thresholds(d: (f64, f64), ext: (f64, f64)) -> [f64; 4] {
+    let dd = d.0 * d.0 + d.1 * d.1;
+    let bound = (2.0 * CCW_ERRBOUND_A) * (d.0.abs() * ext.0 + d.1.abs() * ext.1);
+    let slack = 4.0 * f64::EPSILON; // 8u
+    [
+        (dd - slack * dd) - 2.0 * bound,
+        (dd + slack * dd) + 2.0 * bound,
+        -bound,
+        bound,
+    ]
+}
+
+/// `fl(X(w))` (as in [`walk_edge`]) for the vertices `w`, no branch.
+#[inline(always)]
+fn window_values(w: &[Point; WINDOW], a: &Point, d: (f64, f64)) -> [f64; WINDOW] {
+    let mut x = [0.0; WINDOW];
+    for (x, p) in x.iter_mut().zip(w) {
+        *x = d.0 * (p.x - a.x) + d.1 * (p.y - a.y);
+    }
+    x
+}
+
+/// How many of `x` are below `t` (the sign bit of each rounded difference, which has the
+/// sign of the exact difference; no branch).
+#[inline(always)]
+fn count_below(x: &[f64; WINDOW], t: f64) -> usize {
+    x.iter().map(|&x| ((x - t).to_bits() >> 63) as usize).sum()
+}
+
+/// `(sigma_i, tau_i + 1)` as [`walk_edge`] defines them, from one branch-free window of
+/// [`WINDOW`] consecutive offsets starting two before the previous `sigma` (as an offset from
+/// `i`), or None when the window does not certify both (then [`walk_edge`] runs).
+///
+/// The f64 values are counted below `D~` and below 0; for each test the offset `z` after the
+/// counted ones is then certified: certainly true at `z` and certainly false at `z - 1`
+/// (thresholds of [`thresholds`]), or `z` the first offset of the test. The exact tests are
+/// monotone along the window, so `z` is then the first true offset whatever the other
+/// values. For `X < 0` the offsets before `fs` are false (`X > D > 0`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn window_edge(
+    v: &[Point],
+    i: usize,
+    a: &Point,
+    d: (f64, f64),
+    ext: (f64, f64),
+    ps: usize,
+    pt: usize,
+) -> Option<(usize, usize)> {
+    let n = v.len();
+    let s = (ps - 1).saturating_sub(2).max(2);
+    let k = if i + s >= n { i + s - n } else { i + s };
+    if pt - ps > SHORT_BAND || k + WINDOW > n || s + WINDOW > n {
+        return None;
+    }
+    let x = window_values(v[k..k + WINDOW].try_into().ok()?, a, d);
+    let [end_yes, end_no, start_yes, start_no] = thresholds(d, ext);
+    let dd = d.0 * d.0 + d.1 * d.1;
+    // the first offsets (in the window) whose values are at most D~ and below 0
+    let zs = WINDOW - count_below(&x, dd).min(WINDOW);
+    let zt = WINDOW - count_below(&x, 0.0);
+    if zs == 0 && s != 2 || zs >= WINDOW || zt < zs || zt >= WINDOW {
+        return None;
+    }
+    let sigma_ok = x[zs] < end_yes && (zs == 0 || x[zs - 1] > end_no);
+    let tau_ok = x[zt] < start_yes && (zt == zs || x[zt - 1] > start_no);
+    if !(sigma_ok & tau_ok) {
+        return None;
+    }
+    let (fs, ft) = (s + zs, s + zt);
+    let low = (ps - 1).max(2);
+    let tau1 = ft.max(low);
+    Some((fs.min(tau1), tau1))
+}
+
+/// Steps [`walk_first`] takes at most (then the galloping searches take over).
+const MAX_STEPS: usize = 24;
+
+/// Bands (previous edge's `tau1 - sigma`) up to this length: the second walk continues from
+/// the first answer; longer bands (the pizza slice's crust): from the previous `tau1`.
+const SHORT_BAND: usize = 8;
+
+/// `(sigma_i, tau_i + 1)` of edge `i = a b` (`d = fl(b - a)`) of a well-scaled polygon by two
+/// short walks from the previous edge's answers `(ps, pt)`, or None where a walk gives up.
+///
+/// With `X(w) = (w - a)·(b - a)` and `D = |b - a|^2` exactly, `sigma` is the first offset `o`
+/// in `[2, n - 1]` with `X(v_{i+o}) <= D` (`fs`) and `tau1` the first with `X < 0` (`ft`, at
+/// least `fs` since `X < 0` implies `X <= D`), at least the proven bound `max(ps - 1, 2)`
+/// ([`ranges_of_chunk`]); along offsets `2 ..= n - 1` both tests are monotone, false then
+/// true (`X` rises to its maximum, falls to its minimum and rises back to 0 at `v_i`; the one
+/// exception, `X = 0` at `v_{i-1}` when the angle at `v_i` is right, is a false after the
+/// trues and moves no first true). So [`walk_first`] certifies a first true by two
+/// neighbouring offsets, one certainly false and one certainly true.
+///
+/// Values are finite (well-scaled coordinates, products below 2^602), so `x >= t` is the
+/// negation of `x < t`. Each evaluation is `fl(X) = fl(fl(dx fl(wx - ax)) + fl(dy fl(wy -
+/// ay)))` against
+/// thresholds certified once per edge from the coordinate extents `ext = (fl(xmax - xmin),
+/// fl(ymax - ymin))` ([`extents`]): every rounded difference has `|fl(wx - ax)| <= ext.0`
+/// (rounding is monotone), so Shewchuk's magnitude `fl(|p1| + |p2|)` of every evaluation is
+/// at most `M = fl(fl(|dx| ext.0) + fl(|dy| ext.1))`, and `|fl(X) - X| <= B = fl(2 C M)`
+/// ([`CCW_ERRBOUND_A`] `= C`, with a factor 2 of slack; well-scaled input has no underflow or
+/// overflow). With `D~ = fl(fl(dx^2) + fl(dy^2))`, `|D~ - D| <= ((1 + u)^4 - 1) D <= 4.02 u
+/// D~`; the thresholds `fl(fl(D~ - 8u D~) - 2B) <= D~ - 4.02 u D~ - B` and `fl(fl(D~ + 8u
+/// D~) + 2B) >= D~ + 4.02 u D~ + B` (each rounding moves them by at most `u` of their
+/// magnitude, absorbed by the slack) certify `X < D` and `X > D`, and `-B`, `B` certify `X <
+/// 0` and `X > 0`. A value between its thresholds stops the walk.
+#[inline(always)]
+fn walk_edge(
+    v: &[Point],
+    i: usize,
+    a: &Point,
+    d: (f64, f64),
+    ext: (f64, f64),
+    ps: usize,
+    pt: usize,
+) -> Option<(usize, usize)> {
+    let n = v.len();
+    let dd = d.0 * d.0 + d.1 * d.1;
+    let bound = (2.0 * CCW_ERRBOUND_A) * (d.0.abs() * ext.0 + d.1.abs() * ext.1);
+    let slack = 4.0 * f64::EPSILON; // 8u
+    let end_lo = (dd - slack * dd) - 2.0 * bound;
+    let end_hi = (dd + slack * dd) + 2.0 * bound;
+    let x_at = |k: usize| {
+        let w = &v[k];
+        d.0 * (w.x - a.x) + d.1 * (w.y - a.y)
+    };
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    let low = (ps - 1).max(2);
+    let k = wrap(i + low);
+    // the common case: a window of vertices around the hint that needs no wrap-around and
+    // no bounds checks (the same walks as below)
+    if pt - ps <= SHORT_BAND
+        && k >= MAX_STEPS
+        && k + 2 * MAX_STEPS < n
+        && low >= 2 + MAX_STEPS
+        && low + 2 * MAX_STEPS < n
+    {
+        let w = &v[k - MAX_STEPS..=k + 2 * MAX_STEPS];
+        let x_at = |j: usize| {
+            let p = &w[j];
+            d.0 * (p.x - a.x) + d.1 * (p.y - a.y)
+        };
+        let mut j = MAX_STEPS;
+        let mut x = x_at(j);
+        if x < end_lo {
+            loop {
+                if j == 0 {
+                    return None;
+                }
+                let xp = x_at(j - 1);
+                if xp > end_hi {
+                    break;
+                }
+                if xp >= end_lo {
+                    return None;
+                }
+                (j, x) = (j - 1, xp);
+            }
+        } else if x > end_hi {
+            loop {
+                j += 1;
+                if j > 2 * MAX_STEPS {
+                    return None;
+                }
+                x = x_at(j);
+                if x < end_lo {
+                    break;
+                }
+                if x <= end_hi {
+                    return None;
+                }
+            }
+        } else {
+            return None;
+        }
+        let js = j;
+        while x >= -bound {
+            if x <= bound || j == 3 * MAX_STEPS {
+                return None;
+            }
+            j += 1;
+            x = x_at(j);
+        }
+        let (fs, ft) = (low + js - MAX_STEPS, low + j - MAX_STEPS);
+        let tau1 = ft.max(low);
+        return Some((fs.min(tau1), tau1));
+    }
+    let (fs, kf, xf) = walk_first(&x_at, n, low, k, x_at(k), 2, end_lo, end_hi)?;
+    let (ft, _, _) = if pt - ps <= SHORT_BAND {
+        walk_first(&x_at, n, fs, kf, xf, fs, -bound, bound)?
+    } else {
+        let o = (pt - 1).max(fs);
+        let k = wrap(i + o);
+        walk_first(&x_at, n, o, k, x_at(k), fs, -bound, bound)?
+    };
+    let tau1 = ft.max(low);
+    Some((fs.min(tau1), tau1))
+}
+
+/// The first offset in `[floor, n - 1]` where a monotone test (false then true) is true,
+/// walking from offset `o` (vertex `k`, value `x`): certainly true when the value is below
+/// `yes`, certainly false above `no`. Returns the offset, its vertex and value; None when a
+/// value is undecided, no offset up to `n - 1` is true, or after [`MAX_STEPS`] steps. The
+/// offset before `floor` must be false (or `floor` the first offset of the test).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn walk_first(
+    x_at: &impl Fn(usize) -> f64,
+    n: usize,
+    mut o: usize,
+    mut k: usize,
+    mut x: f64,
+    floor: usize,
+    yes: f64,
+    no: f64,
+) -> Option<(usize, usize, f64)> {
+    if x < yes {
+        for _ in 0..MAX_STEPS {
+            if o <= floor {
+                return Some((o, k, x));
+            }
+            let kp = if k == 0 { n - 1 } else { k - 1 };
+            let xp = x_at(kp);
+            if xp > no {
+                return Some((o, k, x));
+            }
+            if xp >= yes {
+                return None;
+            }
+            (o, k, x) = (o - 1, kp, xp);
+        }
+    } else if x > no {
+        for _ in 0..MAX_STEPS {
+            if o >= n - 1 {
+                return None;
+            }
+            o += 1;
+            k = if k + 1 == n { 0 } else { k + 1 };
+            x = x_at(k);
+            if x < yes {
+                return Some((o, k, x));
+            }
+            if x <= no {
+                return None;
+            }
+        }
+    }
+    None
+}
+
+/// `(fl(xmax - xmin), fl(ymax - ymin))` over the vertices (chunks in parallel).
+fn extents(v: &[Point]) -> (f64, f64) {
+    let fold = |c: &[Point]| {
+        let mut b = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for p in c {
+            b.0 = if p.x < b.0 { p.x } else { b.0 };
+            b.1 = if p.x > b.1 { p.x } else { b.1 };
+            b.2 = if p.y < b.2 { p.y } else { b.2 };
+            b.3 = if p.y > b.3 { p.y } else { b.3 };
+        }
+        b
+    };
+    let join = |a: (f64, f64, f64, f64), b: (f64, f64, f64, f64)| {
+        (a.0.min(b.0), a.1.max(b.1), a.2.min(b.2), a.3.max(b.3))
+    };
+    let b = if v.len() > CHUNK {
+        v.par_chunks(CHUNK).map(fold).reduce(|| fold(&[]), join)
+    } else {
+        fold(v)
+    };
+    (b.1 - b.0, b.3 - b.2)
 }
 
 /// Is `d_e · d_{e+1} < 0` (an acute angle at `v_{e+1}`)? Exact; `d`, `d_next` are the f64
@@ -689,6 +1049,180 @@ mod tests {
                 .collect();
             assert_eq!(third, want);
         }
+    }
+
+    /// Convex hull of lattice points (counter-clockwise, no collinear vertices).
+    fn hull(mut pts: Vec<(i64, i64)>) -> Vec<[f64; 2]> {
+        pts.sort_unstable();
+        pts.dedup();
+        let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
+            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+        };
+        let mut h: Vec<(i64, i64)> = Vec::new();
+        for pass in 0..2 {
+            let start = h.len();
+            let order: Vec<(i64, i64)> = if pass == 0 {
+                pts.clone()
+            } else {
+                pts.iter().rev().copied().collect()
+            };
+            for q in order {
+                while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
+                    h.pop();
+                }
+                h.push(q);
+            }
+            h.pop();
+        }
+        h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
+    }
+
+    /// The well-scaled fast paths (the branch-free window, the two walks, the extents-based
+    /// thresholds) give exactly the ranges and acute flags of the generic searches (static
+    /// filter with magnitude checks, exact fallback), on random polygons of many sizes,
+    /// lattice hulls full of exact ties (vertices exactly on a band's perpendicular, right
+    /// angles), axis-aligned octagons, rounded circles (nearly collinear vertices), thin
+    /// needles with nearly parallel facing edges, the adversarial families, each also
+    /// rotated by a quarter turn (exactly), translated far from the origin and scaled by
+    /// 2^-250 and 2^250, and with the vertex order rotated (so the windows cross index n).
+    #[test]
+    fn fast_paths_equal_the_generic_searches() {
+        use crate::random::SplitMix64;
+        use crate::random::{arc_over_long_edge, pizza_slice, random_convex_polygon};
+        use crate::Polygon;
+        let mut r = SplitMix64::new(99);
+        let mut polys: Vec<Vec<[f64; 2]>> = vec![];
+        for n in [3usize, 4, 5, 7, 10, 17, 40, 100, 333, 1000, 4000] {
+            for seed in 0..3 {
+                polys.push(random_convex_polygon(n, seed + 7 * n as u64).unwrap());
+            }
+        }
+        for n in [4usize, 9, 50, 257, 1500] {
+            polys.push(arc_over_long_edge(n).unwrap());
+            polys.push(pizza_slice(n).unwrap());
+        }
+        for k in 0..60 {
+            let m = [6u64, 12, 40, 300][k % 4];
+            let count = 8 + r.below(200) as usize;
+            let pts = (0..count)
+                .map(|_| (r.below(m) as i64, r.below(m) as i64))
+                .collect();
+            polys.push(hull(pts));
+        }
+        for k in 1..30i64 {
+            // lattice points near a circle: long runs of nearly collinear vertices and
+            // exact right angles at the axes
+            let rad = 50 * k;
+            let mut pts = vec![];
+            for t in 0..(8 * k) {
+                let a = t as f64 / (8 * k) as f64 * std::f64::consts::TAU;
+                pts.push((
+                    (rad as f64 * a.cos()).round() as i64,
+                    (rad as f64 * a.sin()).round() as i64,
+                ));
+            }
+            polys.push(hull(pts));
+            // axis-aligned octagon (right angles everywhere) and a needle
+            polys.push(vec![
+                [k as f64, 0.0],
+                [3.0 * k as f64, 0.0],
+                [4.0 * k as f64, k as f64],
+                [4.0 * k as f64, 3.0 * k as f64],
+                [3.0 * k as f64, 4.0 * k as f64],
+                [k as f64, 4.0 * k as f64],
+                [0.0, 3.0 * k as f64],
+                [0.0, k as f64],
+            ]);
+            polys.push(vec![
+                [0.0, 0.0],
+                [1e6 * k as f64, 1.0],
+                [1e6 * k as f64 + 1.0, 3.0],
+                [2.0, 2.0 + k as f64 * 1e-6],
+            ]);
+        }
+        // right angles rotated in f64: the vertex across a right angle lies on an edge's
+        // perpendicular up to rounding (near-ties that only the error bounds separate)
+        for k in 0..400 {
+            let phi = 0.001 + k as f64 * 0.0157;
+            let (sn, cs) = phi.sin_cos();
+            let (w, h) = (1.0 + (k % 7) as f64 * 0.31, 0.2 + (k % 5) as f64 * 0.77);
+            let base: Vec<[f64; 2]> = if k % 2 == 0 {
+                vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]]
+            } else {
+                vec![
+                    [0.3, 0.0],
+                    [w, 0.0],
+                    [w + 0.3, 0.3],
+                    [w + 0.3, h],
+                    [w, h + 0.3],
+                    [0.3, h + 0.3],
+                    [0.0, h],
+                    [0.0, 0.3],
+                ]
+            };
+            polys.push(
+                base.iter()
+                    .map(|c| [0.1 + c[0] * cs - c[1] * sn, 0.7 + c[0] * sn + c[1] * cs])
+                    .collect(),
+            );
+        }
+        // regular polygons of even order in f64: the perpendicular at v_i of edge i meets
+        // v_{i+n/2+1} exactly in exact geometry, so every edge has a near-tie
+        for (k, n) in [8usize, 12, 16, 30, 64, 100, 200, 256, 1000, 2048]
+            .into_iter()
+            .enumerate()
+        {
+            for rot in 0..4 {
+                let phi0 = 0.1 * rot as f64 + 0.013 * k as f64;
+                let rad = [1.0, 3.7, 1e5, 0.01][rot];
+                polys.push(
+                    (0..n)
+                        .map(|t| {
+                            let a = phi0 + t as f64 * std::f64::consts::TAU / n as f64;
+                            [rad * a.cos() + 0.25, rad * a.sin() - 0.5]
+                        })
+                        .collect(),
+                );
+            }
+        }
+        let mut checked = 0;
+        for v in polys {
+            let n = v.len();
+            let variants: Vec<Vec<[f64; 2]>> = vec![
+                v.clone(),
+                v.iter().map(|c| [-c[1], c[0]]).collect(),
+                v.iter().map(|c| [c[0] + 1e9, c[1] - 3e9]).collect(),
+                v.iter()
+                    .map(|c| [c[0] * 2f64.powi(-250), c[1] * 2f64.powi(-250)])
+                    .collect(),
+                v.iter()
+                    .map(|c| [c[0] * 2f64.powi(250), c[1] * 2f64.powi(250)])
+                    .collect(),
+                (0..n).map(|k| v[(k + n / 3) % n]).collect(),
+                // inexact decimals: near-ties that only the error bounds separate
+                v.iter()
+                    .map(|c| [c[0] * 0.1 + 0.3, c[1] * 0.7 - 0.1])
+                    .collect(),
+            ];
+            for w in variants {
+                let Ok(p) = Polygon::new(&w) else { continue };
+                if !p.is_convex() || !p.is_well_scaled() {
+                    continue;
+                }
+                for size in [CHUNK, 37] {
+                    let fast = band_ranges_chunked(p.vertices(), size, true).unwrap();
+                    let generic = band_ranges_chunked(p.vertices(), size, false).unwrap();
+                    assert_eq!(
+                        (&fast.lo, &fast.hi, &fast.acute),
+                        (&generic.lo, &generic.hi, &generic.acute),
+                        "n = {}",
+                        p.n()
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 600, "{checked}");
     }
 
     #[test]
