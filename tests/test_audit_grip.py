@@ -182,6 +182,23 @@ def check_grip(P: Any, v: list, i: int, j: int, k: int, Fi: Any, Fj: Any) -> Non
             M = (M[0] + t[0], M[1] + t[1])
             assert np.allclose(g.contacts(phi), [Fi, Fj, M], rtol=0, atol=1e-9 * scale)
             assert np.allclose(g.icr(phi), Gw, rtol=0, atol=1e-9 * scale)
+            # Prop 2.4 (corrected), SPEC 3: A_w = V + sin(phi)/det(q1,q2) rot(phi)(|q2|^2 q1 -
+            # |q1|^2 q2), q1 = P - V, q2 = Q - V, against the simulated apex rot(phi) V + t
+            q1, q2 = (Fi[0] - V[0], Fi[1] - V[1]), (Fj[0] - V[0], Fj[1] - V[1])
+            w = ref.apply(
+                ref.rot(phi),
+                (
+                    (q2[0] ** 2 + q2[1] ** 2) * q1[0] - (q1[0] ** 2 + q1[1] ** 2) * q2[0],
+                    (q2[0] ** 2 + q2[1] ** 2) * q1[1] - (q1[0] ** 2 + q1[1] ** 2) * q2[1],
+                ),
+            )
+            k24 = math.sin(phi) / _cross(q1, q2)
+            Rv = ref.apply(ref.rot(phi), V)
+            assert (
+                math.dist((V[0] + k24 * w[0], V[1] + k24 * w[1]), (Rv[0] + t[0], Rv[1] + t[1]))
+                <= 1e-9 * scale
+            )
+            assert np.allclose(g.prop24_translation(phi), t, rtol=0, atol=1e-9 * scale)
             # Prop 2.1: the world apex stays on the fixed circle
             Aw = ref.apply(ref.rot(phi), V)
             assert math.dist((Aw[0] + t[0], Aw[1] + t[1]), centre) == pytest.approx(
