@@ -150,6 +150,15 @@ def check_grip(P: Any, v: list, i: int, j: int, k: int, Fi: Any, Fj: Any) -> Non
     centre, radius = g.circle
     assert np.allclose(centre, ((V[0] + G0[0]) / 2, (V[1] + G0[1]) / 2), atol=1e-12 * scale)
     assert radius == pytest.approx(math.dist(V, G0) / 2, rel=1e-12)
+    # Prop 2.1: r = |PQ| / (2 sin A), A the angle at the apex between the contacts' rays
+    qa, qb = (Fi[0] - V[0], Fi[1] - V[1]), (Fj[0] - V[0], Fj[1] - V[1])
+    A_ang = math.atan2(abs(_cross(qa, qb)), qa[0] * qb[0] + qa[1] * qb[1])
+    if math.hypot(*qa) > 1e-9 * scale and math.hypot(*qb) > 1e-9 * scale:
+        assert radius == pytest.approx(math.dist(Fi, Fj) / (2 * math.sin(A_ang)), rel=1e-9)
+        # Prop 2.5: c = G - A solves c . q_i = |q_i|^2
+        c25 = np.asarray(g.prop25_c)
+        for q in (qa, qb):
+            assert float(c25 @ q) == pytest.approx(q[0] ** 2 + q[1] ** 2, rel=1e-9, abs=1e-12)
     D, h = g.pusher_circle
     # h: distance from the apex to the tracker's line
     dk = _d(v, k)
