@@ -394,15 +394,14 @@ def test_batch_rows_equal_analyze_and_error_codes_follow_spec_order() -> None:
     strict=True,
     raises=AssertionError,
     reason="audit: a JSON file with a 401-digit integer coordinate makes `fingertrack "
-    "analyze` print a Python traceback (and `batch` stop with exit status 3 without the "
-    "row), SPEC 10: never a traceback for bad data, a bad polygon never stops the batch; "
-    "python/fingertrack/geometry.py as_coordinates lets OverflowError through, "
-    "cli/_common.py analyse_polygon does not catch it",
+    "analyze` and `fingertrack draw` print a Python traceback (and `batch` stop with exit "
+    "status 3 without the row), SPEC 10: never a traceback for bad data, a bad polygon "
+    "never stops the batch; python/fingertrack/geometry.py as_coordinates lets "
+    "OverflowError through, cli/_common.py analyse_polygon does not catch it",
 )
 def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
-    (tmp_path / "big.json").write_text(
-        "[[[0, 0], [6, 0], [2, 5]], [[0, 0], [1" + "0" * 400 + ", 0], [0, 1]]]"
-    )
+    big = "1" + "0" * 400
+    (tmp_path / "big.json").write_text(f"[[[0, 0], [6, 0], [2, 5]], [[0, 0], [{big}, 0], [0, 1]]]")
     r = run("analyze", "big.json", "--format", "jsonl", cwd=tmp_path)
     assert "Traceback" not in r.stderr
     assert r.returncode == 1
@@ -411,6 +410,9 @@ def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
     r = run("batch", "big.json", "-o", "out.jsonl", cwd=tmp_path)
     assert r.returncode == 1, r.stderr
     assert len((tmp_path / "out.jsonl").read_text().splitlines()) == 2
+    (tmp_path / "one.json").write_text(f"[[0, 0], [{big}, 0], [0, 1]]")
+    r = run("draw", "one.json", "-o", "fig.png", cwd=tmp_path)
+    assert "Traceback" not in r.stderr and r.returncode == 1
 
 
 _T = [(0, 0), (6, 0), (2, 5)]
