@@ -698,3 +698,50 @@ def test_cli_demo_rows_equal_analyze_on_its_parts(tmp_path: Path) -> None:
     rows = {row["id"]: row for row in data["rows"]}
     assert rows["TV1 triangle"]["cycle"] == [0, 2, 1]
     assert rows["TV4 hexagon"]["cycle"] == [0, 4, 2]
+
+
+_NAMES = pytest.mark.xfail(
+    strict=True,
+    raises=TypeError,
+    reason="audit: SPEC 9 gives the binding names `ft.replay(P, cycle, laps=1, "
+    "samples_per_step=64)` and `ft.plot.animate(P, trajectory, path)`; the code names the "
+    "second parameters `plan_or_cycle` (replay.py) and `trajectory_or_cycle` (plot.py), so "
+    "the SPEC's keyword call is a TypeError (accepting both names would keep the code's)",
+)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        pytest.param(
+            lambda: ft.replay(_T, cycle=ft.find_robust_cycle(_T), samples_per_step=3),
+            marks=_NAMES,
+            id="replay-cycle=",
+        ),
+        pytest.param(
+            lambda: ft.plot.animate(
+                _T, trajectory=ft.replay(_T, ft.find_robust_cycle(_T), samples_per_step=3)
+            ),
+            marks=_NAMES,
+            id="animate-trajectory=",
+        ),
+        pytest.param(
+            lambda: ft.replay(_T, ft.find_robust_cycle(_T), laps=1, samples_per_step=3),
+            id="replay-positional",
+        ),
+        pytest.param(
+            lambda: ft.Grip(_T, fixed=[(0, (2.5, 0)), (2, (0.8, 2))], tracker=1).block_angle("ccw"),
+            id="grip-keywords",
+        ),
+    ],
+)
+def test_spec9_keyword_names(call: Any) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    try:
+        call()
+    finally:
+        plt.close("all")
