@@ -191,6 +191,11 @@ def check_grip(P: Any, v: list, i: int, j: int, k: int, Fi: Any, Fj: Any) -> Non
             M = (M[0] + t[0], M[1] + t[1])
             assert np.allclose(g.contacts(phi), [Fi, Fj, M], rtol=0, atol=1e-9 * scale)
             assert np.allclose(g.icr(phi), Gw, rtol=0, atol=1e-9 * scale)
+            # object frame: contacts, foot parameters, the grip centre g(phi)
+            objs = [ref.apply(ref.rot(-phi), (p[0] - t[0], p[1] - t[1])) for p in (Fi, Fj)]
+            assert np.allclose(g.contacts(phi, frame="object"), [*objs, fk], atol=1e-9 * scale)
+            assert np.allclose(g.foot_parameters(phi), params, rtol=0, atol=1e-9)
+            assert np.allclose(g.grip_centre_object(phi), g_obj, rtol=0, atol=1e-9 * scale)
             # Prop 2.4 (corrected), SPEC 3: A_w = V + sin(phi)/det(q1,q2) rot(phi)(|q2|^2 q1 -
             # |q1|^2 q2), q1 = P - V, q2 = Q - V, against the simulated apex rot(phi) V + t
             q1, q2 = (Fi[0] - V[0], Fi[1] - V[1]), (Fj[0] - V[0], Fj[1] - V[1])
