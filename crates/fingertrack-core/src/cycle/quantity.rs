@@ -14,6 +14,7 @@
 //! `Len(x) = sqrt(D_x)` is `v_{x+1}`.
 
 use crate::numeric::radical::{Field, RadicalSum};
+use crate::numeric::unreduced::Unreduced;
 use crate::numeric::{Interval, Rational, Scalar};
 use crate::polygon::Polygon;
 use crate::predicates::{cross_sign, dot_sign, orient};
@@ -405,7 +406,8 @@ impl<'a> Ctx<'a> {
         if let Some(c) = self.coeffs.borrow().get(&prim) {
             return c.clone();
         }
-        let c = coeff::<Rational>(self.p, prim);
+        // (one reduction at the end instead of one per operation: the same rational)
+        let c = coeff::<Unreduced>(self.p, prim).reduced();
         self.coeffs.borrow_mut().insert(prim, c.clone());
         c
     }
@@ -414,7 +416,7 @@ impl<'a> Ctx<'a> {
         if let Some(r) = self.radicands.borrow().get(&e) {
             return r.clone();
         }
-        let r = sq_len::<Rational>(self.p, e as usize);
+        let r = sq_len::<Unreduced>(self.p, e as usize).reduced();
         self.radicands.borrow_mut().insert(e, r.clone());
         r
     }

@@ -10,7 +10,8 @@ use crate::error::Result;
 use crate::geometry::Point;
 use crate::grip::Direction;
 use crate::numeric::radical::Field;
-use crate::numeric::{Interval, Rational, Scalar};
+use crate::numeric::unreduced::Unreduced;
+use crate::numeric::{Interval, Scalar};
 use crate::polygon::Polygon;
 
 /// A node of the step graph: the robust step that turns the grip centre about the apex
@@ -548,6 +549,7 @@ pub(crate) fn ordered_pairs_into(pairs: &[(usize, usize)], out: &mut [(u32, u32)
     }
     let mut count = [0u32; SMALL_EDGES + 1];
     let mut prev: Option<(usize, usize)> = None;
+    let mut top = 0usize; // largest edge + 1
     for &(i, j) in pairs {
         if !(i < j && j < SMALL_EDGES) || prev.is_some_and(|q| q >= (i, j)) {
             return false;
@@ -555,8 +557,9 @@ pub(crate) fn ordered_pairs_into(pairs: &[(usize, usize)], out: &mut [(u32, u32)
         prev = Some((i, j));
         count[i + 1] += 1;
         count[j + 1] += 1;
+        top = top.max(j + 1);
     }
-    for e in 0..SMALL_EDGES {
+    for e in 0..top {
         count[e + 1] += count[e];
     }
     for &(i, j) in pairs {
@@ -793,9 +796,9 @@ fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> Option<([(u8, i8); 4], 
 fn tau_on_edge(ctx: &Ctx, i: usize, j: usize, k: usize) -> bool {
     let p = ctx.p;
     let t = tau::<Interval>(p, i, j, k);
-    let s0 = ctx.rational_sign(t, || tau::<Rational>(p, i, j, k));
+    let s0 = ctx.rational_sign(t, || tau::<Unreduced>(p, i, j, k).reduced());
     let s1 = ctx.rational_sign(Interval::point(1.0) - t, || {
-        Rational::from_i64(1) - tau::<Rational>(p, i, j, k)
+        (Unreduced::from_i64(1) - tau::<Unreduced>(p, i, j, k)).reduced()
     });
     s0 >= 0 && s1 >= 0
 }
@@ -942,6 +945,7 @@ pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::Rational;
     use crate::cycle::quantity::{coeff, sq_len};
     use crate::numeric::radical::RadicalSum;
     use crate::numeric::rational_from_f64;

@@ -17,7 +17,7 @@ use super::step_graph::{step_set, Bound, NodeData, StepFailure, StepSet};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::grip::Direction;
-use crate::numeric::{Interval, Rational};
+use crate::numeric::Interval;
 use crate::polygon::Polygon;
 use num_traits::ToPrimitive;
 
@@ -457,7 +457,10 @@ fn lambda_f64(p: &Polygon, i: usize, j: usize) -> f64 {
     if iv.lo.is_finite() && iv.hi - iv.lo <= 1e-15 * iv.mid().abs().max(1e-300) {
         iv.mid()
     } else {
-        lambda::<Rational>(p, i, j).to_f64().unwrap_or(f64::NAN)
+        lambda::<crate::numeric::unreduced::Unreduced>(p, i, j)
+            .reduced()
+            .to_f64()
+            .unwrap_or(f64::NAN)
     }
 }
 

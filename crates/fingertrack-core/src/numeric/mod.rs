@@ -19,6 +19,7 @@
 
 mod interval;
 pub mod radical;
+pub(crate) mod unreduced;
 
 pub use interval::Interval;
 

@@ -47,7 +47,7 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
             let p1 = xi * dx[j];
             let p2 = yi * dy[j];
             let s = p1 + p2;
-            let dot = if static_bound_decides(s, p1.abs() + p2.abs()) {
+            let dot = if decides(s, p1.abs() + p2.abs()) {
                 if s > 0.0 {
                     1
                 } else {
@@ -78,7 +78,7 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
             let q1 = xi * dy[j];
             let q2 = yi * dx[j];
             let t = q1 - q2;
-            let det = if static_bound_decides(t, q1.abs() + q2.abs()) {
+            let det = if decides(t, q1.abs() + q2.abs()) {
                 if t > 0.0 {
                     1
                 } else {
@@ -113,6 +113,20 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
         .map(|&(i, j)| (usize::from(i), usize::from(j)))
         .collect()
 }
+
+/// [`static_bound_decides`] with the finiteness test left out: it is implied (an infinite
+/// or NaN `mag` fails `|s| > c mag`), so the answer is the same for every input.
+#[inline(always)]
+fn decides(s: f64, mag: f64) -> bool {
+    let ok = s.abs() > CCW_ERRBOUND_A * mag && mag >= STATIC_MIN_MAGNITUDE;
+    debug_assert_eq!(ok, static_bound_decides(s, mag));
+    ok
+}
+
+/// Shewchuk's `ccwerrboundA` (as `crate::predicates`).
+const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+/// The smallest magnitude the static bound is used for (as `crate::predicates`).
+const STATIC_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
 
 /// The unit roundoff `u = 2^-53`.
 const U: f64 = f64::EPSILON / 2.0;
