@@ -380,22 +380,27 @@ fn window_values(w: &[Point; WINDOW], a: &Point, d: (f64, f64)) -> [f64; WINDOW]
     x
 }
 
-/// How many of `x` are below `t` (the sign bit of each rounded difference, which has the
-/// sign of the exact difference; no branch).
+/// How many of `x` are above `t` (the sign bit of each rounded difference `t - x`, which
+/// has the sign of the exact difference; no branch).
 #[inline(always)]
-fn count_below(x: &[f64; WINDOW], t: f64) -> usize {
-    x.iter().map(|&x| ((x - t).to_bits() >> 63) as usize).sum()
+fn count_above(x: &[f64; WINDOW], t: f64) -> usize {
+    let mut c = 0u64;
+    for &x in x {
+        c += (t - x).to_bits() >> 63;
+    }
+    c as usize
 }
 
 /// `(sigma_i, tau_i + 1)` as [`walk_edge`] defines them, from one branch-free window of
 /// [`WINDOW`] consecutive offsets starting two before the previous `sigma` (as an offset from
 /// `i`), or None when the window does not certify both (then [`walk_edge`] runs).
 ///
-/// The f64 values are counted below `D~` and below 0; for each test the offset `z` after the
-/// counted ones is then certified: certainly true at `z` and certainly false at `z - 1`
-/// (thresholds of [`thresholds`]), or `z` the first offset of the test. The exact tests are
-/// monotone along the window, so `z` is then the first true offset whatever the other
-/// values. For `X < 0` the offsets before `fs` are false (`X > D > 0`).
+/// For each test the offsets whose values lie certainly on the false side (thresholds of
+/// [`thresholds`]) are counted, `z`; when offset `z` of the window is certainly true, the
+/// `z` certainly false offsets all precede it (the exact tests are monotone along the
+/// window), so they are the offsets `0 .. z` and `z` is the first true offset, the first of
+/// all when `z > 0` or the window starts at offset 2 (the first of the test). For `X < 0`
+/// the offsets before `fs` are false (`X > D > 0`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn window_edge(
@@ -415,16 +420,16 @@ fn window_edge(
     }
     let x = window_values(v[k..k + WINDOW].try_into().ok()?, a, d);
     let [end_yes, end_no, start_yes, start_no] = thresholds(d, ext);
-    let dd = d.0 * d.0 + d.1 * d.1;
-    // the first offsets (in the window) whose values are at most D~ and below 0
-    let zs = WINDOW - count_below(&x, dd).min(WINDOW);
-    let zt = WINDOW - count_below(&x, 0.0);
-    if zs == 0 && s != 2 || zs >= WINDOW || zt < zs || zt >= WINDOW {
+    // the offsets certainly false for each test; with the offset right after them certainly
+    // true, they are exactly the offsets before the first true (the exact tests are
+    // monotone: every certainly false offset precedes every certainly true one)
+    let zs = count_above(&x, end_no);
+    let zt = count_above(&x, start_no);
+    if (zs == 0 && s != 2) | (zt >= WINDOW) {
         return None;
     }
-    let sigma_ok = x[zs] < end_yes && (zs == 0 || x[zs - 1] > end_no);
-    let tau_ok = x[zt] < start_yes && (zt == zs || x[zt - 1] > start_no);
-    if !(sigma_ok & tau_ok) {
+    // zs <= zt (X > D implies X > 0, and the thresholds are ordered likewise)
+    if !((x[zs] < end_yes) & (x[zt] < start_yes)) {
         return None;
     }
     let (fs, ft) = (s + zs, s + zt);
