@@ -292,3 +292,31 @@ def test_adversarial_families_exits_and_pairs_exact(make: Any, n: int) -> None:
                 pt, _ = ref.endpoint_exit(v, s.edge, right)
                 assert (ex.edge, ex.at_vertex) == ref.exit_edge_halfopen(v, pt), method
     check_pairing(coords)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.floats(0.05, 1.5),
+    st.floats(1.0, 10.0),
+    st.floats(0.1, 0.9),
+    st.floats(1.2, 3.0),
+    st.integers(-2, 2),
+)
+def test_strict_rule_at_float_near_ties(th: float, bj: float, fa: float, fb: float, k: int) -> None:
+    """SPEC 5 exactness: TV5-shaped quadrilaterals built so that a_i = b_j cos(theta) up to
+    rounding, then nudged by k ulps: the strict pair {0, 2} exists exactly when exact
+    arithmetic on the input floats says so, for every method."""
+    c, s = math.cos(th), math.sin(th)
+    ai = bj * c
+    for _ in range(abs(k)):
+        ai = math.nextafter(ai, math.inf if k > 0 else -math.inf)
+    pts = [(ai, 0.0), (ai * fb, 0.0), (bj * c, bj * s), (bj * fa * c, bj * fa * s)]
+    try:
+        P = ft.Polygon(pts)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    v = ref.canonical(pts)
+    expected = ref.strict_pair(v, 0, 2) is not None if not P.input_reversed else None
+    assume(expected is not None)
+    for method in ("auto", "binary_search", "all_pairs"):
+        assert ft.pairing_graph(P, method=method).has_edge(0, 2) == expected, method
