@@ -323,3 +323,19 @@ def test_nonconvex_shadow_outline_is_the_exit_function_region(coords: list, seed
                 p = ref.add(o, ref.mul(sv * f, nrm))
                 pt = shapely.Point(float(p[0]), float(p[1]))
                 assert poly.covers(pt) if inside else not poly.contains(pt), (s.edge, f)
+
+
+@pytest.mark.parametrize("X", [4.0, 4e-200, 4e100, 3.0000000001])
+@pytest.mark.parametrize("k", [-3, -1, 0, 1, 3])
+def test_exit_at_a_vertex_and_one_ulp_beside_it(X: float, k: int) -> None:
+    """The normal at v_1 = (X, 0) runs straight up to v_3 = (x, 3X/4); x is X moved by k
+    ulps, so the exit is exactly the vertex (k = 0) or lands on e_2 / e_3 next to it:
+    `edge` and `at_vertex` must be the exact answer on the input floats."""
+    x = X
+    for _ in range(abs(k)):
+        x = math.nextafter(x, math.inf if k > 0 else -math.inf)
+    s = X / 4
+    pts = [(0.0, 0.0), (X, 0.0), (X + s, 2 * s), (x, 3 * s), (0.0, 3 * s)]
+    check_exits_and_shadows(pts, areas=False)
+    ex = ft.edge_shadows(pts)[0].exit_right
+    assert (ex.at_vertex == 3) == (k == 0)
