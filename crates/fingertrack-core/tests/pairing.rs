@@ -648,3 +648,109 @@ fn convex_fast_paths_equal_brute_force_at_extreme_scales() {
     }
     assert!(checked >= 60, "{checked}");
 }
+
+/// Rotated regular polygons of even order (in exact geometry the perpendicular of every edge
+/// at its start meets a vertex, so f64 input has a near-tie at every edge: the certified
+/// window and walks of the convex method must hand those to the exact searches), rotated
+/// rectangles and octagons (right angles), and random polygons in inexact decimals with the
+/// vertex order rotated (windows across index n): the strict and literal pairs equal the
+/// exact brute force.
+#[test]
+fn near_ties_and_rotations_equal_brute_force() {
+    let mut polys: Vec<Vec<[f64; 2]>> = vec![];
+    for (k, n) in [8usize, 12, 16, 30, 64, 100, 256, 400]
+        .into_iter()
+        .enumerate()
+    {
+        for rot in 0..3 {
+            let phi0 = 0.1 * rot as f64 + 0.013 * k as f64;
+            let rad = [1.0, 3.7, 1e5][rot];
+            polys.push(
+                (0..n)
+                    .map(|t| {
+                        let a = phi0 + t as f64 * std::f64::consts::TAU / n as f64;
+                        [rad * a.cos() + 0.25, rad * a.sin() - 0.5]
+                    })
+                    .collect(),
+            );
+        }
+    }
+    for k in 0..60 {
+        let phi = 0.001 + k as f64 * 0.1057;
+        let (sn, cs) = phi.sin_cos();
+        let (w, h) = (1.0 + (k % 7) as f64 * 0.31, 0.2 + (k % 5) as f64 * 0.77);
+        let base: Vec<[f64; 2]> = if k % 2 == 0 {
+            vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]]
+        } else {
+            vec![
+                [0.3, 0.0],
+                [w, 0.0],
+                [w + 0.3, 0.3],
+                [w + 0.3, h],
+                [w, h + 0.3],
+                [0.3, h + 0.3],
+                [0.0, h],
+                [0.0, 0.3],
+            ]
+        };
+        polys.push(
+            base.iter()
+                .map(|c| [0.1 + c[0] * cs - c[1] * sn, 0.7 + c[0] * sn + c[1] * cs])
+                .collect(),
+        );
+    }
+    for (n, seed) in [(50usize, 3u64), (120, 4), (300, 5), (600, 6)] {
+        let v = random_convex_polygon(n, seed).unwrap();
+        let m = v.len();
+        polys.push(
+            (0..m)
+                .map(|k| {
+                    let c = v[(k + m / 3) % m];
+                    [c[0] * 0.1 + 0.3, c[1] * 0.7 - 0.1]
+                })
+                .collect(),
+        );
+    }
+    let (mut strict, mut checked) = (0, 0);
+    for v in &polys {
+        // (a rounded polygon may come out non-convex or invalid: skipped)
+        let Ok(p) = Polygon::new(v) else { continue };
+        if !p.is_convex() {
+            continue;
+        }
+        checked += 1;
+        let s = strict_pairs(&p).unwrap();
+        assert_eq!(s, brute_strict(&p), "n = {}", p.n());
+        assert_eq!(literal_pairs_convex(&p).unwrap(), brute_literal(&p));
+        strict += s.len();
+    }
+    assert!(strict > 100 && checked > 70, "{strict} {checked}");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Random convex polygons of any size up to 300, scaled by a power of two in
+    /// [2^-200, 2^200] or by an inexact decimal, translated, and with a rotated vertex order:
+    /// the convex method's strict pairs equal the exact brute force.
+    #[test]
+    fn strict_pairs_equal_brute_force_randomised(
+        n in 3usize..300,
+        seed in 0u64..1_000_000,
+        e in -200i32..200,
+        decimal in proptest::bool::ANY,
+        shift in -1e6f64..1e6,
+        turn in 0usize..1000,
+    ) {
+        let v = random_convex_polygon(n, seed).unwrap();
+        let s = if decimal { 0.1 } else { 2f64.powi(e) };
+        let m = v.len();
+        let w: Vec<[f64; 2]> = (0..m)
+            .map(|k| {
+                let c = v[(k + turn) % m];
+                [c[0] * s + shift * s, c[1] * s - shift * s]
+            })
+            .collect();
+        let Ok(p) = Polygon::new(&w) else { return Ok(()) };
+        proptest::prop_assert_eq!(strict_pairs(&p).unwrap(), brute_strict(&p));
+    }
+}

@@ -899,12 +899,10 @@ fn literal_pairs_chunked<T: Send>(
                         cursor += 1;
                     }
                 } else {
-                    // i < j is in the wrapped part of R'_j
-                    for (o, (&lj, &hj)) in
-                        lo[first..=last].iter().zip(&hi[first..=last]).enumerate()
-                    {
-                        let j = first + o;
-                        if j + lj as usize <= i + n && i + n <= j + hj as usize {
+                    // i < j is in the wrapped part of R'_j: j + lo_j <= i + n <= j + hi_j
+                    let q = i + n;
+                    for j in first..=last {
+                        if (j + lo[j] as usize <= q) & (q <= j + hi[j] as usize) {
                             if let Some(t) = keep(i, j) {
                                 out.push(t);
                             }
