@@ -20,6 +20,8 @@ use crate::predicates::static_bound_decides;
 
 /// Largest number of edges handled here (beyond it the band ranges are cheaper).
 pub(super) const SMALL_N: usize = 24;
+// (rows of candidates are `u32` bit masks)
+const _: () = assert!(SMALL_N <= 32);
 
 /// The strict pairs `(i, j)`, `i < j`, sorted, of a convex, well-scaled polygon with at most
 /// [`SMALL_N`] edges (the caller checks).
@@ -41,32 +43,30 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
     for i in 0..n {
         let (xi, yi) = (dx[i], dy[i]);
         let (a, b) = (&v[i], &v[if i + 1 == n { 0 } else { i + 1 }]);
-        let mut seen_negative = false;
+        // first, branch-free over the row: the j > i with a certified d_i . d_j < 0, and
+        // those the static filter cannot decide (then the exact sign)
+        let (mut neg, mut undecided) = (0u32, 0u32);
         for j in i + 1..n {
-            let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
             let p1 = xi * dx[j];
             let p2 = yi * dy[j];
             let s = p1 + p2;
-            let dot = if decides(s, p1.abs() + p2.abs()) {
-                if s > 0.0 {
-                    1
-                } else {
-                    -1
-                }
-            } else {
-                filter::dot_sign(a, b, c, d)
-            };
-            // theta >= pi/2: not strict. The directions of a convex polygon turn
-            // monotonically by 2 pi in all, so the j with d_i . d_j < 0 (turn from d_i in
-            // (pi/2, 3 pi/2)) are consecutive: after them every later j has a
-            // nonnegative sign (exact signs, so this skip is exact too)
-            if dot >= 0 {
-                if seen_negative {
-                    break;
-                }
-                continue;
+            let certain = decides_branchless(s, p1.abs() + p2.abs());
+            neg |= u32::from(certain & (s < 0.0)) << j;
+            undecided |= u32::from(!certain) << j;
+        }
+        while undecided != 0 {
+            let j = undecided.trailing_zeros() as usize;
+            undecided &= undecided - 1;
+            let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
+            if filter::dot_sign(a, b, c, d) < 0 {
+                neg |= 1u32 << j;
             }
-            seen_negative = true;
+        }
+        // theta < pi/2 (d_i . d_j < 0) is the first condition of the strict rule
+        while neg != 0 {
+            let j = neg.trailing_zeros() as usize;
+            neg &= neg - 1;
+            let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
             if j == i + 1 || (i == 0 && j == n - 1) {
                 // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
                 found[m] = (i as u8, j as u8);
@@ -121,6 +121,12 @@ fn decides(s: f64, mag: f64) -> bool {
     let ok = s.abs() > CCW_ERRBOUND_A * mag && mag >= STATIC_MIN_MAGNITUDE;
     debug_assert_eq!(ok, static_bound_decides(s, mag));
     ok
+}
+
+/// [`decides`] without short-circuit (both comparisons evaluated), for branch-free loops.
+#[inline(always)]
+fn decides_branchless(s: f64, mag: f64) -> bool {
+    (s.abs() > CCW_ERRBOUND_A * mag) & (mag >= STATIC_MIN_MAGNITUDE)
 }
 
 /// Shewchuk's `ccwerrboundA` (as `crate::predicates`).
