@@ -380,15 +380,16 @@ fn window_values(w: &[Point; WINDOW], a: &Point, d: (f64, f64)) -> [f64; WINDOW]
     x
 }
 
-/// How many of `x` are above `t` (the sign bit of each rounded difference `t - x`, which
-/// has the sign of the exact difference; no branch).
+/// How many of `x` are above `t[0]` and above `t[1]` (the sign bit of each rounded
+/// difference `t - x`, which has the sign of the exact difference; no branch).
 #[inline(always)]
-fn count_above(x: &[f64; WINDOW], t: f64) -> usize {
-    let mut c = 0u64;
+fn counts_above(x: &[f64; WINDOW], t: [f64; 2]) -> [usize; 2] {
+    let mut c = [0u64; 2];
     for &x in x {
-        c += (t - x).to_bits() >> 63;
+        c[0] += (t[0] - x).to_bits() >> 63;
+        c[1] += (t[1] - x).to_bits() >> 63;
     }
-    c as usize
+    [c[0] as usize, c[1] as usize]
 }
 
 /// `(sigma_i, tau_i + 1)` as [`walk_edge`] defines them, from one branch-free window of
@@ -423,8 +424,7 @@ fn window_edge(
     // the offsets certainly false for each test; with the offset right after them certainly
     // true, they are exactly the offsets before the first true (the exact tests are
     // monotone: every certainly false offset precedes every certainly true one)
-    let zs = count_above(&x, end_no);
-    let zt = count_above(&x, start_no);
+    let [zs, zt] = counts_above(&x, [end_no, start_no]);
     if (zs == 0 && s != 2) | (zt >= WINDOW) {
         return None;
     }
