@@ -298,8 +298,10 @@ def test_geo_interface_and_bools_in_lists_take_the_general_path() -> None:
     )()
     assert ft.Polygon(geo).vertices.tolist() == [[0, 0], [6, 0], [2, 5]]
     assert ft.analyze(geo).cycle is not None
-    # bools in a list are numbers to numpy.asarray: the fast path leaves them to it
-    assert ft.Polygon([[True, False], [False, True], [True, True]]).n == 3
+    # bools in a list are not coordinates (numpy.asarray would read them as 0/1): the fast
+    # path leaves them to the general one, which rejects them, as it does a bool array
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="not booleans: vertex 0"):
+        ft.Polygon([[True, False], [False, True], [True, True]])
     assert ft.Polygon([[0, 0], [1, 0], [1, 1], [0, 1]], merge_collinear=None).n == 4  # type: ignore[arg-type]
     P = ft.Polygon([[0, 0], [1, 0], [2, 0], [1, 1]], merge_collinear=np.bool_(True))  # type: ignore[arg-type]
     assert P.n == 3
@@ -347,7 +349,15 @@ def test_numpy_and_plain_int_options_agree() -> None:
     for b in (0, 1, 5, 10**6):
         assert fields(ft.analyze(HEX, 9, b)) == fields(ft.analyze(HEX, 9, np.uint64(b)))
     assert fields(ft.analyze(HEX)) == fields(ft.analyze(HEX, 9, None))
-    with pytest.raises(OverflowError):  # as before: the core's budget is a u64
+    # the core's budget is a u64: 2**64 - 1 is the largest (unbounded in practice), beyond
+    # is a typed error naming the value (not the binding's OverflowError)
+    assert fields(ft.analyze(HEX, 9, 2**64 - 1)) == fields(ft.analyze(HEX, 9, np.uint64(2**64 - 1)))
+    for b in (2**64, np.float64(2.0**64)):
+        with pytest.raises(errors.InvalidInputError):
+            ft.analyze(HEX, 9, b)
+    with pytest.raises(
+        errors.InvalidInputError, match=r"got 18446744073709551616 \(at most 2\*\*64 - 1"
+    ):
         ft.analyze(HEX, 9, 2**64)
 
 

@@ -390,15 +390,6 @@ def test_batch_rows_equal_analyze_and_error_codes_follow_spec_order() -> None:
             assert errors[k][1] == str(exc.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="audit: a JSON file with a 401-digit integer coordinate makes `fingertrack "
-    "analyze` and `fingertrack draw` print a Python traceback (and `batch` stop with exit "
-    "status 3 without the row), SPEC 10: never a traceback for bad data, a bad polygon "
-    "never stops the batch; python/fingertrack/geometry.py as_coordinates lets "
-    "OverflowError through, cli/_common.py analyse_polygon does not catch it",
-)
 def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
     big = "1" + "0" * 400
     (tmp_path / "big.json").write_text(f"[[[0, 0], [6, 0], [2, 5]], [[0, 0], [{big}, 0], [0, 1]]]")
@@ -407,12 +398,27 @@ def test_cli_huge_json_integer_is_an_error_row(tmp_path: Path) -> None:
     assert r.returncode == 1
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
     assert rows[0]["verdict"] == "rotatable" and rows[1]["error"]
+    assert rows[1]["error"].startswith("NonFiniteCoordinateError: big.json#ring 1: vertex 1 ")
+    assert "401 digits" in rows[1]["error"]
     r = run("batch", "big.json", "-o", "out.jsonl", cwd=tmp_path)
     assert r.returncode == 1, r.stderr
-    assert len((tmp_path / "out.jsonl").read_text().splitlines()) == 2
+    out = [json.loads(line) for line in (tmp_path / "out.jsonl").read_text().splitlines()]
+    assert len(out) == 2 and out[0]["verdict"] == "rotatable"
+    assert out[1]["error"].startswith("NonFiniteCoordinateError: ")
     (tmp_path / "one.json").write_text(f"[[0, 0], [{big}, 0], [0, 1]]")
     r = run("draw", "one.json", "-o", "fig.png", cwd=tmp_path)
     assert "Traceback" not in r.stderr and r.returncode == 1
+    assert "NonFiniteCoordinateError" in r.stderr
+    assert not (tmp_path / "fig.png").exists()
+
+
+def test_cli_json_boolean_coordinate_is_an_error_row(tmp_path: Path) -> None:
+    (tmp_path / "b.json").write_text("[[0, 0], [6, 0], [2, true]]")
+    r = run("analyze", "b.json", "--format", "jsonl", cwd=tmp_path)
+    assert "Traceback" not in r.stderr and r.returncode == 1
+    (row,) = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
+    assert row["verdict"] is None
+    assert row["error"].startswith("InvalidInputTypeError: ") and "not booleans" in row["error"]
 
 
 _T = [(0, 0), (6, 0), (2, 5)]
@@ -423,37 +429,21 @@ def _grip() -> ft.Grip:
     return ft.Grip(_T, fixed=[(0, (2.5, 0)), (2, (0.8, 2))], tracker=1)
 
 
-_OVERFLOW = pytest.mark.xfail(
-    strict=True,
-    raises=OverflowError,
-    reason="audit: a Python int beyond the f64/u64/C-long range leaks a bare OverflowError "
-    "instead of an InvalidInputError naming the value (SPEC 9 errors; STYLE 5): "
-    "analysis.py _check_search passes any budget >= 0 to the u64 binding; protocols.py "
-    "_count calls math.isfinite on the int (replay laps/samples_per_step, steps); grip.py "
-    "_real_array does not catch np.asarray's OverflowError (tolerances, angles, points); "
-    "geometry.py input_index hands the int to a C long",
-)
-
-
 @pytest.mark.parametrize(
     "call",
     [
-        pytest.param(lambda: ft.analyze(_T, budget=2**64), marks=_OVERFLOW, id="budget=2**64"),
-        pytest.param(
-            lambda: ft.find_robust_cycles(_T, budget=2**64), marks=_OVERFLOW, id="find-budget"
-        ),
+        pytest.param(lambda: ft.analyze(_T, budget=2**64), id="budget=2**64"),
+        pytest.param(lambda: ft.find_robust_cycles(_T, budget=2**64), id="find-budget"),
         pytest.param(
             lambda: ft.replay(_T, ft.find_robust_cycle(_T), laps=_HUGE),
-            marks=_OVERFLOW,
             id="replay-laps",
         ),
         pytest.param(
             lambda: ft.Grip(_T, fixed=[(0, (2.5, 0)), (2, (0.8, 2))], tracker=1, on_edge_tol=_HUGE),
-            marks=_OVERFLOW,
             id="on_edge_tol",
         ),
-        pytest.param(lambda: _grip().pose(_HUGE), marks=_OVERFLOW, id="pose"),
-        pytest.param(lambda: ft.Polygon(_T).input_index(_HUGE), marks=_OVERFLOW, id="input_index"),
+        pytest.param(lambda: _grip().pose(_HUGE), id="pose"),
+        pytest.param(lambda: ft.Polygon(_T).input_index(_HUGE), id="input_index"),
         # the same kind of values where the wrappers already do it right
         pytest.param(lambda: ft.analyze(_T, max_length=_HUGE), id="max_length"),
         pytest.param(lambda: ft.pairing_graph(_T, min_theta=_HUGE), id="min_theta"),
@@ -462,8 +452,11 @@ _OVERFLOW = pytest.mark.xfail(
     ],
 )
 def test_huge_integer_arguments_are_typed_errors(call: Any) -> None:
-    with pytest.raises(ft.errors.FingertrackError):
+    with pytest.raises(ft.errors.InvalidInputError) as exc:
         call()
+    # the message names the value (huge ones shortened: "... (401 digits)")
+    text = str(exc.value)
+    assert any(v in text for v in ("401 digits", str(2**64), "10000000000")), text
 
 
 _P = ft.Polygon(_T)
@@ -478,79 +471,30 @@ _UNTYPED = (
     [
         pytest.param(
             lambda: _P.input_index(None),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=TypeError,
-                reason=_UNTYPED.format(
-                    what="Polygon.input_index(None): int() TypeError "
-                    "(geometry.py Polygon.input_index calls int(i) unchecked)"
-                ),
-            ),
             id="input_index-None",
         ),
         pytest.param(
             lambda: _P.input_index(math.nan),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=ValueError,
-                reason=_UNTYPED.format(what="Polygon.input_index(nan): int() ValueError"),
-            ),
             id="input_index-nan",
         ),
         pytest.param(
             lambda: _P.input_index(1.5),
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason=_UNTYPED.format(
-                    what="Polygon.input_index(1.5) silently answers for "
-                    "edge 1 (int() truncation; also '1' and Polygon.edge(1.5))"
-                ),
-            ),
             id="input_index-1.5",
         ),
         pytest.param(
             lambda: _P.edge(None),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=TypeError,
-                reason=_UNTYPED.format(what="Polygon.edge(None): int() TypeError"),
-            ),
             id="edge-None",
         ),
         pytest.param(
             lambda: ft.analyze_batch(np.array(_T, dtype=float), [0, [1]]),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=ValueError,
-                reason=_UNTYPED.format(
-                    what="analyze_batch with ragged offsets: numpy's "
-                    "ValueError (analysis.py analyze_batch offsets conversion)"
-                ),
-            ),
             id="batch-ragged-offsets",
         ),
         pytest.param(
             lambda: ft.protocols.exact_cycle(_T, alpha=-math.inf),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=ValueError,
-                reason=_UNTYPED.format(
-                    what="exact_cycle(alpha=-inf): 'math domain error' "
-                    "from protocols.py _rot (alpha is not checked for finiteness; NaN is)"
-                ),
-            ),
             id="exact_cycle-alpha-inf",
         ),
         pytest.param(
             lambda: ft.replay(_T, ft.find_robust_cycle(_T), samples_per_step=2**63),
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=IndexError,
-                reason=_UNTYPED.format(
-                    what="replay(samples_per_step=2**63): IndexError "
-                    "from np.linspace (replay.py: no upper bound on samples_per_step)"
-                ),
-            ),
             id="replay-samples-2**63",
         ),
         # neighbours that are already right
@@ -562,8 +506,25 @@ _UNTYPED = (
     ],
 )
 def test_bad_arguments_are_typed_errors(call: Any) -> None:
-    with pytest.raises(ft.errors.FingertrackError):
+    with pytest.raises((ft.errors.InvalidInputError, ft.errors.InvalidGripError)):
         call()
+
+
+@pytest.mark.parametrize("i", [None, math.nan, 1.5, 1.0, "1", True, np.bool_(True), [1]])
+def test_edge_indices_must_be_integers(i: Any) -> None:
+    """Polygon.input_index / edge never truncate or coerce: a non-integer (bools too, as
+    elsewhere in the package) is an InvalidInputTypeError naming the value."""
+    P = ft.Polygon(_T)
+    for f in (P.input_index, P.edge):
+        with pytest.raises(ft.errors.InvalidInputTypeError, match="edge index must be an integer"):
+            f(i)
+    for k in (2, np.int64(2), np.uint8(2)):
+        assert P.input_index(k) == 2 and P.edge(k).tolist() == [[2.0, 5.0], [0.0, 0.0]]
+    for k in (3, -1, 10**400, np.int64(3)):
+        with pytest.raises(ft.errors.InvalidInputError, match="out of range"):
+            P.input_index(k)
+        with pytest.raises(ft.errors.InvalidInputError, match="out of range"):
+            P.edge(k)
 
 
 @pytest.mark.parametrize(
@@ -572,24 +533,11 @@ def test_bad_arguments_are_typed_errors(call: Any) -> None:
         pytest.param(
             ("analyze", "tri.json", "--budget", str(2**64)),
             "budget",
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=AssertionError,
-                reason="audit: `--budget 18446744073709551616` prints an OverflowError "
-                "traceback (exit 1) instead of a usage error (exit 2), SPEC 10; the CLI "
-                "option is an unbounded int passed to the u64 binding",
-            ),
             id="analyze-budget-2**64",
         ),
         pytest.param(
             ("random", "--n", "5", "--seed", str(2**64), "-o", "r.json"),
             "--seed",
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=AssertionError,
-                reason="audit: the usage error for a bad --seed says 'Invalid value for "
-                "--n' (cli random: the core's error is attributed to --n)",
-            ),
             id="random-seed-2**64",
         ),
         pytest.param(("random", "--n", "2", "-o", "r.json"), "--n", id="random-n-2"),
@@ -603,39 +551,23 @@ def test_cli_bad_option_values_are_usage_errors(tmp_path: Path, args: tuple, nee
     assert needle in r.stderr
 
 
-def _xf(exc: type, what: str) -> Any:
-    return pytest.mark.xfail(strict=True, raises=exc, reason=_UNTYPED.format(what=what))
-
-
 @pytest.mark.parametrize(
     "call",
     [
         pytest.param(
             lambda: ft.protocols.robust(_T, 5),
-            marks=_xf(
-                AttributeError,
-                "protocols.robust(P, cycle=5): AttributeError "
-                "'int' object has no attribute 'edges' (protocols.py robust)",
-            ),
             id="robust-cycle-5",
         ),
         pytest.param(
             lambda: ft.plot.draw(_T, analysis=5),
-            marks=_xf(AttributeError, "plot.draw(P, analysis=5): AttributeError (plot.py)"),
             id="draw-analysis-5",
         ),
         pytest.param(
             lambda: ft.plot.draw(_T, ax=5),
-            marks=_xf(AttributeError, "plot.draw(P, ax=5): AttributeError get_figure"),
             id="draw-ax-5",
         ),
         pytest.param(
             lambda: ft.plot.animate(_T, ft.find_robust_cycle(_T), fps=math.nan),
-            marks=_xf(
-                ValueError,
-                "plot.animate(fps=nan): 'cannot convert float NaN to "
-                "integer' (plot.py animate: fps unchecked)",
-            ),
             id="animate-fps-nan",
         ),
         pytest.param(lambda: ft.plot.draw(_T, step=-1), id="draw-step-typed"),
@@ -700,29 +632,17 @@ def test_cli_demo_rows_equal_analyze_on_its_parts(tmp_path: Path) -> None:
     assert rows["TV4 hexagon"]["cycle"] == [0, 4, 2]
 
 
-_NAMES = pytest.mark.xfail(
-    strict=True,
-    raises=TypeError,
-    reason="audit: SPEC 9 gives the binding names `ft.replay(P, cycle, laps=1, "
-    "samples_per_step=64)` and `ft.plot.animate(P, trajectory, path)`; the code names the "
-    "second parameters `plan_or_cycle` (replay.py) and `trajectory_or_cycle` (plot.py), so "
-    "the SPEC's keyword call is a TypeError (accepting both names would keep the code's)",
-)
-
-
 @pytest.mark.parametrize(
     "call",
     [
         pytest.param(
             lambda: ft.replay(_T, cycle=ft.find_robust_cycle(_T), samples_per_step=3),
-            marks=_NAMES,
             id="replay-cycle=",
         ),
         pytest.param(
             lambda: ft.plot.animate(
                 _T, trajectory=ft.replay(_T, ft.find_robust_cycle(_T), samples_per_step=3)
             ),
-            marks=_NAMES,
             id="animate-trajectory=",
         ),
         pytest.param(

@@ -224,33 +224,25 @@ def test_diameter_and_edge_lengths_against_exact_values(n: int, seed: int, s: fl
 
     import mpmath
 
-    mpmath.mp.dps = 40
-    v = (np.asarray(ft.random_convex_polygon(n, seed=seed).vertices) * s).tolist()
-    P = ft.Polygon(v)
-    vv = P.vertices.tolist()
+    with mpmath.workdps(40):  # local: a global precision would leak into other tests
+        v = (np.asarray(ft.random_convex_polygon(n, seed=seed).vertices) * s).tolist()
+        P = ft.Polygon(v)
+        vv = P.vertices.tolist()
 
-    def dist(a: Any, b: Any) -> Any:
-        q = (Fraction(a[0]) - Fraction(b[0])) ** 2 + (Fraction(a[1]) - Fraction(b[1])) ** 2
-        return mpmath.sqrt(mpmath.mpf(q.numerator) / q.denominator)
+        def dist(a: Any, b: Any) -> Any:
+            q = (Fraction(a[0]) - Fraction(b[0])) ** 2 + (Fraction(a[1]) - Fraction(b[1])) ** 2
+            return mpmath.sqrt(mpmath.mpf(q.numerator) / q.denominator)
 
-    d = max(dist(a, b) for a, b in itertools.combinations(vv, 2))
-    assert abs(P.diameter - d) <= 4.5e-16 * d
-    for i in range(P.n):
-        e = dist(vv[i], vv[(i + 1) % P.n])
-        assert abs(P.edge_lengths[i] - e) <= 4.5e-16 * e
+        d = max(dist(a, b) for a, b in itertools.combinations(vv, 2))
+        assert abs(P.diameter - d) <= 4.5e-16 * d
+        for i in range(P.n):
+            e = dist(vv[i], vv[(i + 1) % P.n])
+            assert abs(P.edge_lengths[i] - e) <= 4.5e-16 * e
 
 
 HUGE_INT = 10**400  # a valid JSON number; beyond the f64 range, like 1e400
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=OverflowError,
-    reason="audit: a coordinate too large for f64 given as a Python int (or Fraction) "
-    "raises a bare OverflowError, not a typed error (SPEC 2/8/9); "
-    "python/fingertrack/geometry.py as_coordinates does not catch OverflowError from "
-    "np.asarray(obj, dtype=np.float64)",
-)
 @pytest.mark.parametrize(
     "coords",
     [
@@ -260,38 +252,54 @@ HUGE_INT = 10**400  # a valid JSON number; beyond the f64 range, like 1e400
 )
 def test_out_of_range_integer_coordinates_are_a_typed_error(coords: list) -> None:
     # 1e400 as a float literal becomes inf: NonFiniteCoordinateError naming vertex 1 (the
-    # CSV and WKT readers give exactly that for the same digits)
-    with pytest.raises(ft.errors.FingertrackError):
+    # CSV and WKT readers give the same class for the same digits)
+    with pytest.raises(ft.errors.NonFiniteCoordinateError, match=r"^vertex 1 .*too large"):
         ft.Polygon(coords)
+    geo = {"type": "Polygon", "coordinates": [[list(p) for p in coords]]}
+    with pytest.raises(ft.errors.NonFiniteCoordinateError, match=r"^vertex 1 .*401 digits"):
+        ft.Polygon.from_geojson(geo)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=OverflowError,
-    reason="audit: analyze_batch on a list of rings lets the OverflowError of one ring "
-    "escape instead of giving an error row (SPEC 9: a bad ring is a row); same root cause "
-    "(geometry.py as_coordinates)",
-)
+def test_out_of_range_integer_coordinates_like_the_wkt_reader() -> None:
+    """The same digits as WKT text are read as inf: the same error class."""
+    with pytest.raises(ft.errors.NonFiniteCoordinateError, match="vertex 1"):
+        ft.Polygon.from_wkt(f"POLYGON ((0 0, {HUGE_INT} 0, 0 1, 0 0))")
+    with pytest.raises(ft.errors.NonFiniteCoordinateError, match="vertex 1"):
+        ft.Polygon([(0, 0), (HUGE_INT, 0), (0, 1)])
+
+
 def test_out_of_range_integer_ring_is_a_batch_error_row() -> None:
     B = ft.analyze_batch([[(0, 0), (6, 0), (2, 5)], [(0, 0), (HUGE_INT, 0), (0, 1)]])
     assert B.verdicts() == ["rotatable", "error"]
+    code = ft.errors.NonFiniteCoordinateError.code
+    assert B.error_code.tolist() == [0, code]
+    with pytest.raises(ft.errors.NonFiniteCoordinateError) as exc:
+        ft.Polygon([(0, 0), (HUGE_INT, 0), (0, 1)])
+    assert B.errors == [(1, "NonFiniteCoordinateError", str(exc.value))]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="audit: booleans in a coordinate list are read as 0/1 (a bool numpy array is "
-    "rejected; as_coordinates' docstring says booleans are an error); the same makes a JSON "
-    "file's `true` a coordinate 1 in `fingertrack analyze` (SPEC 2: an array_like of finite "
-    "floats). python/fingertrack/geometry.py as_coordinates: np.asarray converts bools in "
-    "lists (the Rust list fast path already refuses them and falls back to it)",
-)
+def test_signalling_nan_decimal_is_named() -> None:
+    """Observation: Decimal('sNaN') was reported as "a ragged nested sequence"."""
+    from decimal import Decimal
+
+    with pytest.raises(ft.errors.NonFiniteCoordinateError, match=r"vertex 2 .*sNaN"):
+        ft.Polygon([(0, 0), (6, 0), (2, Decimal("sNaN"))])
+    assert ft.Polygon([(0, 0), (6, 0), (2, Decimal("5"))]).area == 15.0
+
+
 @pytest.mark.parametrize(
     "coords",
     [[(0, 0), (6, 0), (2, True)], [[False, False], [6, 0], [2, 5]]],
 )
 def test_booleans_in_coordinate_lists_are_rejected(coords: list) -> None:
-    with pytest.raises(ft.errors.InvalidInputTypeError):
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="not booleans"):
         ft.Polygon(coords)
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="not booleans"):
+        ft.Polygon(
+            [[np.bool_(x) if isinstance(x, bool) else np.float64(x) for x in p] for p in coords]
+        )
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="not booleans"):
+        ft.analyze_batch([coords])
 
 
 def test_boolean_arrays_are_rejected() -> None:

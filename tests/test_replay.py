@@ -249,11 +249,45 @@ def test_plan_laps_need_a_periodic_plan(vectors: dict[str, Any]) -> None:
         ft.replay(T, [1, 2, 3])
 
 
-def test_a_certificate_that_does_not_replay_is_an_internal_error() -> None:
-    # an obtuse triangle's "cycle" (no real certificate exists): replay refuses it loudly
+def test_a_cycle_that_is_not_a_certificate_of_the_polygon_is_the_callers_error() -> None:
+    # an obtuse triangle's "cycle" (no real certificate exists), and another polygon's
+    # certificate: not certificates of the polygon given, so the caller's mistake
     obt = ft.Polygon([[0, 0], [10, 0], [1, 1]])
-    with pytest.raises(InternalError, match="does not replay"):
+    with pytest.raises(InvalidInputError, match="not a certificate of this polygon"):
         ft.replay(obt, stand_in(obt, [0, 2, 1]))
+    T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    H = ft.Polygon([[12, 0], [102, 0], [108, 15], [48, 90], [36, 90], [4, 10]])
+    c = ft.find_robust_cycle(T)
+    assert c is not None
+    with pytest.raises(InvalidInputError, match="not a certificate") as exc:
+        ft.replay(H, c)
+    assert not isinstance(exc.value, InternalError)
+    with pytest.raises(InvalidInputError, match="cycle edge 4 is out of range"):
+        ft.replay(T, ft.find_robust_cycle(H))
+
+
+def test_a_certificate_that_does_not_replay_is_an_internal_error(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # a genuine certificate of the polygon that does not replay would be a bug: simulated
+    # by a robust protocol that fails at its first step
+    import dataclasses
+    import sys
+
+    from fingertrack.protocols import Failure
+
+    replay_module = sys.modules["fingertrack.replay"]  # ft.replay is the function
+
+    T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    c = ft.find_robust_cycle(T)
+    real = replay_module.robust
+
+    def failing(*args: Any, **kwargs: Any) -> Any:
+        return dataclasses.replace(real(*args, **kwargs), failure=Failure(0, "forced"))
+
+    monkeypatch.setattr(replay_module, "robust", failing)
+    with pytest.raises(InternalError, match="does not replay.*forced"):
+        ft.replay(T, c)
 
 
 def test_trajectory_to_dict() -> None:

@@ -24,7 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
-from fingertrack.errors import InvalidInputError, InvalidInputTypeError
+from fingertrack._checks import short_repr
+from fingertrack.errors import InvalidInputError, InvalidInputTypeError, InvalidPolygonError
 from fingertrack.geometry import Polygon, as_coordinates, as_polygon
 
 __all__ = [
@@ -70,13 +71,21 @@ def _check_int(name: str, value: object) -> int:
 def _check_search(max_length: int, budget: int | None) -> tuple[int, int | None]:
     max_length = _check_int("max_length", max_length)
     if not 1 <= max_length <= 64:
-        raise InvalidInputError(f"max_length must lie in [1, 64], got {max_length}")
+        raise InvalidInputError(f"max_length must lie in [1, 64], got {short_repr(max_length)}")
     if budget is None:
         return max_length, None
     budget = _check_int("budget", budget)
-    if budget < 0:
-        raise InvalidInputError(f"budget must be a non-negative number of expansions, got {budget}")
+    if not 0 <= budget <= MAX_BUDGET:
+        raise InvalidInputError(
+            f"budget must be a non-negative number of expansions, got {short_repr(budget)}"
+            " (at most 2**64 - 1, which is unbounded in practice)"
+        )
     return max_length, budget
+
+
+#: Largest expansion budget of the cycle search (the core counts expansions in 64 bits;
+#: a search this long never ends in practice, so this is "unbounded").
+MAX_BUDGET = 2**64 - 1
 
 
 #: Largest number of worker threads :func:`analyze_batch` accepts.
@@ -88,7 +97,7 @@ def _check_workers(workers: object) -> int:
     if w < 1:
         raise InvalidInputError(f"workers must be at least 1, got {w}")
     if w > MAX_WORKERS:
-        raise InvalidInputError(f"workers must be at most {MAX_WORKERS}, got {w}")
+        raise InvalidInputError(f"workers must be at most {MAX_WORKERS}, got {short_repr(w)}")
     return w
 
 
@@ -312,8 +321,9 @@ def find_robust_cycles(
     max_length : int, default 9
         Longest walk searched, at most 64.
     budget : int, optional
-        Bound on the search's expansions (the core's default when None); the list may be
-        incomplete when it is exhausted (:func:`analyze` says so).
+        Bound on the search's expansions, at most :data:`MAX_BUDGET` (``2**64 - 1``,
+        unbounded in practice); the core's default when None. The list may be incomplete
+        when it is exhausted (:func:`analyze` says so).
 
     Returns
     -------
@@ -322,7 +332,7 @@ def find_robust_cycles(
     Raises
     ------
     InvalidInputError
-        For `max_length` outside ``[1, 64]`` or a negative `budget`.
+        For `max_length` outside ``[1, 64]`` or a `budget` outside ``[0, 2**64 - 1]``.
 
     Examples
     --------
@@ -379,7 +389,8 @@ def analyze(
     max_length : int, default 9
         Longest closed walk of the step graph searched (at most 64).
     budget : int, optional
-        Bound on the search's expansions (the core's default, 2,000,000, when None).
+        Bound on the search's expansions, at most :data:`MAX_BUDGET` (``2**64 - 1``,
+        unbounded in practice); the core's default, 2,000,000, when None.
 
     Returns
     -------
@@ -390,7 +401,7 @@ def analyze(
     Raises
     ------
     InvalidInputError
-        For `max_length` outside ``[1, 64]`` or a negative `budget`.
+        For `max_length` outside ``[1, 64]`` or a `budget` outside ``[0, 2**64 - 1]``.
 
     Examples
     --------
@@ -596,17 +607,44 @@ def analyze_batch(
     if offsets is None:
         if isinstance(coords, np.ndarray):
             raise InvalidInputError("offsets are needed with a flat (N, 2) coords array")
-        rings = [as_coordinates(r, "ring") for r in coords]  # type: ignore[union-attr]
-        for k, r in enumerate(rings):
-            if r.size and (r.ndim != 2 or r.shape[1] != 2):
-                raise InvalidInputError(f"ring {k} must have shape (n, 2), got shape {r.shape}")
-        rings = [r.reshape(-1, 2) for r in rings]
+        rings = []
+        # rings whose coordinates cannot be float64 at all (an int beyond its range): an
+        # error row each (the engine gets an empty ring there, and its error is replaced)
+        failed: dict[int, InvalidPolygonError] = {}
+        for k, r in enumerate(coords):  # type: ignore[arg-type]
+            try:
+                ring = as_coordinates(r, "ring")
+            except InvalidPolygonError as e:
+                failed[k] = e
+                ring = np.zeros((0, 2))
+            if ring.size and (ring.ndim != 2 or ring.shape[1] != 2):
+                raise InvalidInputError(f"ring {k} must have shape (n, 2), got shape {ring.shape}")
+            rings.append(ring.reshape(-1, 2))
         sizes = [len(r) for r in rings]
         flat = np.concatenate(rings) if rings else np.zeros((0, 2))
         off = np.concatenate(([0], np.cumsum(sizes))).astype(np.int64)
     else:
+        failed = {}
         flat = as_coordinates(coords, "coords")
-        off = np.asarray(offsets)
+        off = _offsets(offsets)
     d = _fingertrack.analyze_batch(flat, off, max_length, budget, workers)
     errs = [(int(r), str(c), str(m)) for r, c, m in d.pop("errors")]
+    if failed:
+        errs = [e for e in errs if e[0] not in failed]
+        errs += [(k, type(e).__name__, str(e)) for k, e in failed.items()]
+        errs.sort()
+        for k, e in failed.items():
+            d["error_code"][k] = e.code
     return BatchResult(**{k: _readonly(v) for k, v in d.items()}, errors=errs)
+
+
+def _offsets(offsets: ArrayLike) -> NDArray[Any]:
+    """The ring offsets as a numpy array (the extension checks dtype, shape and values)."""
+    if isinstance(offsets, np.ndarray):
+        return offsets
+    try:
+        return np.asarray(offsets)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError(
+            f"offsets must be a one-dimensional sequence of integers, got {short_repr(offsets)}"
+        ) from None

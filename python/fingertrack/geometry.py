@@ -21,7 +21,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
-from fingertrack.errors import InvalidInputError, InvalidInputTypeError
+from fingertrack._checks import check_index, short_repr
+from fingertrack.errors import (
+    FingertrackError,
+    InvalidInputError,
+    InvalidInputTypeError,
+    NonFiniteCoordinateError,
+)
 
 if TYPE_CHECKING:
     from typing_extensions import Self
@@ -64,7 +70,11 @@ def as_coordinates(obj: object, what: str = "vertices") -> NDArray[np.float64]:
     ------
     InvalidInputTypeError
         If `obj` is None, or holds something that is not a real number (strings, complex
-        numbers, booleans in an array, objects).
+        numbers, booleans, in an array or in nested sequences, objects).
+    NonFiniteCoordinateError
+        If a coordinate cannot be a float64 at all: an integer (or a ``Fraction``) beyond the
+        float64 range, a signalling NaN ``Decimal``; the message names the vertex and the
+        value. (Coordinates that convert to NaN or an infinity are the polygon's check.)
     InvalidInputError
         If `obj` is a ragged nested sequence.
 
@@ -76,9 +86,23 @@ def as_coordinates(obj: object, what: str = "vertices") -> NDArray[np.float64]:
     Traceback (most recent call last):
     ...
     fingertrack.errors.InvalidInputTypeError: vertices must hold real numbers: could not convert ...
+    >>> as_coordinates([[0, 0], [10**400, 0]])
+    Traceback (most recent call last):
+    ...
+    fingertrack.errors.NonFiniteCoordinateError: vertex 1 has a coordinate too large ...: ...
     """
     if type(obj) is np.ndarray and obj.dtype == np.float64:
         return obj  # the common case, as fast as possible
+    if type(obj) is list or type(obj) is tuple:
+        # nested lists of plain floats and ints: read by the extension, without numpy
+        rows = _fingertrack.nested_coords(obj)
+        if rows is not None:
+            return rows
+    return _as_coordinates_general(obj, what)
+
+
+def _as_coordinates_general(obj: object, what: str) -> NDArray[np.float64]:
+    """:func:`as_coordinates` for what the extension does not read itself."""
     if obj is None:
         raise InvalidInputTypeError(f"{what} must be an (n, 2) array of numbers, got None")
     if isinstance(obj, np.ndarray) and obj.dtype.kind not in "fiu":
@@ -90,17 +114,84 @@ def as_coordinates(obj: object, what: str = "vertices") -> NDArray[np.float64]:
             f"{what} must be an (n, 2) array of numbers, got a {type(obj).__name__}"
             " (use Polygon.from_wkt or Polygon.from_geojson for text)"
         )
+    if isinstance(obj, (list, tuple)):
+        _reject_booleans(obj, what)
     try:
         return np.asarray(obj, dtype=np.float64)
+    except OverflowError:
+        raise _unconvertible(obj, what, OverflowError) from None
     except TypeError as e:
         raise InvalidInputTypeError(f"{what} must hold real numbers: {e}") from None
     except ValueError as e:
         text = str(e)
         if "could not convert" in text:
             raise InvalidInputTypeError(f"{what} must hold real numbers: {text}") from None
+        if "sequence" not in text and "inhomogeneous" not in text:
+            # not numpy's shape complaint: a number that float() refuses (Decimal('sNaN'))
+            raise _unconvertible(obj, what, ValueError) from None
         raise InvalidInputError(
             f"{what} must be an (n, 2) array of numbers, got a ragged nested sequence"
         ) from None
+
+
+def _rows_of(obj: list[Any] | tuple[Any, ...]) -> Iterator[tuple[int, list[Any]]]:
+    """``(k, values of row k)`` of a nested sequence (rows that are not sequences: one
+    value); numpy arrays inside are listed by their elements."""
+    for k, row in enumerate(obj):
+        if isinstance(row, (list, tuple)):
+            yield k, list(row)
+        elif isinstance(row, np.ndarray):
+            yield k, row.ravel().tolist()
+        else:
+            yield k, [row]
+
+
+def _row_name(what: str, k: int) -> str:
+    return f"vertex {k}" if what in ("vertices", "ring") else f"{what} row {k}"
+
+
+def _reject_booleans(obj: list[Any] | tuple[Any, ...], what: str) -> None:
+    """A bool in nested sequences is an error (numpy would read it as 0 or 1), as a bool
+    array is."""
+    kinds = (bool, np.bool_)
+    for k, row in enumerate(obj):
+        if isinstance(row, (list, tuple)):
+            if any(isinstance(x, kinds) for x in row):
+                values = ", ".join(short_repr(x) for x in row)
+                raise InvalidInputTypeError(
+                    f"{what} must hold real numbers, not booleans: {_row_name(what, k)} is"
+                    f" ({values})"
+                )
+        elif isinstance(row, kinds) or (isinstance(row, np.ndarray) and row.dtype.kind == "b"):
+            raise InvalidInputTypeError(
+                f"{what} must hold real numbers, not booleans: {_row_name(what, k)} is"
+                f" {short_repr(row)}"
+            )
+
+
+def _unconvertible(
+    obj: list[Any] | tuple[Any, ...] | object, what: str, kind: type[Exception]
+) -> FingertrackError:
+    """The typed error for a coordinate that float() cannot convert (`kind`: OverflowError
+    for a number beyond the float64 range, ValueError for a signalling NaN), naming it."""
+    if isinstance(obj, (list, tuple)):
+        for k, row in _rows_of(obj):
+            for x in row:
+                try:
+                    float(x)
+                except OverflowError:
+                    return NonFiniteCoordinateError(
+                        f"{_row_name(what, k)} has a coordinate too large for float64:"
+                        f" {short_repr(x)}"
+                    )
+                except (TypeError, ValueError):
+                    if kind is ValueError:
+                        return NonFiniteCoordinateError(
+                            f"{_row_name(what, k)} has a non-finite coordinate {short_repr(x)}"
+                        )
+    if kind is OverflowError:
+        return NonFiniteCoordinateError(f"{what} hold a number too large for float64")
+    return NonFiniteCoordinateError(f"{what} hold a number that is not a finite float")
 
 
 def _vertices_array(vertices: object) -> NDArray[np.float64]:
@@ -111,7 +202,8 @@ def _vertices_array(vertices: object) -> NDArray[np.float64]:
     geo = getattr(vertices, "__geo_interface__", None)
     if isinstance(geo, Mapping):
         vertices = _exterior_of_geojson(geo)
-    return as_coordinates(vertices)
+        return as_coordinates(vertices)
+    return _as_coordinates_general(vertices, "vertices")
 
 
 def _exterior_of_geojson(obj: Mapping[str, Any]) -> Any:
@@ -297,6 +389,9 @@ class Polygon(_fingertrack.Polygon):
         ------
         InvalidInputError
             If `i` is out of range.
+        InvalidInputTypeError
+            If `i` is not an integer (a plain ``int`` or a numpy integer; not a bool, a
+            float or a string).
 
         Examples
         --------
@@ -304,10 +399,23 @@ class Polygon(_fingertrack.Polygon):
         >>> P.n, [P.input_index(i) for i in range(P.n)]
         (4, [1, 2, 3, 4])
         """
-        return super().input_index(int(i))
+        if type(i) is not int:
+            i = check_index(i, "edge index")
+        try:
+            return super().input_index(i)
+        except OverflowError:  # beyond the extension's int64: out of range all the same
+            raise InvalidInputError(
+                f"edge index {short_repr(i)} is out of range for a polygon with {self.n} edges"
+            ) from None
 
     def edge(self, i: int) -> NDArray[np.float64]:
         """The endpoints ``[v_i, v_{i+1}]`` of canonical edge `i`, a ``(2, 2)`` array.
+
+        Raises
+        ------
+        InvalidInputError
+            If `i` is out of range (:class:`InvalidInputTypeError` if it is not an integer,
+            as for :meth:`input_index`).
 
         Examples
         --------
@@ -315,9 +423,12 @@ class Polygon(_fingertrack.Polygon):
         [[3.0, 4.0], [0.0, 0.0]]
         """
         n = self.n
-        i = int(i)
+        if type(i) is not int:
+            i = check_index(i, "edge index")
         if not 0 <= i < n:
-            raise InvalidInputError(f"edge index {i} is out of range for a polygon with {n} edges")
+            raise InvalidInputError(
+                f"edge index {short_repr(i)} is out of range for a polygon with {n} edges"
+            )
         return self.vertices[[i, (i + 1) % n]]
 
     # ------------------------------------------------------------------ dunder
@@ -500,7 +611,7 @@ def _check_seed(seed: int | None) -> int:
     if isinstance(seed, (bool, float)) or not isinstance(seed, (int, np.integer)):
         raise InvalidInputTypeError(f"seed must be an int, got {type(seed).__name__}")
     if not 0 <= int(seed) < 2**64:
-        raise InvalidInputError(f"seed must lie in [0, 2**64), got {seed}")
+        raise InvalidInputError(f"seed must lie in [0, 2**64), got {short_repr(seed)}")
     return int(seed)
 
 
@@ -508,7 +619,9 @@ def _check_n(n: int) -> int:
     if isinstance(n, (bool, float)) or not isinstance(n, (int, np.integer)):
         raise InvalidInputTypeError(f"n must be an int, got {type(n).__name__}")
     if not 0 <= n < 2**63:
-        raise InvalidInputError(f"n must be a number of vertices in [0, 2**63), got n={n}")
+        raise InvalidInputError(
+            f"n must be a number of vertices in [0, 2**63), got n={short_repr(n)}"
+        )
     return int(n)
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
+from fingertrack._checks import short_repr
 from fingertrack.errors import InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, _gc_paused, as_polygon
 
@@ -95,7 +96,7 @@ def _min_theta(x: Any) -> float:
         raise InvalidInputTypeError(f"min_theta must be a number, got {x!r}") from None
     except OverflowError:
         raise InvalidInputError(
-            "min_theta must be a finite angle >= 0, got a huge integer"
+            f"min_theta must be a finite angle >= 0, got {short_repr(x)}"
         ) from None
 
 

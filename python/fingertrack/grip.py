@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fingertrack import _fingertrack
+from fingertrack._checks import first_too_large, short_repr
 from fingertrack.errors import InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, as_polygon
 
@@ -119,7 +120,8 @@ def _direction(d: str) -> str:
 def _real_array(x: Any, what: str) -> NDArray[np.float64]:
     """``x`` as a float64 array; non-numeric data (None, strings, bytes, complex numbers,
     object or boolean arrays) is an :class:`InvalidInputTypeError` naming ``what``, a
-    ragged sequence an :class:`InvalidInputError` (never numpy's own exceptions)."""
+    ragged sequence or a number beyond the float64 range (``10**400``) an
+    :class:`InvalidInputError` (never numpy's own exceptions)."""
     if x is None or isinstance(x, (str, bytes, complex, np.complexfloating)):
         raise InvalidInputTypeError(f"{what} must hold real numbers, got {x!r}")
     if isinstance(x, np.ndarray):
@@ -139,6 +141,10 @@ def _real_array(x: Any, what: str) -> NDArray[np.float64]:
         raise InvalidInputTypeError(f"{what} must hold real numbers, got {x!r}")
     try:
         return np.asarray(x, dtype=np.float64)
+    except OverflowError:
+        raise InvalidInputError(
+            f"{what} holds a number too large for float64: {short_repr(first_too_large(x))}"
+        ) from None
     except TypeError as e:
         raise InvalidInputTypeError(f"{what} must hold real numbers: {e}") from None
     except ValueError as e:

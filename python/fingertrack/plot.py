@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fingertrack._checks import short_repr
 from fingertrack.analysis import Analysis, RobustCycle, analyze
 from fingertrack.errors import FingertrackError, InvalidInputError, InvalidInputTypeError
 from fingertrack.geometry import Polygon, as_polygon, edge_shadows, extended_shadow_polygon
@@ -305,6 +306,8 @@ def draw(
     ------
     InvalidInputError
         A bad `shadows`, `step` or `width_max` (`InvalidInputTypeError` for a non-number).
+    InvalidInputTypeError
+        An `ax` that is not a matplotlib Axes, an `analysis` that is not an Analysis.
 
     Examples
     --------
@@ -316,6 +319,7 @@ def draw(
     >>> sorted(t.get_text() for t in ax.texts if t.get_text().startswith("e"))
     ['e0', 'e1', 'e2', 'e3', 'e4', 'e5']
     """
+    from matplotlib.axes import Axes as _Axes
     from matplotlib.collections import LineCollection
     from matplotlib.colors import Normalize
     from matplotlib.lines import Line2D
@@ -323,6 +327,15 @@ def draw(
     from matplotlib.patches import Polygon as PolygonPatch
 
     P = as_polygon(P)
+    if ax is not None and not isinstance(ax, _Axes):
+        raise InvalidInputTypeError(
+            f"ax must be a matplotlib Axes or None, got {short_repr(ax)} ({type(ax).__name__})"
+        )
+    if analysis is not None and not isinstance(analysis, Analysis):
+        raise InvalidInputTypeError(
+            "analysis must be an Analysis (ft.analyze(P)) or None, got "
+            f"{short_repr(analysis)} ({type(analysis).__name__})"
+        )
     if isinstance(step, bool) or not isinstance(step, (int, np.integer)):
         raise InvalidInputTypeError(f"step must be an integer, got {step!r}")
     if width_max is not None:
@@ -785,6 +798,21 @@ def _trajectory(P: Polygon, what: Any, laps: int, samples_per_step: int) -> Traj
     return replay(P, what, laps=laps, samples_per_step=samples_per_step)
 
 
+def _positive(x: Any, what: str) -> float:
+    """A finite positive number (fps, dpi, sizes), with typed errors naming the value."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise InvalidInputTypeError(
+            f"{what} must be a number, got {short_repr(x)} ({type(x).__name__})"
+        )
+    try:
+        v = float(x)
+    except OverflowError:
+        v = math.inf
+    if not (math.isfinite(v) and v > 0):
+        raise InvalidInputError(f"{what} must be finite and positive, got {short_repr(x)}")
+    return v
+
+
 def _world(P: Polygon, T: Trajectory) -> NDArray[np.float64]:
     """World vertices of every sample, ``(N, n, 2)``."""
     c, s = np.cos(T.phi)[:, None], np.sin(T.phi)[:, None]
@@ -855,7 +883,7 @@ def _ffmpeg_path() -> str | None:
 
 def animate(
     P: Polygon | ArrayLike,
-    trajectory_or_cycle: Any,
+    trajectory: Any = None,
     path: str | Path | None = None,
     *,
     fps: int = 20,
@@ -864,6 +892,7 @@ def animate(
     size: tuple[float, float] = (5.0, 5.0),
     dpi: int = 90,
     title: str | None = None,
+    trajectory_or_cycle: Any = None,
 ) -> FuncAnimation:
     """Animate a robust rotation: the part turning in the world between fixed fingers.
 
@@ -876,19 +905,21 @@ def animate(
     ----------
     P : Polygon or array_like
         The part.
-    trajectory_or_cycle : Trajectory, RobustCycle, Analysis or Plan
+    trajectory : Trajectory, RobustCycle, Analysis or Plan
         A sampled motion, or something :func:`fingertrack.replay` samples (``laps`` laps,
         ``samples_per_step`` samples per step).
     path : path-like, optional
         Write the animation: ``.gif`` (Pillow), ``.html`` (a self-contained JavaScript
         player) or ``.mp4`` (needs ffmpeg).
-    fps : int
-        Frames per second.
+    fps : int or float
+        Frames per second (finite, positive).
     laps, samples_per_step : int
         For a cycle or plan: see :func:`fingertrack.replay`.
     size, dpi : figure size in inches and resolution (a GIF is ``size * dpi`` pixels).
     title : str, optional
         Default: the cycle's edges and direction.
+    trajectory_or_cycle : optional
+        The former name of `trajectory` (keyword only); give one of the two.
 
     Returns
     -------
@@ -900,7 +931,9 @@ def animate(
     ------
     InvalidInputError
         No robust cycle (an :class:`~fingertrack.Analysis` without one, or None), an empty
-        trajectory, an unsupported suffix, or ``.mp4`` without ffmpeg.
+        trajectory, an unsupported suffix, ``.mp4`` without ffmpeg, or an `fps`, `dpi` or
+        `size` that is not finite and positive (:class:`InvalidInputTypeError` for a
+        non-number, or for both `trajectory` and `trajectory_or_cycle`).
 
     Examples
     --------
@@ -917,10 +950,25 @@ def animate(
     from matplotlib.patches import Circle
     from matplotlib.patches import Polygon as PolygonPatch
 
+    if trajectory_or_cycle is not None:
+        if trajectory is not None:
+            raise InvalidInputTypeError(
+                "animate got both trajectory and trajectory_or_cycle (the former name of"
+                " trajectory): give one"
+            )
+        trajectory = trajectory_or_cycle
     P = as_polygon(P)
+    _positive(fps, "fps")
+    _positive(dpi, "dpi")
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"size must be (width, height) in inches, got {size!r}") from None
+    _positive(width, "size width")
+    _positive(height, "size height")
     out = Path(path) if path is not None else None
     suffix = _check_animation_path(out) if out is not None else ""
-    T = _trajectory(P, trajectory_or_cycle, laps, samples_per_step)
+    T = _trajectory(P, trajectory, laps, samples_per_step)
     if len(T) == 0:
         raise InvalidInputError("the trajectory is empty: nothing to animate")
     frames = _frames(T)
@@ -946,7 +994,7 @@ def animate(
     for spine in ax.spines.values():
         spine.set_visible(False)
     if title is None:
-        c = trajectory_or_cycle
+        c = trajectory
         c = c.cycle if isinstance(c, Analysis) else c
         if isinstance(c, RobustCycle):
             title = f"robust {len(c)}-cycle on edges {list(c.edges)}, object turns {c.direction}"
@@ -991,9 +1039,9 @@ def animate(
     )
     phi0 = float(T.phi[0])
     m = None
-    c0 = trajectory_or_cycle.cycle if isinstance(trajectory_or_cycle, Analysis) else None
-    if isinstance(trajectory_or_cycle, RobustCycle):
-        m = len(trajectory_or_cycle)
+    c0 = trajectory.cycle if isinstance(trajectory, Analysis) else None
+    if isinstance(trajectory, RobustCycle):
+        m = len(trajectory)
     elif c0 is not None:
         m = len(c0)
 

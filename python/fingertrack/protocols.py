@@ -46,6 +46,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fingertrack._checks import short_repr
 from fingertrack.errors import (
     InvalidGripError,
     InvalidInputError,
@@ -286,12 +287,25 @@ def _foot_param(P: Polygon, e: int, x: NDArray[np.float64]) -> float:
     return _per_len2(x - a, d)
 
 
-def _count(x: Any, what: str, minimum: int) -> int:
-    """An integer argument >= minimum; non-integers are typed errors (never int()'s own)."""
+#: Largest count (steps, laps, cycles, samples per step) a protocol or a replay accepts: a
+#: larger one is surely a mistake (a step costs microseconds to milliseconds, so this many
+#: take hours already), and an error says so instead of running for ever.
+MAX_COUNT = 10**9
+
+
+def _count(x: Any, what: str, minimum: int, maximum: int = MAX_COUNT) -> int:
+    """An integer argument in ``[minimum, maximum]`` (integral floats such as ``3.0`` are
+    accepted); anything else is a typed error naming the value (never int()'s own)."""
     if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer, float, np.floating)):
-        raise InvalidInputTypeError(f"{what} must be an integer >= {minimum}, got {x!r}")
-    if not (math.isfinite(x) and int(x) == x and x >= minimum):
+        raise InvalidInputTypeError(
+            f"{what} must be an integer >= {minimum}, got {short_repr(x)} ({type(x).__name__})"
+        )
+    if isinstance(x, (float, np.floating)) and not (math.isfinite(x) and int(x) == x):
         raise InvalidInputError(f"{what} must be an integer >= {minimum}, got {x!r}")
+    if not minimum <= x <= maximum:
+        raise InvalidInputError(
+            f"{what} must be an integer in [{minimum}, {maximum}], got {short_repr(x)}"
+        )
     return int(x)
 
 
@@ -845,7 +859,10 @@ def exact_cycle(
         return Plan("exact_cycle", P, tuple(run.steps), 3, None, info), angs
 
     if alpha is not None:
-        plan, angs = attempt(_real(alpha, "alpha"))
+        a = _real(alpha, "alpha")
+        if not math.isfinite(a):
+            raise InvalidInputError(f"alpha must be a finite rotation angle, got {alpha!r}")
+        plan, angs = attempt(a)
         if plan is None:
             raise InvalidGripError(
                 f"alpha = {alpha} gives no valid exact cycle from g0 = {tuple(g0a)}"
@@ -1025,6 +1042,31 @@ def robust_triangle(
     return Plan("robust_triangle", P, tuple(run.steps), 3, failure, info)
 
 
+def _cycle_parts(P: Polygon, cycle: Any) -> tuple[list[int], str, NDArray[np.float64]]:
+    """The edges, direction and first grip centre of a certified cycle (anything with the
+    ``RobustCycle`` attributes), checked: typed errors naming what is wrong."""
+    missing = [a for a in ("edges", "direction", "grip_centres") if not hasattr(cycle, a)]
+    if missing:
+        raise InvalidInputTypeError(
+            "cycle must be a RobustCycle (with edges, direction and grip_centres), got "
+            f"{short_repr(cycle)} ({type(cycle).__name__})"
+        )
+    try:
+        raw = list(cycle.edges)
+    except TypeError:
+        raise InvalidInputTypeError(
+            f"cycle.edges must be a sequence of edge indices, got {short_repr(cycle.edges)}"
+        ) from None
+    if len(raw) < 3:
+        raise InvalidInputError(f"a cycle needs at least 3 edges, got {raw!r}")
+    edges = [_edge_arg(e, P.n, "cycle edge") for e in raw]
+    direction = _check_direction(cycle.direction)
+    g = _real_array(cycle.grip_centres, "cycle.grip_centres")
+    if g.ndim != 2 or g.shape[1] != 2 or len(g) == 0:
+        raise InvalidInputError(f"cycle.grip_centres must have shape (m, 2), got shape {g.shape}")
+    return edges, direction, g[0]
+
+
 def robust(
     P: Polygon | ArrayLike, cycle: Any = None, *, laps: int = 1, on_edge_tol: float = 1e-12
 ) -> Plan:
@@ -1040,11 +1082,8 @@ def robust(
     P = as_polygon(P)
     if cycle is None:
         return robust_triangle(P, laps=laps, on_edge_tol=on_edge_tol)
-    edges = [int(e) for e in cycle.edges]
+    edges, direction, g0 = _cycle_parts(P, cycle)
     m = len(edges)
-    direction = str(cycle.direction)
-    _check_direction(direction)
-    g0 = np.asarray(cycle.grip_centres, dtype=np.float64)[0]
     run = _Runner(P, g0, on_edge_tol)
     failure: Failure | None = None
     fingers = 3 if m == 3 else 4

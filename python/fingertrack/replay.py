@@ -24,10 +24,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fingertrack.errors import InternalError, InvalidInputError
+from fingertrack._checks import short_repr
+from fingertrack.analysis import find_robust_cycles
+from fingertrack.errors import (
+    FingertrackError,
+    InternalError,
+    InvalidInputError,
+    InvalidInputTypeError,
+)
 from fingertrack.geometry import Polygon, as_polygon
 from fingertrack.grip import DEFAULT_ON_EDGE_TOL, Grip
-from fingertrack.protocols import Plan, _compose, _count, _rot, robust
+from fingertrack.protocols import Plan, _compose, _count, _cycle_parts, _rot, robust
 
 __all__ = ["Trajectory", "replay"]
 
@@ -82,9 +89,35 @@ class Trajectory:
         }
 
 
+#: Largest ``samples_per_step`` :func:`replay` accepts.
+MAX_SAMPLES_PER_STEP = 10**6
+#: Largest number of samples one :func:`replay` produces (``laps * steps * samples_per_step``;
+#: about 120 bytes each, so 8 GB of arrays).
+MAX_SAMPLES = 2**26
+
+
 def _is_cycle(obj: Any) -> bool:
     return all(hasattr(obj, a) for a in ("edges", "direction", "grip_centres")) and not isinstance(
         obj, Plan
+    )
+
+
+def _is_certificate_of(P: Polygon, cycle: Any) -> bool:
+    """Is `cycle` one of the certified cycles of `P` (same edges, direction and grip
+    centres)? Asked only when a cycle does not replay: a certificate of another polygon is
+    the caller's mistake, a certificate of this one that does not replay is a bug."""
+    edges, direction, _ = _cycle_parts(P, cycle)
+    try:
+        mine = find_robust_cycles(P, max_length=len(edges))
+    except FingertrackError:
+        return False
+    g = np.asarray(cycle.grip_centres, dtype=np.float64)
+    return any(
+        list(c.edges) == edges
+        and c.direction == direction
+        and c.grip_centres.shape == g.shape
+        and bool(np.allclose(c.grip_centres, g, rtol=1e-9, atol=1e-9 * P.diameter))
+        for c in mine
     )
 
 
@@ -99,6 +132,12 @@ def _plan_of_cycle(P: Polygon, cycle: Any, laps: int, on_edge_tol: float) -> Pla
                 f"(the default {DEFAULT_ON_EDGE_TOL} replays it): {plan.failure.message}"
             )
     if plan.failure is not None:
+        if not _is_certificate_of(P, cycle):
+            raise InvalidInputError(
+                f"the cycle on edges {list(cycle.edges)} ({cycle.direction}) is not a"
+                f" certificate of this polygon (find_robust_cycles(P) does not give it), and it"
+                f" does not replay on it: {plan.failure.message}"
+            )
         raise InternalError(
             "the certified cycle does not replay (this is a bug; please report it with the "
             f"polygon): {plan.failure.message}"
@@ -108,11 +147,12 @@ def _plan_of_cycle(P: Polygon, cycle: Any, laps: int, on_edge_tol: float) -> Pla
 
 def replay(
     P: Polygon | ArrayLike,
-    plan_or_cycle: Any,
+    cycle: Any = None,
     laps: int = 1,
     samples_per_step: int = 64,
     *,
     on_edge_tol: float = 1e-12,
+    plan_or_cycle: Any = None,
 ) -> Trajectory:
     """Sample a plan or a certified robust cycle from the grip kinematics (SPEC 9).
 
@@ -120,33 +160,59 @@ def replay(
     ----------
     P : Polygon
         The polygon the plan or cycle is for.
-    plan_or_cycle : Plan or RobustCycle
-        A :class:`~fingertrack.protocols.Plan`, or a certified cycle (anything with the
-        ``RobustCycle`` attributes ``edges``, ``direction`` and ``grip_centres``): it is run
-        with the robust termination only, starting with the grip centre at
-        ``grip_centres[0]``, for ``laps`` laps.
+    cycle : RobustCycle or Plan
+        A certified cycle (anything with the ``RobustCycle`` attributes ``edges``,
+        ``direction`` and ``grip_centres``): it is run with the robust termination only,
+        starting with the grip centre at ``grip_centres[0]``, for ``laps`` laps. Or a
+        :class:`~fingertrack.protocols.Plan`, sampled as it is.
     laps : int
         Laps of a cycle; for a plan, repetitions of the whole plan, allowed only when the plan
         returns the object-frame configuration to its start (a cycle).
     samples_per_step : int
-        Samples per step (at least 2), both ends included.
+        Samples per step (at least 2, at most :data:`MAX_SAMPLES_PER_STEP`), both ends
+        included; the whole trajectory has at most :data:`MAX_SAMPLES` samples.
+    on_edge_tol : float
+        As for :class:`~fingertrack.Grip`.
+    plan_or_cycle : RobustCycle or Plan, optional
+        The former name of `cycle` (keyword only); give one of the two.
 
     Raises
     ------
     InternalError
-        A certified cycle that does not replay (a bug).
+        A certificate of `P` that does not replay (a bug).
     InvalidInputError
-        ``laps > 1`` for a plan that is not periodic; bad ``laps`` or ``samples_per_step``.
+        ``laps > 1`` for a plan that is not periodic; bad ``laps`` or ``samples_per_step``
+        (:data:`fingertrack.protocols.MAX_COUNT` laps at most); a cycle that is not a
+        certificate of `P` (another polygon's, say) and does not replay on it.
+    InvalidInputTypeError
+        `cycle` and `plan_or_cycle` both given, or neither a cycle nor a plan.
+
+    Examples
+    --------
+    >>> import fingertrack as ft
+    >>> T = ft.Polygon([[0, 0], [6, 0], [2, 5]])
+    >>> traj = ft.replay(T, cycle=ft.find_robust_cycle(T), samples_per_step=4)
+    >>> len(traj), traj.step.tolist()[::4]
+    (12, [0, 1, 2])
     """
+    if plan_or_cycle is not None:
+        if cycle is not None:
+            raise InvalidInputTypeError(
+                "replay got both cycle and plan_or_cycle (the former name of cycle): give one"
+            )
+        cycle = plan_or_cycle
     P = as_polygon(P)
     laps = _count(laps, "laps", 0)
-    k = _count(samples_per_step, "samples_per_step", 2)
-    if _is_cycle(plan_or_cycle):
-        plan = _plan_of_cycle(P, plan_or_cycle, laps, on_edge_tol)
+    k = _count(samples_per_step, "samples_per_step", 2, MAX_SAMPLES_PER_STEP)
+    if _is_cycle(cycle):
+        n_steps = laps * len(_cycle_parts(P, cycle)[0])
+        _check_samples(n_steps, k)
+        plan = _plan_of_cycle(P, cycle, laps, on_edge_tol)
         repeats = 1
-    elif isinstance(plan_or_cycle, Plan):
-        plan = plan_or_cycle
+    elif isinstance(cycle, Plan):
+        plan = cycle
         repeats = laps
+        _check_samples(repeats * len(plan.steps), k)
         if laps > 1 and plan.steps:
             # every contact is a foot of the grip centre: the configuration repeats iff the
             # grip centre returns (to rounding: 1e-9 of the diameter)
@@ -158,8 +224,9 @@ def replay(
                     "laps > 1 needs a plan that returns the grip centre to its start"
                 )
     else:
-        raise InvalidInputError(
-            f"replay needs a Plan or a RobustCycle, got {type(plan_or_cycle).__name__}"
+        raise InvalidInputTypeError(
+            f"replay needs a Plan or a RobustCycle, got {short_repr(cycle)}"
+            f" ({type(cycle).__name__})"
         )
     phis, ts, cs, es, ss, gs = [], [], [], [], [], []
     lap_pose: tuple[float, NDArray[np.float64]] = (0.0, np.zeros(2))
@@ -202,3 +269,11 @@ def replay(
         np.concatenate(ss),
         np.concatenate(gs),
     )
+
+
+def _check_samples(steps: int, k: int) -> None:
+    if steps * k > MAX_SAMPLES:
+        raise InvalidInputError(
+            f"the trajectory would have {steps} steps x {k} samples = {steps * k} samples,"
+            f" more than MAX_SAMPLES = {MAX_SAMPLES}: use fewer laps or samples_per_step"
+        )

@@ -176,6 +176,28 @@ pub fn vertices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
     coords(&arr, "vertices")
 }
 
+/// `fingertrack._fingertrack.nested_coords(obj)`: a non-empty list or tuple of 2-element
+/// lists or tuples of plain floats and ints (not `bool`, not an `int` beyond the float64
+/// range) as a new `(n, 2)` float64 array, read without numpy (as
+/// `numpy.asarray(obj, dtype=numpy.float64)` would convert it); None for anything else,
+/// which the caller converts the general way (`fingertrack.geometry.as_coordinates`).
+///
+/// # Examples
+/// ```text
+/// >>> from fingertrack import _fingertrack
+/// >>> _fingertrack.nested_coords([[0, 0], (1.5, 2)]).tolist()
+/// [[0.0, 0.0], [1.5, 2.0]]
+/// >>> _fingertrack.nested_coords([[0, 0], [1, True]]) is None
+/// True
+/// ```
+#[pyfunction]
+pub fn nested_coords<'py>(obj: &Bound<'py, PyAny>) -> Option<Bound<'py, PyArray2<f64>>> {
+    match nested_rows(obj) {
+        Some(rows) if !rows.is_empty() => Some(pairs_to_array(obj.py(), &rows)),
+        _ => None,
+    }
+}
+
 /// Reads a one-dimensional array of non-negative integers (e.g. ring offsets).
 ///
 /// # Errors

@@ -41,5 +41,6 @@ fn _fingertrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     batch::register(m)?;
     grip::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
+    m.add_function(wrap_pyfunction!(convert::nested_coords, m)?)?;
     Ok(())
 }

@@ -236,9 +236,10 @@ def analysis_options(f: _F) -> _F:
     ``--budget``."""
     f = click.option(
         "--budget",
-        type=click.IntRange(min=1),
+        type=click.IntRange(min=1, max=2**64 - 1),
         default=None,
-        help="Expansion budget of the cycle search (verdict unknown when it runs out).",
+        help="Expansion budget of the cycle search, at most 2**64 - 1 (verdict unknown when "
+        "it runs out).",
     )(f)
     f = click.option(
         "--max-length",

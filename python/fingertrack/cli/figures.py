@@ -270,7 +270,12 @@ def animate_command(
 
 @click.command("random")
 @click.option("--n", "n", required=True, type=int, help="Number of vertices.")
-@click.option("--seed", default=None, type=int, help="Seed (family random only).")
+@click.option(
+    "--seed",
+    default=None,
+    type=click.IntRange(0, 2**64 - 1),
+    help="Seed in [0, 2**64) (family random only).",
+)
 @click.option(
     "--family",
     type=click.Choice(["random", "arc", "pizza"]),
