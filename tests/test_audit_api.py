@@ -665,3 +665,70 @@ def test_spec9_keyword_names(call: Any) -> None:
         call()
     finally:
         plt.close("all")
+
+
+def test_spec9_names_and_their_former_aliases_agree(tmp_path: Path) -> None:
+    """`replay(P, cycle=...)` equals the positional call and the former keyword
+    `plan_or_cycle=`; giving both names is a typed error; `animate(P, trajectory=..., path=...)`
+    writes the file."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    c = ft.find_robust_cycle(_T)
+    a = ft.replay(_T, c, samples_per_step=3)
+    for b in (
+        ft.replay(_T, cycle=c, samples_per_step=3),
+        ft.replay(_T, plan_or_cycle=c, samples_per_step=3),
+    ):
+        assert np.array_equal(a.phi, b.phi) and np.array_equal(a.contacts, b.contacts)
+    with pytest.raises(ft.errors.InvalidInputTypeError, match="both cycle and plan_or_cycle"):
+        ft.replay(_T, c, plan_or_cycle=c)
+    out = tmp_path / "a.gif"
+    try:
+        ft.plot.animate(_T, trajectory=a, path=out, dpi=20)
+        assert out.stat().st_size > 0
+        with pytest.raises(ft.errors.InvalidInputTypeError, match="both trajectory"):
+            ft.plot.animate(_T, a, trajectory_or_cycle=a)
+        for bad in (0, -1, math.inf, 10**400):
+            with pytest.raises(
+                ft.errors.InvalidInputError, match="fps must be finite and positive"
+            ):
+                ft.plot.animate(_T, a, fps=bad)
+        with pytest.raises(ft.errors.InvalidInputTypeError, match="fps must be a number"):
+            ft.plot.animate(_T, a, fps="20")
+    finally:
+        plt.close("all")
+
+
+def test_counts_are_bounded_with_a_typed_error() -> None:
+    """Protocol and replay counts beyond their documented bounds are InvalidInputErrors
+    naming the value (they used to run for ever or overflow)."""
+    from fingertrack.protocols import MAX_COUNT
+    from fingertrack.replay import MAX_SAMPLES, MAX_SAMPLES_PER_STEP
+
+    c = ft.find_robust_cycle(_T)
+    for call in (
+        lambda: ft.protocols.three_finger(_T, steps=MAX_COUNT + 1),
+        lambda: ft.protocols.robust(_T, c, laps=2**63),
+        lambda: ft.protocols.robust_triangle(_T, laps=_HUGE),
+        lambda: ft.replay(_T, c, samples_per_step=MAX_SAMPLES_PER_STEP + 1),
+        lambda: ft.replay(_T, c, laps=MAX_SAMPLES // 3 + 1, samples_per_step=2),
+    ):
+        with pytest.raises(ft.errors.InvalidInputError, match="got|samples"):
+            call()
+    assert len(ft.protocols.robust(_T, c, laps=3).steps) == 9
+    assert len(ft.replay(_T, c, laps=2.0, samples_per_step=2)) == 12  # integral floats: as before
+
+
+@pytest.mark.parametrize(
+    ("cycle", "cls", "text"),
+    [
+        (5, ft.errors.InvalidInputTypeError, "cycle must be a RobustCycle"),
+        ("cycle", ft.errors.InvalidInputTypeError, "cycle must be a RobustCycle"),
+    ],
+)
+def test_robust_checks_its_cycle(cycle: Any, cls: type, text: str) -> None:
+    with pytest.raises(cls, match=text):
+        ft.protocols.robust(_T, cycle)

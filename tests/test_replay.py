@@ -286,7 +286,7 @@ def test_a_certificate_that_does_not_replay_is_an_internal_error(
         return dataclasses.replace(real(*args, **kwargs), failure=Failure(0, "forced"))
 
     monkeypatch.setattr(replay_module, "robust", failing)
-    with pytest.raises(InternalError, match="does not replay.*forced"):
+    with pytest.raises(InternalError, match=r"does not replay.*forced"):
         ft.replay(T, c)
 
 

@@ -630,11 +630,11 @@ def analyze_batch(
     d = _fingertrack.analyze_batch(flat, off, max_length, budget, workers)
     errs = [(int(r), str(c), str(m)) for r, c, m in d.pop("errors")]
     if failed:
-        errs = [e for e in errs if e[0] not in failed]
-        errs += [(k, type(e).__name__, str(e)) for k, e in failed.items()]
+        errs = [row for row in errs if row[0] not in failed]
+        errs += [(k, type(exc).__name__, str(exc)) for k, exc in failed.items()]
         errs.sort()
-        for k, e in failed.items():
-            d["error_code"][k] = e.code
+        for k, exc in failed.items():
+            d["error_code"][k] = exc.code
     return BatchResult(**{k: _readonly(v) for k, v in d.items()}, errors=errs)
 
 
