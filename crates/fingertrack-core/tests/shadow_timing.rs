@@ -363,3 +363,39 @@ fn profile_analyze() {
     let a = analyze(&p, &AnalysisOptions::default()).unwrap();
     println!("{family} n={n}: {} ({} pairs)", a.reason.code(), a.n_pairs);
 }
+
+/// `analyze` of one random convex polygon repeated `FINGERTRACK_REPS` times (default 20;
+/// size `FINGERTRACK_PROFILE_N`, default 10^6), printing the best wall time next to the best
+/// read pass over the coordinates: with `perf stat -e task-clock,page-faults` around runs
+/// of 0 and k repetitions, the CPU time per analysis on a loaded machine.
+#[test]
+#[ignore]
+fn repeat_analyze() {
+    use fingertrack_core::analysis::{analyze, AnalysisOptions};
+    let n: usize = std::env::var("FINGERTRACK_PROFILE_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    let reps: usize = std::env::var("FINGERTRACK_REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
+    let v = fingertrack_core::random::random_convex_polygon(n, 12).unwrap();
+    let p = Polygon::new(&v).unwrap();
+    let opts = AnalysisOptions::default();
+    let (mut best, mut best_read) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..reps {
+        let t = Instant::now();
+        std::hint::black_box(analyze(&p, &opts).unwrap());
+        best = best.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        std::hint::black_box(read_pass(std::hint::black_box(&v)));
+        best_read = best_read.min(t.elapsed().as_secs_f64());
+    }
+    println!(
+        "n={n} reps={reps}: analyze best {:.3} ms, read pass best {:.3} ms, ratio {:.1}",
+        1e3 * best,
+        1e3 * best_read,
+        best / best_read
+    );
+}
