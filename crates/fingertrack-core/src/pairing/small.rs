@@ -270,7 +270,14 @@ mod tests {
                 .into_iter()
                 .filter(|&(i, j)| crate::wedge::strict_pairable(p, i, j))
                 .collect();
-            assert_eq!(strict_pairs_small(p), want, "{:?}", p.vertices());
+            // (a one-ulp step off 0 is subnormal: not well scaled, so not the small path)
+            let got = if p.is_well_scaled() {
+                strict_pairs_small(p)
+            } else {
+                crate::pairing::strict_pairs(p).unwrap()
+            };
+            assert_eq!(got, want, "{:?}", p.vertices());
+            assert_eq!(crate::pairing::strict_pairs(p).unwrap(), want);
             strict += want.len();
         }
         assert!(strict > 10_000, "{strict}");
