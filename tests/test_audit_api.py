@@ -594,19 +594,27 @@ def test_analysis_counts_match_its_graphs() -> None:
         assert sorted(a.step_graph.edges) == sorted(ft.step_graph(P).edges)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="audit: Analysis.n_arcs ('Step graph arcs.') and cost['n_arcs'] count the "
-    "same-sense continuations, not the compatible arcs, whenever the continuations alone "
-    "are acyclic (8 vs 4 for random_convex_polygon(30, seed=0)); Analysis.step_graph and "
-    "ft.step_graph hold only SPEC 6's compatible arcs. cycle/search.rs SearchStats.n_arcs "
-    "documents the shortcut (compat_checked false), but compat_checked is not exposed in "
-    "Python and analysis.rs / the Python docstring say 'Step graph arcs.'",
-)
-def test_analysis_n_arcs_is_the_number_of_step_graph_arcs() -> None:
-    P = ft.random_convex_polygon(30, seed=0)
+@pytest.mark.parametrize("seed", range(12))
+def test_analysis_n_arcs_is_the_number_of_step_graph_arcs(seed: int) -> None:
+    """Analysis.n_arcs counts the step graph's (compatible) arcs, also when the search proved
+    acyclic_step_graph from the same-sense continuations alone (cost["compat_checked"]
+    False, cost["n_arcs"] then counting the continuations, of which the arcs are a subset)."""
+    P = (
+        ft.random_convex_polygon(30, seed=0)
+        if seed == 0
+        else ft.random_convex_polygon(8 + 2 * seed, seed=seed)
+    )
     a = ft.analyze(P)
-    assert a.n_arcs == a.step_graph.number_of_edges() == ft.step_graph(P).number_of_edges()
+    g = ft.step_graph(P)
+    assert a.n_arcs == a.step_graph.number_of_edges() == g.number_of_edges()
+    assert a.n_nodes == g.number_of_nodes()
+    assert a.to_dict()["n_arcs"] == a.n_arcs
+    if a.cost["compat_checked"]:
+        assert a.cost["n_arcs"] == a.n_arcs
+    else:
+        assert a.cost["n_arcs"] >= a.n_arcs
+    if seed == 0:
+        assert (a.n_arcs, a.cost["n_arcs"], a.cost["compat_checked"]) == (4, 8, False)
 
 
 def test_cli_demo_rows_equal_analyze_on_its_parts(tmp_path: Path) -> None:

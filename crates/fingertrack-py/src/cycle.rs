@@ -123,6 +123,7 @@ fn stats_dict<'py>(py: Python<'py>, s: &SearchStats) -> PyResult<Bound<'py, PyDi
     )?;
     d.set_item(intern!(py, "walks_closed"), s.walks_closed)?;
     d.set_item(intern!(py, "compat_exact"), s.compat_exact)?;
+    d.set_item(intern!(py, "compat_checked"), s.compat_checked)?;
     Ok(d)
 }
 
@@ -257,6 +258,8 @@ pub struct PyAnalysis {
     cost: PyOnceLock<Py<PyDict>>,
     graph: PyOnceLock<Py<PyAny>>,
     step_graph: PyOnceLock<Py<PyAny>>,
+    /// The number of step-graph arcs when the search did not build the step graph.
+    n_arcs: std::sync::OnceLock<usize>,
 }
 
 #[pymethods]
@@ -308,10 +311,26 @@ impl PyAnalysis {
         self.result.n_nodes
     }
 
-    /// Step graph arcs.
+    /// Step graph arcs (compatible same-sense continuations, as in :attr:`step_graph`).
+    /// When the same-sense continuations alone form no closed walk, the search proves
+    /// ``acyclic_step_graph`` without testing compatibility (``cost["compat_checked"]`` is
+    /// False and ``cost["n_arcs"]`` counts the continuations); the arcs are then counted here
+    /// on first access.
     #[getter]
-    fn n_arcs(&self) -> usize {
-        self.result.n_arcs
+    fn n_arcs(&self, py: Python<'_>) -> PyResult<usize> {
+        if self.result.cost.compat_checked || self.result.n_nodes == 0 {
+            return Ok(self.result.n_arcs);
+        }
+        if let Some(&k) = self.n_arcs.get() {
+            return Ok(k);
+        }
+        let count = || core_step_graph(&self.inner).map(|g| g.arcs.len());
+        let k = if self.inner.n() > DETACH_VERTICES {
+            core(py.detach(count))?
+        } else {
+            core(count())?
+        };
+        Ok(*self.n_arcs.get_or_init(|| k))
     }
 
     /// The part analysed: the :class:`Polygon` given, or the one built from the input (on
@@ -423,7 +442,7 @@ impl PyAnalysis {
             }
             d.set_item(intern!(py, "n_pairs"), self.result.n_pairs)?;
             d.set_item(intern!(py, "n_nodes"), self.result.n_nodes)?;
-            d.set_item(intern!(py, "n_arcs"), self.result.n_arcs)?;
+            d.set_item(intern!(py, "n_arcs"), self.n_arcs(py)?)?;
             d.set_item(intern!(py, "max_length"), self.max_length)?;
             d.set_item(intern!(py, "cost"), self.cost(py)?.copy()?)?;
             Ok(d)
@@ -525,6 +544,7 @@ fn analyze<'py>(
                 cost: PyOnceLock::new(),
                 graph: PyOnceLock::new(),
                 step_graph: PyOnceLock::new(),
+                n_arcs: std::sync::OnceLock::new(),
             },
         )
     })
