@@ -225,7 +225,8 @@ fn ranges_of_chunk(
 }
 
 /// [`ranges_of_chunk`] for a well-scaled polygon: each edge after the chunk's first by
-/// [`walk_edge`], the galloping searches of [`search_edge`] where it gives up.
+/// [`window_edge`], where it gives up by [`walk_edge`], and where that gives up (and for the
+/// chunk's first edge) by the galloping searches of [`search_edge`].
 fn ranges_of_chunk_walk(
     v: &[Point],
     first: usize,
@@ -351,7 +352,7 @@ fn search_edge<const WELL_SCALED: bool>(
     }
 }
 
-/// Vertices of the window of [`window_edge`] (even).
+/// Vertices of the window of [`window_edge`].
 const WINDOW: usize = 8;
 
 /// The certified thresholds of [`walk_edge`] for edge direction `d`: `[D_lo, D_hi, -B, B]`
