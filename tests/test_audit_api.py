@@ -724,7 +724,7 @@ def test_counts_are_bounded_with_a_typed_error() -> None:
         lambda: ft.replay(_T, c, samples_per_step=MAX_SAMPLES_PER_STEP + 1),
         lambda: ft.replay(_T, c, laps=MAX_SAMPLES // 3 + 1, samples_per_step=2),
     ):
-        with pytest.raises(ft.errors.InvalidInputError, match="got|samples"):
+        with pytest.raises(ft.errors.InvalidInputError, match=r"got|samples"):
             call()
     assert len(ft.protocols.robust(_T, c, laps=3).steps) == 9
     assert len(ft.replay(_T, c, laps=2.0, samples_per_step=2)) == 12  # integral floats: as before

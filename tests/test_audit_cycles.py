@@ -32,7 +32,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import fingertrack as ft
-from fingertrack.testing import acute_triangles, obtuse_triangles
+from fingertrack.testing import acute_triangles, obtuse_triangles, primitive_root
 
 
 def _load_ref() -> Any:
@@ -422,11 +422,22 @@ def check_order(coords: Any, max_length: int = 9) -> list:
         assert len(E) <= max_length
         assert E[0] == min(E)
         rots = {tuple(E[i:] + E[:i]) for i in range(len(E))}
-        # powers of shorter walks are skipped (find_robust_cycles' docstring)
-        m = len(E)
-        assert not any(m % p == 0 and E == E[:p] * (m // p) for p in range(1, m))
         keys.append((frozenset(rots), c.direction))
     assert len(set(keys)) == len(keys), "a cycle reported twice"
+    # a power of a shorter walk is listed exactly when its root is, with the same slack
+    # (feasible iff the root is: docs/conventions.md, "Powers of a cycle")
+    by_key = {(tuple(c.edges), c.direction): c for c in cycles}
+    for c in cycles:
+        root = primitive_root(c.edges)
+        if root != tuple(c.edges):
+            r = by_key[(root, c.direction)]
+            assert c.slack == pytest.approx(r.slack, rel=1e-9, abs=1e-12)
+            reps = len(c.edges) // len(root)
+            assert c.rotation_per_lap == pytest.approx(reps * r.rotation_per_lap, abs=1e-9)
+    for root, d in by_key:
+        for k in range(2, max_length // len(root) + 1):
+            if primitive_root(root) == root:
+                assert (root * k, d) in by_key, ("power not listed", root, k, d)
     diam = ft.Polygon(coords).diameter
     for a, b in itertools.pairwise(cycles):
         ka = (len(a.edges), -a.slack, a.direction != "ccw", a.edges)
@@ -473,7 +484,8 @@ def test_acute_triangle_certificates(tri: Any) -> None:
     tri = np.asarray(tri, dtype=float)
     assume(abs(_cross2(tri[1] - tri[0], tri[2] - tri[0])) > 1e2)
     cycles = check_order(tri)
-    assert len(cycles) == 2 and {c.direction for c in cycles} == {"ccw", "cw"}
+    assert [len(c.edges) for c in cycles] == [3, 3, 6, 6, 9, 9]
+    assert {c.direction for c in cycles} == {"ccw", "cw"}
     for c in cycles:
         check_certificate(tri, c)
     check_replay(tri, cycles[0], laps=2, samples=5)
@@ -711,16 +723,33 @@ def test_odd_walks_equal_a_brute_force_on_lattice_polygons(pts: list) -> None:
         assert a.verdict == "rotatable"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="audit: SPEC 6 says find_robust_cycles returns *each* feasible closed walk of "
-    "length <= max_length once per (edge sequence up to rotation, direction); powers of a "
-    "shorter walk (the triangle's 6-walk (0,2,1,0,2,1), an even walk with an identity lap: "
-    "TV3's 6-periodic starts) are distinct edge sequences but are skipped (analysis.py "
-    "docstring; crates/fingertrack-core/src/cycle/search.rs canonical_and_primitive: the "
-    "Ordering::Equal arm drops periodic walks)",
-)
 def test_powers_of_a_cycle_are_reported_as_closed_walks() -> None:
+    """SPEC 6 lists each feasible closed walk once per edge sequence up to rotation: the
+    powers of TV3's 3-cycles too. The doubled walk is even with an exactly zero alternating
+    sum, so its lap is the identity and its free range is the set of 6-periodic starts,
+    |A X0| in (0, 2 x*) (FINDINGS, TV3: 2 x* = 4.98204056970); its certificate sits at the
+    midpoint x*, the root's fixed point, with the root's slack."""
     T = [(0, 0), (6, 0), (2, 5)]
-    walks = {(c.edges, c.direction) for c in ft.find_robust_cycles(T, max_length=9)}
-    assert ((0, 2, 1, 0, 2, 1), "ccw") in walks
+    cycles = ft.find_robust_cycles(T, max_length=9)
+    by = {(c.edges, c.direction): c for c in cycles}
+    assert list(by) == [
+        ((0, 2, 1), "ccw"),
+        ((0, 1, 2), "cw"),
+        ((0, 2, 1, 0, 2, 1), "ccw"),
+        ((0, 1, 2, 0, 1, 2), "cw"),
+        ((0, 2, 1) * 3, "ccw"),
+        ((0, 1, 2) * 3, "cw"),
+    ]
+    for d, root in [("ccw", (0, 2, 1)), ("cw", (0, 1, 2))]:
+        r, two, three = by[(root, d)], by[(root * 2, d)], by[(root * 3, d)]
+        assert (r.lap_map, two.lap_map, three.lap_map) == ("reflection", "identity", "reflection")
+        np.testing.assert_allclose(two.landing_distances, list(r.landing_distances) * 2)
+        np.testing.assert_allclose(three.grip_centres, np.vstack([r.grip_centres] * 3))
+        assert two.slack == pytest.approx(r.slack) and three.slack == pytest.approx(r.slack)
+        assert two.rotation_per_lap == pytest.approx(2 * math.pi)
+        lo, hi = two.free_range
+        assert hi - lo == pytest.approx(4.98204056970, abs=1e-9)
+        assert two.landing_distances[0] == pytest.approx(0.5 * (lo + hi))
+        ft.replay(T, two, laps=1)
+    lo, hi = by[((0, 1, 2, 0, 1, 2), "cw")].free_range
+    assert lo == pytest.approx(0.0, abs=1e-12) and hi == pytest.approx(4.98204056970, abs=1e-9)

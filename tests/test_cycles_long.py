@@ -45,6 +45,7 @@ import numpy as np
 import pytest
 
 import fingertrack as ft
+from fingertrack.testing import primitive_root
 
 FIXTURE = Path(__file__).parent / "fixtures" / "cycles_long.json"
 mpmath.mp.dps = 60
@@ -382,7 +383,9 @@ def simulated(certified: list[Any]) -> list[tuple[str, ft.Polygon, Any, World, l
 
 
 def test_certificates_resimulated_in_the_world_frame(simulated: list[Any]) -> None:
-    assert len(simulated) == 38
+    # 38 primitive walks and 32 powers of them (listed as walks of their own)
+    assert len(simulated) == 70
+    assert sum(primitive_root(c.edges) == tuple(c.edges) for _, _, c, _, _ in simulated) == 38
     for name, P, c, W, steps in simulated:
         tol = 1e-9 * W.diam
         m = len(c.edges)
@@ -638,10 +641,22 @@ def test_theorem_3_7_linear_system_on_tv6() -> None:
 
 def test_certificates_satisfy_theorem_3_7_exactly(certified: list[Any]) -> None:
     n_exact = n_even = 0
+    roots = {(name, c.edges, c.direction): c for name, _, c in certified}
     for name, P, c in certified:
-        geo = ExactGeometry(P.vertices)
         edges = list(c.edges)
         m = len(edges)
+        root = primitive_root(edges)
+        if len(root) < m:
+            # a power: the root's certificate repeated (the root is checked below); its
+            # alternating sum is structurally 0 and its midpoint is the root's start
+            r = roots[(name, root, c.direction)]
+            reps = m // len(root)
+            np.testing.assert_allclose(c.landing_distances, list(r.landing_distances) * reps)
+            np.testing.assert_allclose(c.apexes, np.vstack([r.apexes] * reps))
+            assert c.slack == pytest.approx(r.slack, rel=1e-12)
+            assert c.lap_map == ("identity" if m % 2 == 0 else "reflection")
+            continue
+        geo = ExactGeometry(P.vertices)
         th = theorem_3_7(geo, edges)
         for k in range(m):
             np.testing.assert_allclose(
@@ -874,12 +889,29 @@ def walk_margin(W: World, edges: list[int]) -> float | None:
         return margin(b / (1 - slope))
     if abs(b) > 1e-9 * W.diam:
         return None
-    return max(margin(r) for r in np.linspace(0, 2 * W.diam, 401)[1:])
+    starts = list(np.linspace(0, 2 * W.diam, 401)[1:])
+    root = primitive_root(edges)
+    if len(root) < m:
+        # a power of a shorter walk (listed as a walk of its own): its lap is the root's lap
+        # repeated, so the root's periodic start is a periodic start of it too
+        p = len(root)
+
+        def part(r0: float) -> float:
+            r = r0
+            for k in range(p):
+                land = apex[k] + r * rays[k][1]
+                r = float((land - apex[(k + 1) % m]) @ rays[(k + 1) % m][0])
+            return r
+
+        b1, s1 = part(0.0), part(1.0) - part(0.0)
+        if s1 < 0:
+            starts.append(b1 / (1 - s1))
+    return max(margin(r) for r in starts)
 
 
 def closed_walks(G: nx.DiGraph, max_length: int) -> list[tuple[int, ...]]:
     """Closed walks of the step graph as edge sequences, smallest edge first, canonical
-    rotation, primitive (not a power of a shorter walk)."""
+    rotation (powers of shorter walks included, as find_robust_cycles lists them)."""
     out = set()
 
     def rec(path: list[tuple[int, int]]) -> None:
@@ -888,8 +920,7 @@ def closed_walks(G: nx.DiGraph, max_length: int) -> list[tuple[int, ...]]:
             m = len(seq)
             # canonical rotation: the smallest edge first (lexicographically least)
             rots = [seq[r:] + seq[:r] for r in range(m)]
-            primitive = all(rots[q] != seq for q in range(1, m))
-            if primitive and seq == min(rots):
+            if seq == min(rots):
                 out.add(seq)
         if len(path) == max_length:
             return
@@ -1027,10 +1058,11 @@ def test_fixture_polygons_against_brute_force_walks(fixture: dict[str, Any]) -> 
     for name, rec in fixture.items():
         c = _brute_force_check(ft.Polygon(rec["vertices"]))
         seen[name] = c["feasible"]
-    # m <= 6 here: the pinwheel's 5-cycle, the 3-cycles and the tangential 6-walks
+    # m <= 6 here: the pinwheel's 5-cycle, the 3-cycles, the tangential 6-walks, and the
+    # 3-cycles run twice (powers, walks of their own)
     assert seen["pinwheel5"] == 1 and seen["pinwheel5_mirrored"] == 1
-    assert seen["tangential_quad"] == 6 and seen["dented_tangential_hexagon"] == 6
-    assert seen["two_triangle_quad"] == 4
+    assert seen["tangential_quad"] == 6 + 4 and seen["dented_tangential_hexagon"] == 6 + 4
+    assert seen["two_triangle_quad"] == 4 + 4
 
 
 def _exact_verdict(P: ft.Polygon, edges: list[int]) -> float | None:
@@ -1191,7 +1223,10 @@ def test_identity_laps_need_an_exactly_zero_alternating_sum() -> None:
     seen = {True: 0, False: 0}
     for div in [*range(3, 40), 2.0, 4.0, 0.125, 1024.0]:
         P = ft.Polygon(base / div)
-        lengths = [len(c.edges) for c in ft.find_robust_cycles(P, max_length=9)]
+        cycles = ft.find_robust_cycles(P, max_length=9)
+        # the primitive walks (the powers of the 3-walks are listed too: 4 6-walks, 4 9-walks)
+        lengths = [len(c.edges) for c in cycles if primitive_root(c.edges) == tuple(c.edges)]
+        assert sum(primitive_root(c.edges) != tuple(c.edges) for c in cycles) == 8
         assert lengths.count(3) == 4 and lengths.count(9) == 4, (div, lengths)
         geo = ExactGeometry(P.vertices)
         alt = theorem_3_7(geo, [0, 3, 2, 1, 3, 2])["alternating_sum"]

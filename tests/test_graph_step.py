@@ -66,9 +66,22 @@ def test_acute_triangle_cycle_at_incircle_touch_points(t: np.ndarray) -> None:
     assert c.slack > 0
     assert c.apexes.shape == (3, 2) and c.margins.shape == (3, 4)
     assert not c.grip_centres.flags.writeable
-    # both senses exist, ccw first
+    # both senses exist, ccw first, then their powers (closed walks of their own)
     cycles = ft.find_robust_cycles(P)
-    assert [x.direction for x in cycles] == ["ccw", "cw"]
+    assert [(len(x), x.direction) for x in cycles] == [
+        (3, "ccw"),
+        (3, "cw"),
+        (6, "ccw"),
+        (6, "cw"),
+        (9, "ccw"),
+        (9, "cw"),
+    ]
+    assert [x.edges for x in cycles[2:]] == [
+        c.edges * 2,
+        cycles[1].edges * 2,
+        c.edges * 3,
+        cycles[1].edges * 3,
+    ]
     a = ft.analyze(P)
     assert a.verdict == "rotatable" and a.reason == "cycle_found"
     assert a.cycle is not None and a.cycle.edges == c.edges

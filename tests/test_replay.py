@@ -310,5 +310,5 @@ def test_every_certified_cycle_replays(coords: Any) -> None:
         assert cycles == []  # obtuse and right triangles have no robust cycle
     for cyc in cycles:
         check_cycle_replay(P, cyc, laps=2, k=5)
-        if P.n == 3:
-            assert cyc.rotation_per_lap == pytest.approx(math.pi, abs=1e-12)
+        if P.n == 3:  # a 3-cycle turns by pi per lap, its k-th power by k pi
+            assert cyc.rotation_per_lap == pytest.approx(len(cyc) // 3 * math.pi, abs=1e-12)

@@ -311,7 +311,8 @@ def find_robust_cycles(
     """Every feasible closed walk of the step graph of length at most `max_length` (SPEC 6).
 
     Each walk appears once per (edge sequence up to rotation, direction), rotated so that
-    its smallest edge comes first; powers of shorter walks are skipped. Sorted by length,
+    its smallest edge comes first; a power of a shorter walk (a 3-cycle run twice) is a
+    closed walk of its own, listed when its root is (docs/conventions.md). Sorted by length,
     then by decreasing slack, ccw before cw, then by edges. Feasibility is decided exactly.
 
     Parameters

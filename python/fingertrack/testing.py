@@ -35,11 +35,30 @@ __all__ = [
     "convex_polygons",
     "lattice_convex_polygons",
     "obtuse_triangles",
+    "primitive_root",
     "simple_polygons",
     "triangles",
 ]
 
 Coords = NDArray[np.float64]
+
+
+def primitive_root(edges: Any) -> tuple[int, ...]:
+    """The shortest walk whose power is `edges` (itself when `edges` is primitive).
+
+    ``find_robust_cycles`` lists a power of a feasible cycle (the triangle's 6-walk
+    ``(0, 2, 1, 0, 2, 1)``) as a closed walk of its own (docs/conventions.md, "Powers of a
+    cycle"); checks that speak of primitive walks only filter with this.
+
+    >>> primitive_root((0, 2, 1, 0, 2, 1)), primitive_root([0, 2, 0, 3])
+    ((0, 2, 1), (0, 2, 0, 3))
+    """
+    e = tuple(int(x) for x in edges)
+    m = len(e)
+    for p in range(1, m):
+        if m % p == 0 and e == e[:p] * (m // p):
+            return e[:p]
+    return e
 
 
 def _orient(a: tuple[int, int], b: tuple[int, int], c: tuple[int, int]) -> int:

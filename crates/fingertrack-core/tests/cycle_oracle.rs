@@ -280,7 +280,7 @@ fn all_walks(p: &Polygon, maxlen: usize) -> Vec<Vec<usize>> {
         if m >= 3 && fingertrack_core::wedge::strict_pairable(p, seq[m - 1], seq[0]) {
             let canonical = (1..m).all(|r| {
                 let rot: Vec<usize> = seq[r..].iter().chain(seq[..r].iter()).cloned().collect();
-                rot > *seq
+                rot >= *seq
             });
             if canonical {
                 out.push(seq.clone());
@@ -362,13 +362,10 @@ fn search_equals_brute_force_enumeration() {
         assert!(s.complete());
         let mut got: Vec<Vec<usize>> = s.cycles.iter().map(|c| c.edges.clone()).collect();
         got.sort();
+        // every feasible closed walk, powers of shorter walks included (SPEC 6: once per
+        // edge sequence up to rotation)
         let want: Vec<Vec<usize>> = all_walks(&p, 6)
             .into_iter()
-            .filter(|w| {
-                // primitive walks only
-                let m = w.len();
-                (1..m).all(|q| m % q != 0 || (0..m).any(|i| w[i] != w[(i + q) % m]))
-            })
             .filter(|w| check_walk(&p, w).unwrap().is_feasible())
             .collect();
         assert_eq!(got, want, "{v:?}");
@@ -434,7 +431,13 @@ fn acute_triangles_rotate_at_the_incircle_touch_points_obtuse_and_right_never() 
             continue;
         }
         acute += 1;
-        assert_eq!(cycles.len(), 2, "{v:?}");
+        // the two 3-cycles, then their powers (run twice, three times) as walks of their own
+        assert_eq!(cycles.len(), 6, "{v:?}");
+        for (k, c) in cycles.iter().enumerate().skip(2) {
+            let root = &cycles[k % 2].edges;
+            assert_eq!(c.edges, root.repeat(k / 2 + 1), "{v:?}");
+            assert_eq!(c.direction, cycles[k % 2].direction);
+        }
         let (a, b, c) = (w[0], w[1], w[2]);
         let (la, lb, lc) = (norm(sub(b, c)), norm(sub(c, a)), norm(sub(a, b)));
         let s = 0.5 * (la + lb + lc);
@@ -454,18 +457,27 @@ fn acute_triangles_rotate_at_the_incircle_touch_points_obtuse_and_right_never() 
             (vec![0, 1, 2], Direction::Cw)
         );
         for cyc in &cycles {
-            assert!((cyc.rotation_per_lap - PI).abs() < 1e-12);
-            assert_eq!(cyc.lap, LapMap::Reflection);
-            assert_eq!(cyc.fingers, 3);
+            // a 3-cycle turns by pi; its power run r times by r pi (identity lap for r = 2)
+            let r = cyc.len() / 3;
+            assert!((cyc.rotation_per_lap - r as f64 * PI).abs() < 1e-12);
+            let lap = if r == 2 {
+                LapMap::Identity
+            } else {
+                LapMap::Reflection
+            };
+            assert_eq!(cyc.lap, lap);
             for (k, &e) in cyc.edges.iter().enumerate() {
                 let g = [cyc.grip_centres[k].x, cyc.grip_centres[k].y];
                 assert!(norm(sub(g, touch[e])) < 1e-9 * (1.0 + s), "{v:?} {e}");
             }
             verify_certificate(&p, cyc);
-            // 3 fingers: the released finger (on E_k) is the next tracker, on the same edge
-            for st in &cyc.schedule {
-                assert_eq!(st.place.finger, st.release);
-                assert_eq!(st.place.edge, st.fixed[0].edge);
+            if r == 1 {
+                // 3 fingers: the released finger (on E_k) is the next tracker, on its edge
+                assert_eq!(cyc.fingers, 3);
+                for st in &cyc.schedule {
+                    assert_eq!(st.place.finger, st.release);
+                    assert_eq!(st.place.edge, st.fixed[0].edge);
+                }
             }
         }
     }

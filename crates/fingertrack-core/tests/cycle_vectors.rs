@@ -99,9 +99,10 @@ fn tv4_hexagons_cycle_0_4_2() {
             .find(|q| q.direction == Direction::Cw)
             .unwrap();
         assert_eq!(cw.edges, vec![0, 2, 4]);
+        // the two 3-cycles, then their powers (run twice, three times: walks of their own)
         assert_eq!(
-            cycles.len(),
-            2,
+            cycles.iter().map(|q| q.len()).collect::<Vec<_>>(),
+            [3, 3, 6, 6, 9, 9],
             "{name}: {:?}",
             cycles.iter().map(|q| &q.edges).collect::<Vec<_>>()
         );
@@ -215,7 +216,11 @@ fn spec5_exact_tie_quadrilateral() {
     // Integer version: slack exactly 0 in the apex-A step, still feasible (closed ends).
     let q = Polygon::new(&[[45.0, 0.0], [150.0, 0.0], [75.0, 100.0], [27.0, 36.0]]).unwrap();
     let cycles = find_robust_cycles(&q, 9).unwrap();
-    assert_eq!(cycles.len(), 2);
+    // two 3-cycles and their powers (run twice, three times), which keep the zero slack
+    assert_eq!(cycles.len(), 6);
+    assert!(cycles[2..]
+        .iter()
+        .all(|q| q.slack.value == 0.0 && q.len() % 3 == 0));
     let c = &cycles[0];
     assert_eq!(
         (c.edges.clone(), c.direction),

@@ -132,7 +132,8 @@ pub struct SearchStats {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CycleSearch {
     /// Every feasible closed walk found (SPEC 6 order: length, decreasing slack, ccw before
-    /// cw, edges), each once, powers of shorter walks skipped.
+    /// cw, edges), each once per edge sequence up to rotation (powers of shorter walks
+    /// included: feasible exactly when their roots are).
     pub cycles: Vec<RobustCycle>,
     /// A proof of non-rotatability, if one was found (then `cycles` is empty).
     pub proof: Proof,
@@ -765,19 +766,16 @@ fn hull_exact(ctx: &Ctx, cur: ExactZ, add: (Bound, Bound)) -> Option<ExactZ> {
     Some(Some((l, h)))
 }
 
-/// Canonical rotation check: is `edges` its own lexicographically smallest rotation, and not
-/// a power of a shorter walk?
-fn canonical_and_primitive(edges: &[usize]) -> bool {
+/// Canonical rotation check: is `edges` its own lexicographically smallest rotation? A power
+/// of a shorter walk (`(0, 2, 1, 0, 2, 1)`) is canonical when its root is: it is a closed walk
+/// of its own (SPEC 6 lists each feasible closed walk once per edge sequence up to rotation),
+/// feasible exactly when its root is (docs/conventions.md, "Powers of a cycle").
+fn canonical(edges: &[usize]) -> bool {
     let m = edges.len();
-    for r in 1..m {
+    (1..m).all(|r| {
         let rotated = edges[r..].iter().chain(edges[..r].iter());
-        match rotated.cmp(edges.iter()) {
-            std::cmp::Ordering::Less => return false,
-            std::cmp::Ordering::Equal => return false, // periodic: a power
-            std::cmp::Ordering::Greater => {}
-        }
-    }
-    true
+        rotated.cmp(edges.iter()) != std::cmp::Ordering::Less
+    })
 }
 
 /// Outer f64 state of a walk prefix: `rho_t = s rho_0 + c` with `c` enclosed, and an outer
@@ -892,7 +890,11 @@ struct Frame {
 /// use fingertrack_core::{Polygon, cycle::{search_cycles, SearchOptions, Proof}};
 /// let t = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [2.0, 5.0]]).unwrap();
 /// let s = search_cycles(&t, &SearchOptions::default()).unwrap();
-/// assert_eq!(s.cycles.len(), 2); // [0, 2, 1] ccw and [0, 1, 2] cw
+/// // [0, 2, 1] ccw and [0, 1, 2] cw, then both run twice and three times (SPEC 6 lists
+/// // each closed walk; a power is feasible exactly when its root is)
+/// let lengths: Vec<usize> = s.cycles.iter().map(|c| c.len()).collect();
+/// assert_eq!(lengths, [3, 3, 6, 6, 9, 9]);
+/// assert_eq!(s.cycles[2].edges, [0, 2, 1, 0, 2, 1]);
 /// assert!(s.complete());
 /// let obtuse = Polygon::new(&[[0.0, 0.0], [6.0, 0.0], [-1.0, 1.0]]).unwrap();
 /// assert_eq!(search_cycles(&obtuse, &SearchOptions::default()).unwrap().proof, Proof::AcyclicStepGraph);
@@ -1119,7 +1121,7 @@ fn dfs(
                 continue;
             };
             let theta_sum = theta_after;
-            if close_ok && moved.may_close() && canonical_and_primitive(&path) {
+            if close_ok && moved.may_close() && canonical(&path) {
                 // a candidate: decide it exactly (and build its certificate)
                 res.stats.walks_closed += 1;
                 node_path.clear();
@@ -1157,8 +1159,9 @@ fn moved_within(st: &OuterState, z: &Z) -> Option<OuterState> {
 }
 
 /// Every feasible closed walk of length at most `max_length` (SPEC 6), each once per edge
-/// sequence up to rotation (rotated so that its smallest edge comes first), powers of
-/// shorter walks skipped, sorted by length, decreasing slack, ccw before cw, then edges.
+/// sequence up to rotation (rotated so that its smallest edge comes first; a power of a
+/// shorter walk is a walk of its own), sorted by length, decreasing slack, ccw before cw,
+/// then edges.
 ///
 /// Uses [`DEFAULT_SEARCH_BUDGET`]; [`search_cycles`] reports whether the list is complete.
 ///
@@ -1203,11 +1206,12 @@ mod tests {
 
     #[test]
     fn canonical_rotation_and_powers() {
-        assert!(canonical_and_primitive(&[0, 4, 2]));
-        assert!(!canonical_and_primitive(&[4, 2, 0]));
-        assert!(!canonical_and_primitive(&[0, 2, 1, 0, 2, 1]));
-        assert!(canonical_and_primitive(&[0, 2, 0, 3]));
-        assert!(!canonical_and_primitive(&[0, 3, 0, 2]));
+        assert!(canonical(&[0, 4, 2]));
+        assert!(!canonical(&[4, 2, 0]));
+        assert!(canonical(&[0, 2, 1, 0, 2, 1])); // a power, listed as a walk of its own
+        assert!(!canonical(&[2, 1, 0, 2, 1, 0]));
+        assert!(canonical(&[0, 2, 0, 3]));
+        assert!(!canonical(&[0, 3, 0, 2]));
     }
 
     /// Small lattice polygons with ties: convex hulls of random points of a small grid
