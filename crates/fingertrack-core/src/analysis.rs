@@ -202,7 +202,9 @@ pub struct Analysis {
     pub n_pairs: usize,
     /// Step graph nodes (ordered strict pairs).
     pub n_nodes: usize,
-    /// Step graph arcs.
+    /// Step graph arcs when `cost.compat_checked`; otherwise (an acyclic proof from the
+    /// same-sense continuations alone) the continuations, of which the arcs are a subset
+    /// (the Python `Analysis.n_arcs` then counts the arcs on first access).
     pub n_arcs: usize,
     /// The search's sizes and real cost (nodes expanded, exact fallbacks, fixed-point
     /// updates).
