@@ -232,6 +232,8 @@ pub fn analyze(p: &Polygon, opts: &AnalysisOptions) -> Result<Analysis> {
     let sopts = SearchOptions {
         max_length: opts.max_length,
         budget: opts.budget,
+        // powers never come first and are feasible exactly when their roots are
+        powers: false,
         ..SearchOptions::default()
     };
     // (a polygon far from scale 1 is analysed on its exactly rescaled copy, see [`rescaled`])

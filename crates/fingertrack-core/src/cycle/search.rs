@@ -67,6 +67,10 @@ pub struct SearchOptions {
     pub prune_convex_lengths: bool,
     /// Work budget of each exact sign ([`crate::numeric::radical::DEFAULT_WORK_BUDGET`]).
     pub exact_budget: u64,
+    /// List powers of shorter walks (a 3-cycle run twice) as walks of their own (SPEC 6,
+    /// the default). `analyze` turns it off: a power is feasible exactly when its root is
+    /// and comes after it in SPEC order, so it never changes a verdict or the first cycle.
+    pub powers: bool,
 }
 
 impl Default for SearchOptions {
@@ -76,6 +80,7 @@ impl Default for SearchOptions {
             budget: None,
             prune_convex_lengths: true,
             exact_budget: crate::numeric::radical::DEFAULT_WORK_BUDGET,
+            powers: true,
         }
     }
 }
@@ -770,11 +775,16 @@ fn hull_exact(ctx: &Ctx, cur: ExactZ, add: (Bound, Bound)) -> Option<ExactZ> {
 /// of a shorter walk (`(0, 2, 1, 0, 2, 1)`) is canonical when its root is: it is a closed walk
 /// of its own (SPEC 6 lists each feasible closed walk once per edge sequence up to rotation),
 /// feasible exactly when its root is (docs/conventions.md, "Powers of a cycle").
-fn canonical(edges: &[usize]) -> bool {
+/// With `powers` false, a power is not canonical either.
+fn canonical(edges: &[usize], powers: bool) -> bool {
     let m = edges.len();
     (1..m).all(|r| {
         let rotated = edges[r..].iter().chain(edges[..r].iter());
-        rotated.cmp(edges.iter()) != std::cmp::Ordering::Less
+        match rotated.cmp(edges.iter()) {
+            std::cmp::Ordering::Less => false,
+            std::cmp::Ordering::Equal => powers,
+            std::cmp::Ordering::Greater => true,
+        }
     })
 }
 
@@ -1121,7 +1131,7 @@ fn dfs(
                 continue;
             };
             let theta_sum = theta_after;
-            if close_ok && moved.may_close() && canonical(&path) {
+            if close_ok && moved.may_close() && canonical(&path, opts.powers) {
                 // a candidate: decide it exactly (and build its certificate)
                 res.stats.walks_closed += 1;
                 node_path.clear();
@@ -1206,12 +1216,15 @@ mod tests {
 
     #[test]
     fn canonical_rotation_and_powers() {
-        assert!(canonical(&[0, 4, 2]));
-        assert!(!canonical(&[4, 2, 0]));
-        assert!(canonical(&[0, 2, 1, 0, 2, 1])); // a power, listed as a walk of its own
-        assert!(!canonical(&[2, 1, 0, 2, 1, 0]));
-        assert!(canonical(&[0, 2, 0, 3]));
-        assert!(!canonical(&[0, 3, 0, 2]));
+        for powers in [true, false] {
+            assert!(canonical(&[0, 4, 2], powers));
+            assert!(!canonical(&[4, 2, 0], powers));
+            // a power, listed as a walk of its own unless powers are off
+            assert_eq!(canonical(&[0, 2, 1, 0, 2, 1], powers), powers);
+            assert!(!canonical(&[2, 1, 0, 2, 1, 0], powers));
+            assert!(canonical(&[0, 2, 0, 3], powers));
+            assert!(!canonical(&[0, 3, 0, 2], powers));
+        }
     }
 
     /// Small lattice polygons with ties: convex hulls of random points of a small grid
