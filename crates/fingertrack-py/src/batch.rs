@@ -22,9 +22,6 @@ const INTERNAL_ERROR_CODE: u8 = 10;
 /// Largest number of worker threads (as `fingertrack.analysis.MAX_WORKERS`).
 const MAX_WORKERS: i64 = 4096;
 
-/// Rings per rayon task at least (the per-task overhead is comparable to a small ring).
-const MIN_RINGS_PER_TASK: usize = 64;
-
 /// One analysed ring.
 struct Row {
     n: i64,
@@ -49,6 +46,111 @@ fn error_row(code: u8, class: &'static str, message: String) -> Row {
         slack: f64::NAN,
         n_pairs: -1,
         error: Some((code, class, message)),
+    }
+}
+
+/// Rings per work item at most: each item fills its own columns (cache-friendly, no
+/// per-ring row objects to gather afterwards), concatenated in order at the end.
+const RINGS_PER_CHUNK: usize = 4096;
+
+/// Vertices per work item at most (so that a batch of large rings still spreads over the
+/// workers); a ring counts as [`RING_COST`] vertices more than it has.
+const VERTICES_PER_CHUNK: usize = 1 << 15;
+
+/// The fixed cost of a ring, in vertices, when rings are grouped into work items.
+const RING_COST: usize = 8;
+
+/// Ring indices where the work items start, and `rings` at the end: at most
+/// [`RINGS_PER_CHUNK`] rings and about [`VERTICES_PER_CHUNK`] vertices each (one ring at least).
+fn chunk_bounds(off: &[usize]) -> Vec<usize> {
+    let rings = off.len() - 1;
+    let mut bounds = vec![0];
+    let (mut count, mut work) = (0usize, 0usize);
+    for r in 0..rings {
+        count += 1;
+        work += off[r + 1] - off[r] + RING_COST;
+        if count == RINGS_PER_CHUNK || work >= VERTICES_PER_CHUNK {
+            bounds.push(r + 1);
+            (count, work) = (0, 0);
+        }
+    }
+    if count > 0 {
+        bounds.push(rings);
+    }
+    bounds
+}
+
+/// The result columns of a run of consecutive rings (`cycle_offsets` relative to the run).
+struct Columns {
+    n: Vec<i64>,
+    convex: Vec<bool>,
+    seconds: Vec<f64>,
+    verdict: Vec<u8>,
+    cycle_offsets: Vec<i64>,
+    cycle_edges: Vec<i64>,
+    rotation: Vec<f64>,
+    slack: Vec<f64>,
+    n_pairs: Vec<i64>,
+    code: Vec<u8>,
+    /// `(ring index, class name, message)` of the rings that failed.
+    errors: Vec<(usize, &'static str, String)>,
+}
+
+impl Columns {
+    fn with_capacity(k: usize) -> Columns {
+        let mut cycle_offsets = Vec::with_capacity(k + 1);
+        cycle_offsets.push(0);
+        Columns {
+            n: Vec::with_capacity(k),
+            convex: Vec::with_capacity(k),
+            seconds: Vec::with_capacity(k),
+            verdict: Vec::with_capacity(k),
+            cycle_offsets,
+            cycle_edges: Vec::new(),
+            rotation: Vec::with_capacity(k),
+            slack: Vec::with_capacity(k),
+            n_pairs: Vec::with_capacity(k),
+            code: Vec::with_capacity(k),
+            errors: Vec::new(),
+        }
+    }
+
+    /// Appends ring `r`'s row.
+    fn push(&mut self, r: usize, row: Row) {
+        self.n.push(row.n);
+        self.convex.push(row.convex);
+        self.seconds.push(row.seconds);
+        self.verdict.push(row.verdict);
+        self.cycle_edges.extend(row.cycle.iter().map(|&e| e as i64));
+        self.cycle_offsets.push(self.cycle_edges.len() as i64);
+        self.rotation.push(row.rotation_per_lap);
+        self.slack.push(row.slack);
+        self.n_pairs.push(row.n_pairs);
+        self.code.push(row.error.as_ref().map_or(0, |e| e.0));
+        if let Some((_, class, msg)) = row.error {
+            self.errors.push((r, class, msg));
+        }
+    }
+
+    /// The columns of consecutive runs, in order.
+    fn concat(parts: Vec<Columns>, rings: usize) -> Columns {
+        let mut all = Columns::with_capacity(rings);
+        for part in parts {
+            let base = *all.cycle_offsets.last().unwrap_or(&0);
+            all.n.extend(part.n);
+            all.convex.extend(part.convex);
+            all.seconds.extend(part.seconds);
+            all.verdict.extend(part.verdict);
+            all.cycle_offsets
+                .extend(part.cycle_offsets[1..].iter().map(|&o| base + o));
+            all.cycle_edges.extend(part.cycle_edges);
+            all.rotation.extend(part.rotation);
+            all.slack.extend(part.slack);
+            all.n_pairs.extend(part.n_pairs);
+            all.code.extend(part.code);
+            all.errors.extend(part.errors);
+        }
+        all
     }
 }
 
@@ -151,58 +253,44 @@ fn analyze_batch<'py>(
         };
         let opts = AnalysisOptions { max_length, budget };
         let rings = off.len() - 1;
-        let rows: Vec<Row> = py.detach(|| -> PyResult<Vec<Row>> {
-            let work = || -> Vec<Row> {
-                // rings are small: chunks of them per task, not one task per ring
-                (0..rings)
-                    .into_par_iter()
-                    .with_min_len(MIN_RINGS_PER_TASK)
-                    .map_init(Instant::now, |last, r| {
-                        analyse_ring(&xy[off[r]..off[r + 1]], &opts, last)
-                    })
-                    .collect()
-            };
+        let bounds = chunk_bounds(&off);
+        let chunk = |c: usize| -> Columns {
+            let range = bounds[c]..bounds[c + 1];
+            let mut cols = Columns::with_capacity(range.len());
+            let mut last = Instant::now();
+            for r in range {
+                cols.push(r, analyse_ring(&xy[off[r]..off[r + 1]], &opts, &mut last));
+            }
+            cols
+        };
+        let chunks = bounds.len() - 1;
+        let parts: Vec<Columns> = py.detach(|| -> PyResult<Vec<Columns>> {
             match workers {
-                Some(1) => {
-                    let mut last = Instant::now();
-                    Ok((0..rings)
-                        .map(|r| analyse_ring(&xy[off[r]..off[r + 1]], &opts, &mut last))
-                        .collect())
-                }
+                Some(1) => Ok((0..chunks).map(chunk).collect()),
                 Some(w) => {
                     let pool = rayon::ThreadPoolBuilder::new()
                         .num_threads(w)
                         .build()
                         .map_err(|e| invalid_input(format!("cannot start {w} workers: {e}")))?;
-                    Ok(pool.install(work))
+                    Ok(pool.install(|| (0..chunks).into_par_iter().map(chunk).collect()))
                 }
-                None => Ok(work()),
+                None => Ok((0..chunks).into_par_iter().map(chunk).collect()),
             }
         })?;
+        let Columns {
+            n,
+            convex,
+            seconds,
+            verdict,
+            cycle_offsets,
+            cycle_edges,
+            rotation,
+            slack,
+            n_pairs,
+            code,
+            errors,
+        } = Columns::concat(parts, rings);
         let d = PyDict::new(py);
-        let mut cycle_offsets: Vec<i64> = Vec::with_capacity(rings + 1);
-        let mut cycle_edges: Vec<i64> = Vec::new();
-        cycle_offsets.push(0);
-        for row in &rows {
-            cycle_edges.extend(row.cycle.iter().map(|&e| e as i64));
-            cycle_offsets.push(cycle_edges.len() as i64);
-        }
-        let n: Vec<i64> = rows.iter().map(|r| r.n).collect();
-        let convex: Vec<bool> = rows.iter().map(|r| r.convex).collect();
-        let seconds: Vec<f64> = rows.iter().map(|r| r.seconds).collect();
-        let verdict: Vec<u8> = rows.iter().map(|r| r.verdict).collect();
-        let rotation: Vec<f64> = rows.iter().map(|r| r.rotation_per_lap).collect();
-        let slack: Vec<f64> = rows.iter().map(|r| r.slack).collect();
-        let n_pairs: Vec<i64> = rows.iter().map(|r| r.n_pairs).collect();
-        let code: Vec<u8> = rows
-            .iter()
-            .map(|r| r.error.as_ref().map_or(0, |e| e.0))
-            .collect();
-        let errors: Vec<(usize, &'static str, String)> = rows
-            .into_iter()
-            .enumerate()
-            .filter_map(|(k, r)| r.error.map(|(_, class, msg)| (k, class, msg)))
-            .collect();
         d.set_item(intern!(py, "n"), PyArray1::from_vec(py, n))?;
         d.set_item(intern!(py, "convex"), PyArray1::from_vec(py, convex))?;
         d.set_item(intern!(py, "seconds"), PyArray1::from_vec(py, seconds))?;
