@@ -34,9 +34,9 @@ pub fn orient(a: &Point, b: &Point, c: &Point) -> i8 {
 }
 
 /// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
-const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+pub(crate) const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
 /// Below this sum of product magnitudes the static bound is not used (underflow).
-const STATIC_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
+pub(crate) const STATIC_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
 
 /// Does Shewchuk's static bound certify the sign of `s = p1 ± p2`, two rounded products of
 /// rounded differences of floats, with `mag = |p1| + |p2|`? (False for NaN, infinities and

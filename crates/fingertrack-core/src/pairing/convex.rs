@@ -37,6 +37,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
+use crate::predicates::CCW_ERRBOUND_A;
 use rayon::prelude::*;
 
 /// Stripped band ranges of every edge: edge `i`'s non-neighbour band edges are
@@ -146,9 +147,6 @@ fn edge_dot_sign<const WELL_SCALED: bool>(
     }
     exact_dot_sign(a, b, o, w)
 }
-
-/// Shewchuk's `ccwerrboundA`: `(3 + 16 eps) eps`, `eps = 2^-53`.
-const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
 
 /// The exact fallback, kept out of the search loops.
 #[cold]

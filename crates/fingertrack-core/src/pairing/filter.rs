@@ -249,7 +249,14 @@ const SAME_RAY_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-90
 /// `u^2`, below the `40u` bound by a margin far above any underflow error once the bound is
 /// at least `2^-900`.
 #[inline(always)]
-fn same_ray_static(lilj: f64, root: f64, dot: f64, dd: f64, f: f64, fm: f64) -> Option<i8> {
+pub(super) fn same_ray_static(
+    lilj: f64,
+    root: f64,
+    dot: f64,
+    dd: f64,
+    f: f64,
+    fm: f64,
+) -> Option<i8> {
     let v = lilj + dot.abs() * root - f.abs() * dd;
     let bound = 40.0 * U * (lilj + fm * root);
     if !(v.is_finite() && bound.is_finite() && bound >= SAME_RAY_MIN_MAGNITUDE) {

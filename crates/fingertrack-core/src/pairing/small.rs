@@ -16,7 +16,7 @@
 use super::filter;
 use crate::geometry::Point;
 use crate::polygon::Polygon;
-use crate::predicates::static_bound_decides;
+use crate::predicates::{static_bound_decides, CCW_ERRBOUND_A, STATIC_MIN_MAGNITUDE};
 
 /// Largest number of edges handled here (beyond it the band ranges are cheaper).
 pub(super) const SMALL_N: usize = 24;
@@ -129,35 +129,6 @@ fn decides_branchless(s: f64, mag: f64) -> bool {
     (s.abs() > CCW_ERRBOUND_A * mag) & (mag >= STATIC_MIN_MAGNITUDE)
 }
 
-/// Shewchuk's `ccwerrboundA` (as `crate::predicates`).
-const CCW_ERRBOUND_A: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
-/// The smallest magnitude the static bound is used for (as `crate::predicates`).
-const STATIC_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
-
-/// The unit roundoff `u = 2^-53`.
-const U: f64 = f64::EPSILON / 2.0;
-/// Below this magnitude the static bound is not used (underflow), as in `filter`.
-const SAME_RAY_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
-
-/// A copy of `filter::same_ray_static` (the same operations and bound; see its proof
-/// there): the sign of `V = L_x L_y + |dot| sqrt(L_x L_y) - |F_x| |D|` when
-/// `|V| > 40 u (L_x L_y + F_m sqrt(L_x L_y))`, None otherwise.
-#[inline(always)]
-fn same_ray_static(lilj: f64, root: f64, dot: f64, dd: f64, f: f64, fm: f64) -> Option<i8> {
-    let v = lilj + dot.abs() * root - f.abs() * dd;
-    let bound = 40.0 * U * (lilj + fm * root);
-    if !(v.is_finite() && bound.is_finite() && bound >= SAME_RAY_MIN_MAGNITUDE) {
-        return None;
-    }
-    if v > bound {
-        Some(1)
-    } else if -v > bound {
-        Some(-1)
-    } else {
-        None
-    }
-}
-
 /// The last step of the strict rule (both same-ray conditions) by the static stage of
 /// `filter`'s same-ray test, for edges `a b` and `c d` with far ends `fi`, `fj` along
 /// their rays: `Some(answer)` when both signs are certified or one is certified negative
@@ -180,7 +151,7 @@ fn same_ray_static_pair(
     let lilj = li * lj;
     let root = lilj.sqrt();
     let (ex, ey) = (c.x - fi.x, c.y - fi.y);
-    let si = same_ray_static(
+    let si = filter::same_ray_static(
         lilj,
         root,
         dot,
@@ -192,7 +163,7 @@ fn same_ray_static_pair(
         return Some(false);
     }
     let (ex, ey) = (a.x - fj.x, a.y - fj.y);
-    let sj = same_ray_static(
+    let sj = filter::same_ray_static(
         lilj,
         root,
         dot,
