@@ -945,10 +945,10 @@ pub(crate) fn step_set_enc(ctx: &Ctx, nd: &NodeData, k: usize) -> Option<(f64, f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numeric::Rational;
     use crate::cycle::quantity::{coeff, sq_len};
     use crate::numeric::radical::RadicalSum;
     use crate::numeric::rational_from_f64;
+    use crate::numeric::Rational;
 
     /// The counting-sort path of `ordered_pairs` equals sorting and deduplicating, on
     /// random sets of pairs; unsorted, repeated or large inputs take the sorting path.
