@@ -11,9 +11,11 @@ one with ``HYPOTHESIS_PROFILE=thorough pytest``.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import json
 import os
 import pkgutil
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +37,16 @@ settings.register_profile(
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 FIXTURES = Path(__file__).parent / "fixtures"
+
+# the audit's exact references (tests/test_audit_ref.py), one module shared by the audit tests
+# (importlib mode puts no test directory on sys.path): `import_module("fingertrack_audit_ref")`
+_ref_spec = importlib.util.spec_from_file_location(
+    "fingertrack_audit_ref", Path(__file__).with_name("test_audit_ref.py")
+)
+assert _ref_spec is not None and _ref_spec.loader is not None
+_ref = importlib.util.module_from_spec(_ref_spec)
+sys.modules["fingertrack_audit_ref"] = _ref
+_ref_spec.loader.exec_module(_ref)
 
 
 @pytest.fixture(scope="session")

@@ -5,13 +5,13 @@ SPEC 10 (the command line, run as a subprocess on files written here, rows compa
 from __future__ import annotations
 
 import csv
-import importlib.util
 import inspect
 import io
 import json
 import math
 import subprocess
 import sys
+from importlib import import_module
 from pathlib import Path
 from typing import Any
 
@@ -21,21 +21,7 @@ import pytest
 
 import fingertrack as ft
 
-
-def _load_ref() -> Any:
-    name = "fingertrack_audit_ref"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name("test_audit_ref.py")
-        )
-        assert spec is not None and spec.loader is not None
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-ref = _load_ref()
+ref = import_module("fingertrack_audit_ref")  # tests/test_audit_ref.py, see conftest.py
 TRI = [[0, 0], [6, 0], [2, 5]]
 HEX = [[12, 0], [102, 0], [108, 15], [48, 90], [36, 90], [4, 10]]
 

@@ -19,10 +19,9 @@
 
 from __future__ import annotations
 
-import importlib.util
 import itertools
 import math
-import sys
+from importlib import import_module
 from pathlib import Path
 from typing import Any
 
@@ -34,21 +33,7 @@ from hypothesis import strategies as st
 import fingertrack as ft
 from fingertrack.testing import acute_triangles, obtuse_triangles, primitive_root
 
-
-def _load_ref() -> Any:
-    name = "fingertrack_audit_ref"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name("test_audit_ref.py")
-        )
-        assert spec is not None and spec.loader is not None
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-ref = _load_ref()
+ref = import_module("fingertrack_audit_ref")  # tests/test_audit_ref.py, see conftest.py
 
 
 def fl(p: Any) -> tuple[float, float]:

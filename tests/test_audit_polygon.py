@@ -9,11 +9,9 @@ against the exact shoelace; every accepted input type giving the same polygon.
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
 from fractions import Fraction
-from pathlib import Path
+from importlib import import_module
 from typing import Any
 
 import numpy as np
@@ -23,21 +21,7 @@ from hypothesis import strategies as st
 
 import fingertrack as ft
 
-
-def _load_ref() -> Any:
-    name = "fingertrack_audit_ref"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name("test_audit_ref.py")
-        )
-        assert spec is not None and spec.loader is not None
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
-
-
-ref = _load_ref()
+ref = import_module("fingertrack_audit_ref")  # tests/test_audit_ref.py, see conftest.py
 
 
 def merge_reference(coords: list) -> tuple[list, list, bool]:

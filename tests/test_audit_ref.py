@@ -19,6 +19,11 @@ from collections.abc import Sequence
 from fractions import Fraction as Fr
 from typing import Any
 
+from hypothesis import assume
+from hypothesis import strategies as st
+
+import fingertrack as ft
+
 Pt = tuple[Fr, Fr]
 
 
@@ -326,3 +331,22 @@ def foot(verts: Any, k: int, p: Sequence[float]) -> tuple[float, float]:
     a, b = verts[k], verts[(k + 1) % len(verts)]
     s = foot_param(verts, k, p)
     return (a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]))
+
+
+@st.composite
+def lattice_star_polygons(draw: st.DrawFn, lo: int = 4, hi: int = 10, r: int = 6) -> list:
+    """Simple, mostly non-convex lattice polygons: distinct grid points sorted by angle
+    about an off-lattice centre (star-shaped, so simple unless three points are collinear
+    through a straight vertex, which Polygon rejects: those draws are discarded)."""
+    n = draw(st.integers(lo, hi))
+    pts = draw(
+        st.lists(
+            st.tuples(st.integers(-r, r), st.integers(-r, r)), min_size=n, max_size=n, unique=True
+        )
+    )
+    pts.sort(key=lambda p: math.atan2(p[1] - 0.0567, p[0] - 0.1234))
+    try:
+        ft.Polygon(pts)
+    except ft.errors.InvalidPolygonError:
+        assume(False)
+    return pts

@@ -12,10 +12,8 @@ along edges, right angles at reflex vertices), plus hand-made corner cases.
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
+from importlib import import_module
 from typing import Any
 
 import numpy as np
@@ -26,40 +24,10 @@ from hypothesis import strategies as st
 import fingertrack as ft
 from fingertrack.testing import convex_polygons, lattice_convex_polygons, simple_polygons
 
-
-def _load_ref() -> Any:
-    name = "fingertrack_audit_ref"
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name("test_audit_ref.py")
-        )
-        assert spec is not None and spec.loader is not None
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules[name]
+ref = import_module("fingertrack_audit_ref")  # tests/test_audit_ref.py, see conftest.py
 
 
-ref = _load_ref()
-
-
-@st.composite
-def lattice_star_polygons(draw: st.DrawFn, lo: int = 4, hi: int = 10, r: int = 6) -> list:
-    """Simple, mostly non-convex lattice polygons: distinct grid points sorted by angle
-    about an off-lattice centre (star-shaped, so simple unless three points are collinear
-    through a straight vertex, which Polygon rejects: those draws are discarded)."""
-    n = draw(st.integers(lo, hi))
-    pts = draw(
-        st.lists(
-            st.tuples(st.integers(-r, r), st.integers(-r, r)), min_size=n, max_size=n, unique=True
-        )
-    )
-    pts.sort(key=lambda p: math.atan2(p[1] - 0.0567, p[0] - 0.1234))
-    try:
-        ft.Polygon(pts)
-    except ft.errors.InvalidPolygonError:
-        assume(False)
-    return pts
+lattice_star_polygons = ref.lattice_star_polygons
 
 
 def shoelace(a: np.ndarray) -> float:
