@@ -338,8 +338,12 @@ def find_robust_cycles(
     Examples
     --------
     >>> import fingertrack as ft
-    >>> [(c.edges, c.direction) for c in ft.find_robust_cycles([[0, 0], [6, 0], [2, 5]])]
-    [((0, 2, 1), 'ccw'), ((0, 1, 2), 'cw')]
+    >>> T = [[0, 0], [6, 0], [2, 5]]
+    >>> [(c.edges, c.direction) for c in ft.find_robust_cycles(T, max_length=6)]
+    [((0, 2, 1), 'ccw'), ((0, 1, 2), 'cw'),
+     ((0, 2, 1, 0, 2, 1), 'ccw'), ((0, 1, 2, 0, 1, 2), 'cw')]
+    >>> ft.find_robust_cycles(T, max_length=6)[2].lap_map  # the 3-cycle run twice
+    'identity'
     """
     _, s = _search(polygon, max_length, budget)
     return [RobustCycle._from_core(c) for c in s["cycles"]]
