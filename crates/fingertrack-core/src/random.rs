@@ -121,6 +121,54 @@ fn cross(a: (i64, i64), b: (i64, i64)) -> i128 {
     i128::from(a.0) * i128::from(b.1) - i128::from(a.1) * i128::from(b.0)
 }
 
+/// The convex hull of lattice points, counter-clockwise from the lowest-leftmost point, with
+/// no collinear vertices (Andrew's monotone chain; exact: i128 cross products). Repeated
+/// points are ignored; fewer than 3 distinct points come back as they are (sorted). The
+/// parts it makes have many right angles, parallel edges and exits exactly at vertices:
+/// the degenerate cases of SPEC 4-6.
+///
+/// # Examples
+/// ```
+/// use fingertrack_core::random::lattice_hull;
+/// let h = lattice_hull(&[(0, 0), (2, 0), (1, 0), (2, 2), (0, 2), (1, 1), (2, 2)]);
+/// assert_eq!(h, [(0, 0), (2, 0), (2, 2), (0, 2)]);
+/// ```
+pub fn lattice_hull(points: &[(i64, i64)]) -> Vec<(i64, i64)> {
+    let mut pts = points.to_vec();
+    pts.sort_unstable();
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let turn = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
+        let w = |p: (i64, i64)| {
+            (
+                i128::from(p.0) - i128::from(o.0),
+                i128::from(p.1) - i128::from(o.1),
+            )
+        };
+        let ((ax, ay), (bx, by)) = (w(a), w(b));
+        ax * by - ay * bx
+    };
+    let mut h: Vec<(i64, i64)> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = h.len();
+        let mut add = |q: (i64, i64)| {
+            while h.len() >= start + 2 && turn(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
+                h.pop();
+            }
+            h.push(q);
+        };
+        if pass == 0 {
+            pts.iter().copied().for_each(&mut add);
+        } else {
+            pts.iter().rev().copied().for_each(&mut add);
+        }
+        h.pop();
+    }
+    h
+}
+
 #[inline]
 fn dot(a: (i64, i64), b: (i64, i64)) -> i128 {
     i128::from(a.0) * i128::from(b.0) + i128::from(a.1) * i128::from(b.1)

@@ -50,32 +50,8 @@ fn polygons() -> Vec<Polygon> {
     out
 }
 
-fn hull(mut pts: Vec<(i64, i64)>) -> Vec<(i64, i64)> {
-    pts.sort_unstable();
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut h: Vec<(i64, i64)> = Vec::new();
-    for pass in 0..2 {
-        let start = h.len();
-        let seq: Vec<(i64, i64)> = if pass == 0 {
-            pts.clone()
-        } else {
-            pts.iter().rev().copied().collect()
-        };
-        for q in seq {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
-                h.pop();
-            }
-            h.push(q);
-        }
-        h.pop();
-    }
-    h
+fn hull(pts: Vec<(i64, i64)>) -> Vec<(i64, i64)> {
+    fingertrack_core::random::lattice_hull(&pts)
 }
 
 #[test]

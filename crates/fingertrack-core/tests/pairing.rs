@@ -84,29 +84,11 @@ fn check_all_methods(p: &Polygon, brute: bool) -> Pairs {
 
 /// Convex hull (exact integer arithmetic) of small lattice points: many right angles,
 /// parallel edges and exits exactly at vertices.
-fn lattice_hull(pts: &mut [(i64, i64)]) -> Vec<[f64; 2]> {
-    pts.sort_unstable();
-    let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut h: Vec<(i64, i64)> = Vec::new();
-    for pass in 0..2 {
-        let start = h.len();
-        let iter: Box<dyn Iterator<Item = &(i64, i64)>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &q in iter {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
-                h.pop();
-            }
-            h.push(q);
-        }
-        h.pop();
-    }
-    h.dedup();
-    h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
+fn lattice_hull(pts: &[(i64, i64)]) -> Vec<[f64; 2]> {
+    fingertrack_core::random::lattice_hull(pts)
+        .iter()
+        .map(|&(x, y)| [x as f64, y as f64])
+        .collect()
 }
 
 #[test]
@@ -139,7 +121,7 @@ fn small_lattice_polygons_with_ties_equal_brute_force() {
     while checked < 2500 {
         let side = 2 + r.below(9) as i64;
         let k = 3 + r.below(12) as usize;
-        let mut pts: Vec<(i64, i64)> = (0..k)
+        let pts: Vec<(i64, i64)> = (0..k)
             .map(|_| {
                 (
                     r.below(side as u64 + 1) as i64,
@@ -147,7 +129,7 @@ fn small_lattice_polygons_with_ties_equal_brute_force() {
                 )
             })
             .collect();
-        let hull = lattice_hull(&mut pts);
+        let hull = lattice_hull(&pts);
         if hull.len() < 3 {
             continue;
         }
@@ -626,10 +608,10 @@ fn convex_fast_paths_equal_brute_force_at_extreme_scales() {
             let v = if seed % 2 == 0 {
                 random_convex_polygon(4 + seed as usize, seed + 100 * k as u64).unwrap()
             } else {
-                let mut pts: Vec<(i64, i64)> = (0..10)
+                let pts: Vec<(i64, i64)> = (0..10)
                     .map(|_| (r.below(6) as i64, r.below(6) as i64))
                     .collect();
-                lattice_hull(&mut pts)
+                lattice_hull(&pts)
             };
             let w: Vec<[f64; 2]> = v.iter().map(|q| [q[0] * s, q[1] * s]).collect();
             let Ok(p) = Polygon::new(&w) else { continue };

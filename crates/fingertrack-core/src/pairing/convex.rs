@@ -1054,29 +1054,11 @@ mod tests {
     }
 
     /// Convex hull of lattice points (counter-clockwise, no collinear vertices).
-    fn hull(mut pts: Vec<(i64, i64)>) -> Vec<[f64; 2]> {
-        pts.sort_unstable();
-        pts.dedup();
-        let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
-            (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-        };
-        let mut h: Vec<(i64, i64)> = Vec::new();
-        for pass in 0..2 {
-            let start = h.len();
-            let order: Vec<(i64, i64)> = if pass == 0 {
-                pts.clone()
-            } else {
-                pts.iter().rev().copied().collect()
-            };
-            for q in order {
-                while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
-                    h.pop();
-                }
-                h.push(q);
-            }
-            h.pop();
-        }
-        h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
+    fn hull(pts: Vec<(i64, i64)>) -> Vec<[f64; 2]> {
+        crate::random::lattice_hull(&pts)
+            .iter()
+            .map(|&(x, y)| [x as f64, y as f64])
+            .collect()
     }
 
     /// The well-scaled fast paths (the branch-free window, the two walks, the extents-based

@@ -198,31 +198,10 @@ mod tests {
         while polys.len() < 4000 {
             let g = 2 + r.below(6);
             let k = 3 + r.below(12) as usize;
-            let mut pts: Vec<(i64, i64)> = (0..k)
+            let pts: Vec<(i64, i64)> = (0..k)
                 .map(|_| (r.below(g) as i64, r.below(g) as i64))
                 .collect();
-            pts.sort_unstable();
-            pts.dedup();
-            // monotone chain (integers: exact)
-            let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
-                (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-            };
-            let mut h: Vec<(i64, i64)> = Vec::new();
-            for pass in 0..2 {
-                let start = h.len();
-                let order: Vec<(i64, i64)> = if pass == 0 {
-                    pts.clone()
-                } else {
-                    pts.iter().rev().copied().collect()
-                };
-                for q in order {
-                    while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0 {
-                        h.pop();
-                    }
-                    h.push(q);
-                }
-                h.pop();
-            }
+            let h = crate::random::lattice_hull(&pts);
             let mut hull: Vec<[f64; 2]> = h.iter().map(|&(x, y)| [x as f64, y as f64]).collect();
             if r.coin() && !hull.is_empty() {
                 let i = r.below(hull.len() as u64) as usize;
