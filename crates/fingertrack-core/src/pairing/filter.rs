@@ -271,18 +271,16 @@ pub(super) fn same_ray_static(
     }
 }
 
-/// [`same_ray_signs_ef`] with a plain f64 first stage ([`same_ray_static`]) for each edge;
-/// the running-error stage runs only when that one cannot decide.
-#[allow(clippy::too_many_arguments)]
+/// The plain f64 stage ([`same_ray_static`]) of both same-ray signs, for edges `a b`, `c d`
+/// with far ends `fi`, `fj` along their rays; the shorter edge first, and a certain failure
+/// (`Some(-1)`) stops it (the other sign is then None).
 #[inline]
-fn same_ray_signs(
+pub(super) fn same_ray_static_signs(
     a: &Point,
     b: &Point,
     c: &Point,
     d: &Point,
-    ni: &Point,
     fi: &Point,
-    nj: &Point,
     fj: &Point,
 ) -> (Option<i8>, Option<i8>) {
     let (dix, diy) = (b.x - a.x, b.y - a.y);
@@ -316,7 +314,7 @@ fn same_ray_signs(
         )
     };
     // the shorter edge fails more often: test it first, and stop at a certain failure
-    let (si, sj) = if lj < li {
+    if lj < li {
         let sj = side_j();
         if sj == Some(-1) {
             return (None, sj);
@@ -328,7 +326,24 @@ fn same_ray_signs(
             return (si, None);
         }
         (si, side_j())
-    };
+    }
+}
+
+/// [`same_ray_signs_ef`] with a plain f64 first stage ([`same_ray_static_signs`]); the
+/// running-error stage runs only when that one cannot decide.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn same_ray_signs(
+    a: &Point,
+    b: &Point,
+    c: &Point,
+    d: &Point,
+    ni: &Point,
+    fi: &Point,
+    nj: &Point,
+    fj: &Point,
+) -> (Option<i8>, Option<i8>) {
+    let (si, sj) = same_ray_static_signs(a, b, c, d, fi, fj);
     if (si.is_some() && sj.is_some()) || si == Some(-1) || sj == Some(-1) {
         return (si, sj);
     }

@@ -143,36 +143,8 @@ fn same_ray_static_pair(
     fi: &Point,
     fj: &Point,
 ) -> Option<bool> {
-    let (dix, diy) = (b.x - a.x, b.y - a.y);
-    let (djx, djy) = (d.x - c.x, d.y - c.y);
-    let dd = (dix * djy - diy * djx).abs();
-    let dot = dix * djx + diy * djy;
-    let (li, lj) = (dix * dix + diy * diy, djx * djx + djy * djy);
-    let lilj = li * lj;
-    let root = lilj.sqrt();
-    let (ex, ey) = (c.x - fi.x, c.y - fi.y);
-    let si = filter::same_ray_static(
-        lilj,
-        root,
-        dot,
-        dd,
-        ex * djy - ey * djx,
-        (ex * djy).abs() + (ey * djx).abs(),
-    );
-    if si == Some(-1) {
-        return Some(false);
-    }
-    let (ex, ey) = (a.x - fj.x, a.y - fj.y);
-    let sj = filter::same_ray_static(
-        lilj,
-        root,
-        dot,
-        dd,
-        ex * diy - ey * dix,
-        (ex * diy).abs() + (ey * dix).abs(),
-    );
-    match (si, sj) {
-        (_, Some(-1)) => Some(false),
+    match filter::same_ray_static_signs(a, b, c, d, fi, fj) {
+        (Some(-1), _) | (_, Some(-1)) => Some(false),
         (Some(_), Some(_)) => Some(true),
         _ => None,
     }
