@@ -69,6 +69,30 @@ def test_flat_layout_and_workers() -> None:
     assert len(empty) == 0 and empty.cycle_offsets.tolist() == [0]
 
 
+def test_coordinate_layouts_give_the_same_rows() -> None:
+    # a C-contiguous float64 array is read in place; other layouts and dtypes are copied
+    parts = [ft.random_convex_polygon(8, seed=s).vertices for s in range(30)]
+    coords = np.concatenate(parts)
+    before = coords.copy()
+    offsets = np.arange(0, 8 * 31, 8)
+    ref = ft.analyze_batch(coords, offsets, workers=1)
+    ro = coords.copy()
+    ro.flags.writeable = False
+    wide = np.zeros((len(coords), 3))
+    wide[:, :2] = coords
+    for other in (
+        np.asfortranarray(coords),
+        wide[:, :2],  # a strided view
+        ro,  # a read-only array
+        coords.astype(np.float32),  # converted (exact: lattice integers below 2^24)
+        coords.astype(np.longdouble) if np.finfo(np.longdouble).bits > 64 else coords,
+    ):
+        b = ft.analyze_batch(other, offsets, workers=2)
+        for name in ("verdict", "cycle_offsets", "cycle_edges", "n_pairs", "slack", "n"):
+            assert np.array_equal(getattr(b, name), getattr(ref, name), equal_nan=True), name
+    assert np.array_equal(coords, before)  # the caller's array is never modified
+
+
 def test_offsets_errors() -> None:
     c = np.zeros((6, 2))
     with pytest.raises(errors.InvalidInputError, match="non-decreasing"):

@@ -211,7 +211,8 @@ fn analyze_batch<'py>(
     workers: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
-        let xy = convert::coords(coords, "coords")?;
+        let rows = convert::coord_rows(coords, "coords")?;
+        let xy = rows.as_rows();
         let off = convert::indices(offsets, "offsets")?;
         if off.is_empty() {
             return Err(invalid_input(

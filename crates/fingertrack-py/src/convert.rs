@@ -91,6 +91,42 @@ pub fn coords(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 2]>> {
     Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
 }
 
+/// [`coords`] without a copy where possible: a C-contiguous native `float64` `(n, 2)` array
+/// is borrowed read-only (a batch of 10^6 octagons is 128 MB); anything else is converted
+/// by [`coords`].
+pub fn coord_rows<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<Rows<'py>> {
+    if let Ok(arr) = obj.downcast::<PyArray2<f64>>() {
+        if arr.shape()[1] == 2 && arr.is_c_contiguous() {
+            if let Ok(view) = arr.try_readonly() {
+                if view.as_slice().is_ok() {
+                    return Ok(Rows::Borrowed(view));
+                }
+            }
+        }
+    }
+    coords(obj, what).map(Rows::Owned)
+}
+
+/// The `(n, 2)` rows of [`coord_rows`]: the caller's array itself, borrowed read-only, or a
+/// converted copy.
+pub enum Rows<'py> {
+    /// The caller's array, read in place.
+    Borrowed(PyReadonlyArray2<'py, f64>),
+    /// A copy (other dtypes, layouts or strides).
+    Owned(Vec<[f64; 2]>),
+}
+
+impl Rows<'_> {
+    /// The rows as `[x, y]` pairs.
+    pub fn as_rows(&self) -> &[[f64; 2]] {
+        match self {
+            // a C-contiguous (n, 2) array: the flat slice has even length
+            Rows::Borrowed(view) => view.as_slice().map_or(&[], |flat| flat.as_chunks().0),
+            Rows::Owned(rows) => rows,
+        }
+    }
+}
+
 /// The rows of a C-contiguous numpy array of shape `(n, 2)` and native-endian `float64`
 /// dtype, copied in one pass; None for any other object (read by the general path).
 fn native_f64_rows(obj: &Bound<'_, PyAny>) -> Option<Vec<[f64; 2]>> {
