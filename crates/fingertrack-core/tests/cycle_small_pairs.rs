@@ -123,6 +123,7 @@ fn pow2(e: i32) -> f64 {
 /// touch at an endpoint), eight-gons with 45-degree cuts, SPEC 5's touching example,
 /// optionally one coordinate one ulp off, all scaled by 2^e within the well-scaled range and
 /// translated on the lattice; and random convex polygons (3..=24 edges) scaled the same way.
+#[allow(clippy::too_many_arguments)]
 fn adversarial(
     kind: u8,
     pts: &[(i64, i64)],
