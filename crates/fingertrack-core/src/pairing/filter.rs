@@ -232,6 +232,9 @@ fn same_ray_signs_ef(
     }
 }
 
+/// The factor `40u` of the static bound of [`same_ray_static`].
+pub(super) const SAME_RAY_FACTOR: f64 = 40.0 * U;
+
 /// Below this magnitude the static bound of [`same_ray_static`] is not used (underflow).
 const SAME_RAY_MIN_MAGNITUDE: f64 = f64::from_bits((1023 - 900) << 52); // 2^-900
 
@@ -258,7 +261,7 @@ pub(super) fn same_ray_static(
     fm: f64,
 ) -> Option<i8> {
     let v = lilj + dot.abs() * root - f.abs() * dd;
-    let bound = 40.0 * U * (lilj + fm * root);
+    let bound = SAME_RAY_FACTOR * (lilj + fm * root);
     if !(v.is_finite() && bound.is_finite() && bound >= SAME_RAY_MIN_MAGNITUDE) {
         return None;
     }

@@ -40,6 +40,61 @@ pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
 /// [`strict_pairs_n`].
 const H_FACTOR: f64 = 16.0 * (f64::EPSILON / 2.0);
 
+/// Largest extent `W` of a moderate-scale polygon (`2^200`).
+const MODERATE_MAX: f64 = f64::from_bits((1023 + 200) << 52);
+/// Smallest `|d_k|^2` of a moderate-scale polygon (`2^-400`).
+const MODERATE_MIN_L: f64 = f64::from_bits((1023 - 400) << 52);
+
+/// Both same-ray signs by [`filter::same_ray_static`]'s test on the same values, for a
+/// polygon of moderate scale, where that test never gives up for overflow or underflow, so
+/// that its range checks can be left out: with `W <= 2^200` and every `L_k >= 2^-400`, every
+/// coordinate difference is at most `2^200`, `L_i L_j` lies in `[2^-800, 2^802]`, its root
+/// and `|dot|`, `|D|` are at most `2^402`, `F` and `F_m` at most `2^401`, so `V` and its
+/// bound are finite and the bound is at least `40u 2^-800 > 2^-900`. `Some(false)` when a
+/// sign is certainly negative, `Some(true)` when both are certainly positive, else None
+/// (exactly the answers the two `same_ray_static` calls combine to).
+#[inline(always)]
+fn same_ray_moderate(
+    lilj: f64,
+    root: f64,
+    dot: f64,
+    dd: f64,
+    (fa, fma): (f64, f64),
+    (fb, fmb): (f64, f64),
+) -> Option<bool> {
+    let base = lilj + dot.abs() * root;
+    let (va, vb) = (base - fa.abs() * dd, base - fb.abs() * dd);
+    let ba = filter::SAME_RAY_FACTOR * (lilj + fma * root);
+    let bb = filter::SAME_RAY_FACTOR * (lilj + fmb * root);
+    if (-va > ba) | (-vb > bb) {
+        Some(false)
+    } else if (va > ba) & (vb > bb) {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// `max(a, b)` of two numbers that are not NaN (one `maxsd`).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `min(a, b)` of two numbers that are not NaN (one `minsd`).
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 /// [`strict_pairs_small`] with buffers of `N >= n` entries.
 ///
 /// # The static error bound
@@ -75,33 +130,43 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
     debug_assert!(N.is_power_of_two());
     let v = p.vertices();
     let n = v.len();
-    // structure of arrays: vertices (v_n = v_0 at the end), edge vectors, |d|^2, bounds
+    // structure of arrays: vertices (v_n = v_0, then copies of it up to N), edge vectors
+    // (zero beyond n), |d|^2, bounds; fixed-length loops (vectorised)
     let mut px = [0.0f64; 33];
     let mut py = [0.0f64; 33];
+    for (k, a) in v.iter().enumerate() {
+        px[k] = a.x;
+        py[k] = a.y;
+    }
+    for k in n..=N {
+        px[k] = v[0].x;
+        py[k] = v[0].y;
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (px[0], px[0], py[0], py[0]);
+    for k in 0..N {
+        (x0, x1) = (min(x0, px[k]), max(x1, px[k]));
+        (y0, y1) = (min(y0, py[k]), max(y1, py[k]));
+    }
+    let w = max(x1 - x0, y1 - y0);
+    let c = H_FACTOR * w;
     let mut dx = [0.0f64; N];
     let mut dy = [0.0f64; N];
     let mut ll = [0.0f64; N];
     let mut h = [0.0f64; N];
-    let (mut x0, mut x1, mut y0, mut y1) = (v[0].x, v[0].x, v[0].y, v[0].y);
-    for (k, a) in v.iter().enumerate() {
-        px[k] = a.x;
-        py[k] = a.y;
-        x0 = if a.x < x0 { a.x } else { x0 };
-        x1 = if a.x > x1 { a.x } else { x1 };
-        y0 = if a.y < y0 { a.y } else { y0 };
-        y1 = if a.y > y1 { a.y } else { y1 };
-    }
-    px[n] = v[0].x;
-    py[n] = v[0].y;
-    let (wx, wy) = (x1 - x0, y1 - y0);
-    let c = H_FACTOR * if wx > wy { wx } else { wy };
-    for k in 0..n {
+    for k in 0..N {
         let (x, y) = (px[k + 1] - px[k], py[k + 1] - py[k]);
         dx[k] = x;
         dy[k] = y;
         ll[k] = x * x + y * y;
         h[k] = c * (x.abs() + y.abs());
     }
+    // moderate scale (`W <= 2^200`, every `|d_k|^2 >= 2^-400`): the static same-ray stage
+    // can neither overflow nor underflow (see `same_ray_moderate`)
+    let mut lmin = f64::INFINITY;
+    for &l in &ll[..n] {
+        lmin = min(lmin, l);
+    }
+    let moderate = w <= MODERATE_MAX && lmin >= MODERATE_MIN_L;
     let mut rows = [0u32; N];
     let mut total = 0usize;
     for i in 0..n {
@@ -114,8 +179,7 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
         for j in i + 1..n {
             let g = xi * dx[j] + yi * dy[j];
             neg |= ((g.to_bits() >> 63) as u32) << j;
-            let ag = g.abs();
-            least = if ag < least { ag } else { least };
+            least = min(least, g.abs());
         }
         if least <= hi {
             neg = exact_negative_dots(v, &dx[..n], &dy[..n], i, hi);
@@ -126,10 +190,12 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
         total += usize::from(row != 0) + usize::from(row & row.wrapping_sub(1) != 0);
         let mut cand = neg & !nb;
         // second, the projections (the far end of each edge projects on the other's ray at
-        // or beyond its near end), certified by h; `pass` collects the certain passes,
-        // `pos` the sign of det(d_i, d_j), `undecided` the others that are not certain
-        // failures
-        let (mut pass, mut pos, mut undecided) = (0u32, 0u32, 0u32);
+        // or beyond its near end), certified by h: `pass` collects the certain passes; a
+        // pair is decided when it passes (m1 < 0) or certainly fails (m2 > 0, which implies
+        // m1 > 0; m1 < 0 implies m2 < 0), so `m1 * m2 > 0` on every candidate of the row
+        // means all are decided, else the complete rule decides each candidate of the row
+        let mut pass = 0u32;
+        let mut least = f64::INFINITY;
         while cand != 0 {
             let j = cand.trailing_zeros() as usize & (N - 1);
             cand &= cand - 1;
@@ -139,24 +205,32 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
             let a = ax * xi + ay * yi;
             let b = ax * xj + ay * yj;
             let g = xi * xj + yi * yj;
-            let tp = t > 0.0;
             // det > 0: (v_{j+1} - v_{i+1}) . d_i <= 0 and (v_j - v_i) . d_j <= 0;
             // det < 0: (v_j - v_i) . d_i >= 0 and (v_{i+1} - v_{j+1}) . d_j <= 0
-            let s1 = if tp { (a + g) - li } else { -a };
-            let s2 = if tp { b } else { g - (b + lj) };
-            let (u1, u2) = (s1 + hi, s2 + hj);
-            let ok = (u1 < 0.0) & (u2 < 0.0) & (t.abs() > hi);
-            let fails = ((s1 - hi > 0.0) | (s2 - hj > 0.0)) & (t.abs() > hi);
-            pass |= u32::from(ok) << j;
-            pos |= u32::from(tp) << j;
-            undecided |= u32::from(!ok & !fails) << j;
+            let (s1, s2) = if t > 0.0 {
+                ((a + g) - li, b)
+            } else {
+                (-a, g - (b + lj))
+            };
+            let at = t.abs();
+            let m1 = max(max(s1 + hi, s2 + hj), hi - at);
+            let m2 = min(max(s1 - hi, s2 - hj), at - hi);
+            pass |= ((m1.to_bits() >> 63) as u32) << j;
+            let m = m1 * m2;
+            least = min(least, m);
         }
-        while undecided != 0 {
-            let j = undecided.trailing_zeros() as usize;
-            undecided &= undecided - 1;
-            if filter::strict_pairable(p, i, j) {
-                row |= 1u32 << j;
-                total += 1;
+        if least <= 0.0 {
+            // a tie or a nearly parallel pair: every candidate of the row by the complete
+            // filtered rule (exact)
+            pass = 0;
+            let mut c = neg & !nb;
+            while c != 0 {
+                let j = c.trailing_zeros() as usize;
+                c &= c - 1;
+                if filter::strict_pairable(p, i, j) {
+                    row |= 1u32 << j;
+                    total += 1;
+                }
             }
         }
         // last, the same-ray conditions by the static stage of `filter`'s same-ray test
@@ -173,21 +247,28 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
             let (dd, lilj) = (t.abs(), li * lj);
             let root = lilj.sqrt();
             // far ends: det > 0: v_i and v_{j+1}; det < 0: v_{i+1} and v_j
-            let (fi, fj) = if pos >> j & 1 != 0 {
-                (pi, pj1)
-            } else {
-                (pi1, pj)
-            };
+            let (fi, fj) = if t > 0.0 { (pi, pj1) } else { (pi1, pj) };
             let (ex, ey) = (pj.0 - fi.0, pj.1 - fi.1);
             let (p1, p2) = (ex * yj, ey * xj);
-            let side_i = filter::same_ray_static(lilj, root, g, dd, p1 - p2, p1.abs() + p2.abs());
+            let (fa, fma) = (p1 - p2, p1.abs() + p2.abs());
             let (ex, ey) = (pi.0 - fj.0, pi.1 - fj.1);
             let (p1, p2) = (ex * yi, ey * xi);
-            let side_j = filter::same_ray_static(lilj, root, g, dd, p1 - p2, p1.abs() + p2.abs());
-            let ok = match (side_i, side_j) {
-                (Some(-1), _) | (_, Some(-1)) => false,
-                (Some(_), Some(_)) => true,
-                _ => filter::strict_pairable(p, i, j),
+            let (fb, fmb) = (p1 - p2, p1.abs() + p2.abs());
+            let ok = if moderate {
+                same_ray_moderate(lilj, root, g, dd, (fa, fma), (fb, fmb))
+            } else {
+                match (
+                    filter::same_ray_static(lilj, root, g, dd, fa, fma),
+                    filter::same_ray_static(lilj, root, g, dd, fb, fmb),
+                ) {
+                    (Some(-1), _) | (_, Some(-1)) => Some(false),
+                    (Some(_), Some(_)) => Some(true),
+                    _ => None,
+                }
+            };
+            let ok = match ok {
+                Some(x) => x,
+                None => filter::strict_pairable(p, i, j),
             };
             row |= u32::from(ok) << j;
             total += usize::from(ok);
