@@ -16,7 +16,6 @@
 use super::filter;
 use crate::geometry::Point;
 use crate::polygon::Polygon;
-use crate::predicates::{static_bound_decides, CCW_ERRBOUND_A, STATIC_MIN_MAGNITUDE};
 
 /// Largest number of edges handled here (beyond it the band ranges are cheaper).
 pub(super) const SMALL_N: usize = 24;
@@ -27,127 +26,284 @@ const _: () = assert!(SMALL_N <= 32);
 /// [`SMALL_N`] edges (the caller checks).
 #[inline(never)]
 pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
+    debug_assert!(p.n() <= SMALL_N && p.is_convex() && p.is_well_scaled());
+    if p.n() <= 8 {
+        strict_pairs_n::<8>(p)
+    } else if p.n() <= 16 {
+        strict_pairs_n::<16>(p)
+    } else {
+        strict_pairs_n::<32>(p)
+    }
+}
+
+/// The factor `16u` (`u = 2^-53`) of the static error bounds `h_k = 16u m_k W` of
+/// [`strict_pairs_n`].
+const H_FACTOR: f64 = 16.0 * (f64::EPSILON / 2.0);
+
+/// Largest extent `W` of a moderate-scale polygon (`2^200`).
+const MODERATE_MAX: f64 = f64::from_bits((1023 + 200) << 52);
+/// Smallest `|d_k|^2` of a moderate-scale polygon (`2^-400`).
+const MODERATE_MIN_L: f64 = f64::from_bits((1023 - 400) << 52);
+
+/// Both same-ray signs by [`filter::same_ray_static`]'s test on the same values, for a
+/// polygon of moderate scale, where that test never gives up for overflow or underflow, so
+/// that its range checks can be left out: with `W <= 2^200` and every `L_k >= 2^-400`, every
+/// coordinate difference is at most `2^200`, `L_i L_j` lies in `[2^-800, 2^802]`, its root
+/// and `|dot|`, `|D|` are at most `2^402`, `F` and `F_m` at most `2^401`, so `V` and its
+/// bound are finite and the bound is at least `40u 2^-800 > 2^-900`. `Some(false)` when a
+/// sign is certainly negative, `Some(true)` when both are certainly positive, else None
+/// (exactly the answers the two `same_ray_static` calls combine to).
+#[inline(always)]
+fn same_ray_moderate(
+    lilj: f64,
+    root: f64,
+    dot: f64,
+    dd: f64,
+    (fa, fma): (f64, f64),
+    (fb, fmb): (f64, f64),
+) -> Option<bool> {
+    let base = lilj + dot.abs() * root;
+    let (va, vb) = (base - fa.abs() * dd, base - fb.abs() * dd);
+    let ba = filter::SAME_RAY_FACTOR * (lilj + fma * root);
+    let bb = filter::SAME_RAY_FACTOR * (lilj + fmb * root);
+    if (-va > ba) | (-vb > bb) {
+        Some(false)
+    } else if (va > ba) & (vb > bb) {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// `max(a, b)` of two numbers that are not NaN (one `maxsd`).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `min(a, b)` of two numbers that are not NaN (one `minsd`).
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// [`strict_pairs_small`] with buffers of `N >= n` entries.
+///
+/// # The static error bound
+/// Let `x_k, y_k` be the computed components of `d_k = v_{k+1} - v_k` (each one rounded
+/// difference of two coordinates), `W` the larger of the computed extents `max x - min x`,
+/// `max y - min y` of the vertices, `m_k = |x_k| + |y_k|` and `h_k = 16u m_k W` (computed;
+/// `u = 2^-53`). Rounding is monotone, so every computed difference of two coordinates of
+/// the polygon (an edge component, or `v_j - v_i`) has magnitude at most `W`. The
+/// polygon is well scaled: every coordinate is 0 or of magnitude in `[2^-300, 2^300]`, so a
+/// nonzero difference of two of them is a multiple of `2^-352`, every nonzero product of
+/// two differences is at least `2^-704` (normal: relative rounding error at most `u`) and
+/// nothing overflows. Each quantity below is a dot or cross product of two vectors of
+/// rounded differences, `p1 ± p2`, whose computed value is within
+/// `(3u + 16u^2)(|p1| + |p2|)` of the exact value for the exact differences (Shewchuk 1997,
+/// section 4.3, the bound of [`super::filter::dot_sign`]), and
+/// `|p1| + |p2| <= (1 + u) m_k W` when one factor is `d_k`:
+/// - `g = d_i . d_j`, `t = det(d_i, d_j)`: error at most `3.01u m_i W` and at most
+///   `3.01u m_j W` (both `|x_i x_j| + |y_i y_j|` and `|x_i y_j| + |y_i x_j|` are at most
+///   `m_i max(|x_j|, |y_j|)` and at most `m_j max(|x_i|, |y_i|)`);
+/// - `a = (v_j - v_i) . d_i`: at most `3.01u m_i W`; `b = (v_j - v_i) . d_j`: `3.01u m_j W`;
+///   `L_k = d_k . d_k`: `3.01u m_k W`;
+/// - `s = (a + g) - L_i` (exactly `(v_{j+1} - v_{i+1}) . d_i`): the three errors above plus
+///   the roundings of two sums of magnitude at most `2.01 m_i W` and `3.01 m_i W`, in all
+///   below `14.1u m_i W`; the same for `g - (b + L_j)` with `m_j` (exactly
+///   `(v_{i+1} - v_{j+1}) . d_j`).
+///
+/// Every computed `h_k` is at least `16u (1 - u)^2 m_k W`, above each of these bounds, so a
+/// computed value of magnitude above `h_i` (or `h_j` for the `m_j` ones) has the sign of the
+/// exact value. A sum `s + h` or `s - h` is computed with a correct sign (rounding is
+/// monotone and keeps zero), so `s + h < 0` certifies `s < -h`.
+#[inline(always)]
+fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
+    debug_assert!(N.is_power_of_two());
     let v = p.vertices();
     let n = v.len();
-    debug_assert!(n <= SMALL_N && p.is_convex() && p.is_well_scaled());
-    let mut dx = [0.0f64; SMALL_N];
-    let mut dy = [0.0f64; SMALL_N];
-    for k in 0..n {
-        let (a, b) = (&v[k], &v[if k + 1 == n { 0 } else { k + 1 }]);
-        dx[k] = b.x - a.x;
-        dy[k] = b.y - a.y;
+    // structure of arrays: vertices (v_n = v_0, then copies of it up to N), edge vectors
+    // (zero beyond n), |d|^2, bounds; fixed-length loops (vectorised)
+    let mut px = [0.0f64; 33];
+    let mut py = [0.0f64; 33];
+    for (k, a) in v.iter().enumerate() {
+        px[k] = a.x;
+        py[k] = a.y;
     }
-    // the pairs found, then one allocation of the exact size
-    let mut found = [(0u8, 0u8); SMALL_N * (SMALL_N - 1) / 2];
-    let mut m = 0usize;
+    for k in n..=N {
+        px[k] = v[0].x;
+        py[k] = v[0].y;
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (px[0], px[0], py[0], py[0]);
+    for k in 0..N {
+        (x0, x1) = (min(x0, px[k]), max(x1, px[k]));
+        (y0, y1) = (min(y0, py[k]), max(y1, py[k]));
+    }
+    let w = max(x1 - x0, y1 - y0);
+    let c = H_FACTOR * w;
+    let mut dx = [0.0f64; N];
+    let mut dy = [0.0f64; N];
+    let mut ll = [0.0f64; N];
+    let mut h = [0.0f64; N];
+    for k in 0..N {
+        let (x, y) = (px[k + 1] - px[k], py[k + 1] - py[k]);
+        dx[k] = x;
+        dy[k] = y;
+        ll[k] = x * x + y * y;
+        h[k] = c * (x.abs() + y.abs());
+    }
+    // moderate scale (`W <= 2^200`, every `|d_k|^2 >= 2^-400`): the static same-ray stage
+    // can neither overflow nor underflow (see `same_ray_moderate`)
+    let mut lmin = f64::INFINITY;
+    for &l in &ll[..n] {
+        lmin = min(lmin, l);
+    }
+    let moderate = w <= MODERATE_MAX && lmin >= MODERATE_MIN_L;
+    let mut rows = [0u32; N];
+    let mut total = 0usize;
     for i in 0..n {
-        let (xi, yi) = (dx[i], dy[i]);
-        let (a, b) = (&v[i], &v[if i + 1 == n { 0 } else { i + 1 }]);
-        // first, branch-free over the row: the j > i with a certified d_i . d_j < 0, and
-        // those the static filter cannot decide (then the exact sign)
-        let (mut neg, mut undecided) = (0u32, 0u32);
+        let (xi, yi, hi, li) = (dx[i], dy[i], h[i], ll[i]);
+        let (pi, pi1) = ((px[i], py[i]), (px[i + 1], py[i + 1]));
+        // first, branch-free over the row: the sign bits of d_i . d_j, j > i, certified when
+        // the smallest magnitude exceeds h_i (else the exact signs of the others)
+        let mut neg = 0u32;
+        let mut least = f64::INFINITY;
         for j in i + 1..n {
-            let p1 = xi * dx[j];
-            let p2 = yi * dy[j];
-            let s = p1 + p2;
-            let certain = decides_branchless(s, p1.abs() + p2.abs());
-            neg |= u32::from(certain & (s < 0.0)) << j;
-            undecided |= u32::from(!certain) << j;
+            let g = xi * dx[j] + yi * dy[j];
+            neg |= ((g.to_bits() >> 63) as u32) << j;
+            least = min(least, g.abs());
         }
-        while undecided != 0 {
-            let j = undecided.trailing_zeros() as usize;
-            undecided &= undecided - 1;
-            let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
-            if filter::dot_sign(a, b, c, d) < 0 {
-                neg |= 1u32 << j;
-            }
+        if least <= hi {
+            neg = exact_negative_dots(v, &dx[..n], &dy[..n], i, hi);
         }
-        // theta < pi/2 (d_i . d_j < 0) is the first condition of the strict rule
-        while neg != 0 {
-            let j = neg.trailing_zeros() as usize;
-            neg &= neg - 1;
-            let (c, d) = (&v[j], &v[if j + 1 == n { 0 } else { j + 1 }]);
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
-                found[m] = (i as u8, j as u8);
-                m += 1;
-                continue;
-            }
-            // the next steps of the strict rule that can reject a pair, with the same
-            // certified signs (a convex polygon has every edge on its closed ray)
-            let q1 = xi * dy[j];
-            let q2 = yi * dx[j];
-            let t = q1 - q2;
-            let det = if decides(t, q1.abs() + q2.abs()) {
-                if t > 0.0 {
-                    1
-                } else {
-                    -1
-                }
+        // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
+        let nb = (1u32 << (i + 1)) | (u32::from(i == 0) << (n - 1));
+        let mut row = neg & nb;
+        total += usize::from(row != 0) + usize::from(row & row.wrapping_sub(1) != 0);
+        let mut cand = neg & !nb;
+        // second, the projections (the far end of each edge projects on the other's ray at
+        // or beyond its near end), certified by h: `pass` collects the certain passes; a
+        // pair is decided when it passes (m1 < 0) or certainly fails (m2 > 0, which implies
+        // m1 > 0; m1 < 0 implies m2 < 0), so `m1 * m2 > 0` on every candidate of the row
+        // means all are decided, else the complete rule decides each candidate of the row
+        let mut pass = 0u32;
+        let mut least = f64::INFINITY;
+        while cand != 0 {
+            let j = cand.trailing_zeros() as usize & (N - 1);
+            cand &= cand - 1;
+            let (xj, yj, hj, lj) = (dx[j], dy[j], h[j], ll[j]);
+            let t = xi * yj - yi * xj;
+            let (ax, ay) = (px[j] - pi.0, py[j] - pi.1);
+            let a = ax * xi + ay * yi;
+            let b = ax * xj + ay * yj;
+            let g = xi * xj + yi * yj;
+            // det > 0: (v_{j+1} - v_{i+1}) . d_i <= 0 and (v_j - v_i) . d_j <= 0;
+            // det < 0: (v_j - v_i) . d_i >= 0 and (v_{i+1} - v_{j+1}) . d_j <= 0
+            let (s1, s2) = if t > 0.0 {
+                ((a + g) - li, b)
             } else {
-                filter::cross_sign(a, b, c, d)
+                (-a, g - (b + lj))
             };
-            if det == 0 {
-                continue;
+            let at = t.abs();
+            let m1 = max(max(s1 + hi, s2 + hj), hi - at);
+            let m2 = min(max(s1 - hi, s2 - hj), at - hi);
+            pass |= ((m1.to_bits() >> 63) as u32) << j;
+            let m = m1 * m2;
+            least = min(least, m);
+        }
+        if least <= 0.0 {
+            // a tie or a nearly parallel pair: every candidate of the row by the complete
+            // filtered rule (exact)
+            pass = 0;
+            let mut c = neg & !nb;
+            while c != 0 {
+                let j = c.trailing_zeros() as usize;
+                c &= c - 1;
+                if filter::strict_pairable(p, i, j) {
+                    row |= 1u32 << j;
+                    total += 1;
+                }
             }
-            let (ni, fi) = if det < 0 { (a, b) } else { (b, a) };
-            let (nj, fj) = if det > 0 { (c, d) } else { (d, c) };
-            if -det * filter::dot_sign(a, b, ni, fj) < 0 || det * filter::dot_sign(c, d, nj, fi) < 0
-            {
-                continue;
-            }
-            // the same-ray conditions by the static stage of `filter`'s same-ray test; the
-            // complete filtered rule (which repeats every step) only when it cannot decide
-            let pass = match same_ray_static_pair(a, b, c, d, fi, fj) {
+        }
+        // last, the same-ray conditions by the static stage of `filter`'s same-ray test
+        // (`filter::same_ray_static` on the values `filter::same_ray_static_signs` computes,
+        // by the same operations: the same certified bound), the complete filtered rule
+        // when it cannot decide
+        while pass != 0 {
+            let j = pass.trailing_zeros() as usize & (N - 1);
+            pass &= pass - 1;
+            let (xj, yj, lj) = (dx[j], dy[j], ll[j]);
+            let (pj, pj1) = ((px[j], py[j]), (px[j + 1], py[j + 1]));
+            let t = xi * yj - yi * xj;
+            let g = xi * xj + yi * yj;
+            let (dd, lilj) = (t.abs(), li * lj);
+            let root = lilj.sqrt();
+            // far ends: det > 0: v_i and v_{j+1}; det < 0: v_{i+1} and v_j
+            let (fi, fj) = if t > 0.0 { (pi, pj1) } else { (pi1, pj) };
+            let (ex, ey) = (pj.0 - fi.0, pj.1 - fi.1);
+            let (p1, p2) = (ex * yj, ey * xj);
+            let (fa, fma) = (p1 - p2, p1.abs() + p2.abs());
+            let (ex, ey) = (pi.0 - fj.0, pi.1 - fj.1);
+            let (p1, p2) = (ex * yi, ey * xi);
+            let (fb, fmb) = (p1 - p2, p1.abs() + p2.abs());
+            let ok = if moderate {
+                same_ray_moderate(lilj, root, g, dd, (fa, fma), (fb, fmb))
+            } else {
+                match (
+                    filter::same_ray_static(lilj, root, g, dd, fa, fma),
+                    filter::same_ray_static(lilj, root, g, dd, fb, fmb),
+                ) {
+                    (Some(-1), _) | (_, Some(-1)) => Some(false),
+                    (Some(_), Some(_)) => Some(true),
+                    _ => None,
+                }
+            };
+            let ok = match ok {
                 Some(x) => x,
                 None => filter::strict_pairable(p, i, j),
             };
-            if pass {
-                found[m] = (i as u8, j as u8);
-                m += 1;
-            }
+            row |= u32::from(ok) << j;
+            total += usize::from(ok);
+        }
+        rows[i] = row;
+    }
+    let mut out = Vec::with_capacity(total);
+    for (i, &r) in rows.iter().enumerate() {
+        let mut r = r;
+        while r != 0 {
+            out.push((i, r.trailing_zeros() as usize));
+            r &= r - 1;
         }
     }
-    found[..m]
-        .iter()
-        .map(|&(i, j)| (usize::from(i), usize::from(j)))
-        .collect()
+    out
 }
 
-/// [`static_bound_decides`] with the finiteness test left out: it is implied (an infinite
-/// or NaN `mag` fails `|s| > c mag`), so the answer is the same for every input.
-#[inline(always)]
-fn decides(s: f64, mag: f64) -> bool {
-    let ok = s.abs() > CCW_ERRBOUND_A * mag && mag >= STATIC_MIN_MAGNITUDE;
-    debug_assert_eq!(ok, static_bound_decides(s, mag));
-    ok
-}
-
-/// [`decides`] without short-circuit (both comparisons evaluated), for branch-free loops.
-#[inline(always)]
-fn decides_branchless(s: f64, mag: f64) -> bool {
-    (s.abs() > CCW_ERRBOUND_A * mag) & (mag >= STATIC_MIN_MAGNITUDE)
-}
-
-/// The last step of the strict rule (both same-ray conditions) by the static stage of
-/// `filter`'s same-ray test, for edges `a b` and `c d` with far ends `fi`, `fj` along
-/// their rays: `Some(answer)` when both signs are certified or one is certified negative
-/// (exactly the cases in which `filter::strict_pairable` answers from that stage), None
-/// otherwise (the caller runs the complete rule).
-#[inline]
-fn same_ray_static_pair(
-    a: &Point,
-    b: &Point,
-    c: &Point,
-    d: &Point,
-    fi: &Point,
-    fj: &Point,
-) -> Option<bool> {
-    match filter::same_ray_static_signs(a, b, c, d, fi, fj) {
-        (Some(-1), _) | (_, Some(-1)) => Some(false),
-        (Some(_), Some(_)) => Some(true),
-        _ => None,
+/// The `j > i` with `d_i . d_j < 0`, exactly: the static bound `h_i` where it decides, the
+/// exact sign otherwise (a row with a tie or a nearly perpendicular pair).
+#[cold]
+#[inline(never)]
+fn exact_negative_dots(v: &[Point], dx: &[f64], dy: &[f64], i: usize, hi: f64) -> u32 {
+    let n = v.len();
+    let mut neg = 0u32;
+    for j in i + 1..n {
+        let g = dx[i] * dx[j] + dy[i] * dy[j];
+        let negative = if g.abs() > hi {
+            g < 0.0
+        } else {
+            let (b, d) = (&v[(i + 1) % n], &v[(j + 1) % n]);
+            filter::dot_sign(&v[i], b, &v[j], d) < 0
+        };
+        neg |= u32::from(negative) << j;
     }
+    neg
 }
 
 #[cfg(test)]
