@@ -31,7 +31,7 @@ use super::quantity::Ctx;
 use super::step_graph::Bound;
 use super::step_graph::{
     build_graph_ordered, continuation_graph, ordered_pairs, ordered_pairs_into, shift_form,
-    shift_iv, step_set, step_set_enc, strict_pairs_of, Graph,
+    shift_iv, step_set, strict_pairs_of, Graph,
 };
 use super::walk::{check_graph_walk, insert, Found};
 use crate::error::{Error, Result};
@@ -264,6 +264,90 @@ fn continuation_masks_searched(
     arcs
 }
 
+/// The same-sense continuation test on the polygon's edges, without listing the ordered
+/// pairs: `Some((cheap, acyclic, arcs))` with the same answers as the test on the ordered
+/// pairs in [`search_scaled`] (`cheap`: the sum of the squared degrees is at most
+/// `16 m + 1024`, `m` the number of ordered pairs; `acyclic` and `arcs` are those of the
+/// continuation graph, meaningful when `cheap`). `None` when the pairs are not strictly
+/// increasing `i < j` below [`SMALL_GRAPH`] or a sense is 0 (the caller then tests the ordered
+/// pairs).
+///
+/// Why it is the same test: orient each strict pair `{i, j}` as the edge arc `x -> y` of the
+/// ordered pair `(x, y)` of sense +1 (`sense(j, i) = -sense(i, j)`, never 0): the digraph `G`
+/// on the edges. The nodes of sense +1 are the arcs of `G`, those of sense -1 the arcs of its
+/// reverse, and a continuation `(i, j) -> (j, k)` (same sense, `k != i`) is two consecutive
+/// arcs of one of them (`k = i` would need both `i -> j` and `j -> i`). So a closed walk of
+/// continuations is a closed walk of `G` or of its reverse, and a cycle `e_0 -> ... -> e_0`
+/// of `G` (length at least 3: no antiparallel arcs) is a closed walk of continuations: the
+/// continuation graph is acyclic iff `G` is. The continuations from `(x, y)` number the
+/// out-degree of `y` in the same digraph, so `arcs = 2 sum_v in(v) out(v)`; the degree of
+/// edge `e` among the ordered pairs (its run length) is `in(e) + out(e)`.
+fn edge_continuation(p: &Polygon, pairs: &[(usize, usize)]) -> Option<(bool, bool, usize)> {
+    if p.n() <= 16 {
+        edge_continuation_n::<16>(p, pairs)
+    } else {
+        edge_continuation_n::<SMALL_GRAPH>(p, pairs)
+    }
+}
+
+/// [`edge_continuation`] for edges below `N` (at most 64).
+fn edge_continuation_n<const N: usize>(
+    p: &Polygon,
+    pairs: &[(usize, usize)],
+) -> Option<(bool, bool, usize)> {
+    let mut succ = [0u64; N];
+    let mut indeg = [0u32; N];
+    let mut prev: Option<(usize, usize)> = None;
+    let mut top = 0usize;
+    for &(i, j) in pairs {
+        if !(i < j && j < N) || prev.is_some_and(|q| q >= (i, j)) {
+            return None;
+        }
+        prev = Some((i, j));
+        // sense(i, j) = -sign det(d_i, d_j)
+        let (x, y) = match super::quantity::det_sign(p, i, j) {
+            -1 => (i, j),
+            1 => (j, i),
+            _ => return None,
+        };
+        succ[x] |= 1u64 << y;
+        indeg[y] += 1;
+        top = top.max(j + 1);
+    }
+    let m = 2 * pairs.len();
+    let (mut sq_deg, mut arcs) = (0usize, 0usize);
+    for e in 0..top {
+        let (o, d) = (succ[e].count_ones() as usize, indeg[e] as usize);
+        sq_deg += (o + d) * (o + d);
+        arcs += 2 * o * d;
+    }
+    if sq_deg > 16 * m + 1024 {
+        return Some((false, false, 0));
+    }
+    // peel sinks among the edges 0..top
+    let mut alive: u64 = if top == 64 {
+        u64::MAX
+    } else {
+        (1u64 << top) - 1
+    };
+    loop {
+        let mut peeled = 0u64;
+        let mut rest = alive;
+        while rest != 0 {
+            let v = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            if succ[v] & alive & !peeled == 0 {
+                peeled |= 1u64 << v;
+            }
+        }
+        if peeled == 0 {
+            break;
+        }
+        alive &= !peeled;
+    }
+    Some((true, alive == 0, arcs))
+}
+
 /// Acyclicity of the `m`-node graph of successor masks `succ` by peeling sinks, with the
 /// arc count passed through.
 fn peel_sinks(m: usize, succ: &[u64; SMALL_GRAPH], arcs: usize) -> (bool, usize) {
@@ -442,9 +526,16 @@ struct Residual {
     converged: bool,
 }
 
-fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
+/// The f64 greatest fixed point (the nodes' intervals filled first, unless the graph is
+/// acyclic, which needs none of them).
+fn fixed_point(ctx: &Ctx, g: &mut Graph) -> Residual {
     let nn = g.nodes.len();
-    if nn <= SMALL_GRAPH && step_graph_acyclic_small(g) {
+    let acyclic = nn <= SMALL_GRAPH && step_graph_acyclic_small(g);
+    if !acyclic {
+        g.fill_intervals();
+    }
+    let g: &Graph = g;
+    if acyclic {
         // no cyclic component: every set is empty from the start (no arc of a cyclic
         // component has a step set), nothing is updated; the same result as below
         return Residual {
@@ -476,7 +567,7 @@ fn fixed_point(ctx: &Ctx, g: &Graph) -> Residual {
                 continue;
             }
             let nd = &g.nodes[v];
-            if let Some((lo, hi)) = step_set_enc(ctx, nd, g.nodes[w].j as usize) {
+            if let Some((lo, hi)) = g.step_set_enc(ctx, v, g.nodes[w].j as usize) {
                 let z = Z {
                     lo: if lo.is_nan() { 0.0 } else { lo },
                     hi: if hi.is_nan() { f64::INFINITY } else { hi },
@@ -928,7 +1019,6 @@ pub fn search_cycles(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
 }
 
 fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
-    let ctx = Ctx::new(p, opts.exact_budget);
     let budget = opts.budget.unwrap_or(DEFAULT_SEARCH_BUDGET);
     let pairs = strict_pairs_of(p)?;
     let mut res = CycleSearch {
@@ -951,7 +1041,17 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
     // already the proof
     // (only while their number, sum of squared degrees, stays linear: high-degree edges go
     // straight to the compatibility sweep)
-    // (the common small case in a stack buffer, without allocation)
+    // (the common small case on the edges themselves, without listing the ordered pairs)
+    let early = edge_continuation(p, &pairs);
+    if let Some((true, true, n_cont)) = early {
+        res.proof = Proof::AcyclicStepGraph;
+        res.stats.n_nodes = 2 * pairs.len();
+        res.stats.n_arcs = n_cont;
+        res.stats.compat_checked = false;
+        res.stats.fixed_point_converged = true;
+        return Ok(res);
+    }
+    // (the small ordered list in a stack buffer, without allocation)
     let mut small_buf = [(0u32, 0u32); SMALL_GRAPH];
     let owned: Vec<(u32, u32)>;
     let ordered: &[(u32, u32)] = if ordered_pairs_into(&pairs, &mut small_buf) {
@@ -960,41 +1060,44 @@ fn search_scaled(p: &Polygon, opts: &SearchOptions) -> Result<CycleSearch> {
         owned = ordered_pairs(&pairs);
         &owned
     };
-    let mut sq_deg = 0usize;
-    let mut run = 0usize;
-    for (a, &(i, _)) in ordered.iter().enumerate() {
-        run = if a > 0 && ordered[a - 1].0 == i {
-            run + 1
+    if early.is_none() {
+        let mut sq_deg = 0usize;
+        let mut run = 0usize;
+        for (a, &(i, _)) in ordered.iter().enumerate() {
+            run = if a > 0 && ordered[a - 1].0 == i {
+                run + 1
+            } else {
+                1
+            };
+            sq_deg += 2 * run - 1; // adds up to deg^2 over each run
+        }
+        let cheap = sq_deg <= 16 * ordered.len() + 1024;
+        let (acyclic, n_cont) = if cheap && ordered.len() <= SMALL_GRAPH {
+            small_continuation_acyclic(p, ordered)
+        } else if cheap {
+            let (cout, cto) = continuation_graph(p, ordered);
+            let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
+            let acyclic = (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1);
+            (acyclic, cto.len())
         } else {
-            1
+            (false, 0)
         };
-        sq_deg += 2 * run - 1; // adds up to deg^2 over each run
+        if acyclic {
+            res.proof = Proof::AcyclicStepGraph;
+            res.stats.n_nodes = ordered.len();
+            res.stats.n_arcs = n_cont;
+            res.stats.compat_checked = false;
+            res.stats.fixed_point_converged = true;
+            return Ok(res);
+        }
     }
-    let cheap = sq_deg <= 16 * ordered.len() + 1024;
-    let (acyclic, n_cont) = if cheap && ordered.len() <= SMALL_GRAPH {
-        small_continuation_acyclic(p, ordered)
-    } else if cheap {
-        let (cout, cto) = continuation_graph(p, ordered);
-        let (ccomp, csizes) = tarjan(ordered.len(), &cout, &|a| cto[a] as usize);
-        let acyclic = (0..ordered.len()).all(|v| csizes[ccomp[v] as usize] <= 1);
-        (acyclic, cto.len())
-    } else {
-        (false, 0)
-    };
-    if acyclic {
-        res.proof = Proof::AcyclicStepGraph;
-        res.stats.n_nodes = ordered.len();
-        res.stats.n_arcs = n_cont;
-        res.stats.compat_checked = false;
-        res.stats.fixed_point_converged = true;
-        return Ok(res);
-    }
+    let ctx = Ctx::new(p, opts.exact_budget);
     let mut g = build_graph_ordered(&ctx, ordered);
     res.stats.compat_checked = true;
     res.stats.n_nodes = g.nodes.len();
     res.stats.n_arcs = g.arcs.len();
     res.stats.compat_exact = g.exact_compat;
-    let fp = fixed_point(&ctx, &g);
+    let fp = fixed_point(&ctx, &mut g);
     res.stats.n_cyclic_nodes = fp.n_cyclic;
     res.stats.n_residual_nodes = fp.n_residual;
     res.stats.fixed_point_updates = fp.updates;

@@ -195,6 +195,682 @@ impl NodeData {
     }
 }
 
+// ---------------------------------------------------------------------------------------
+// Plain-f64 enclosures with a running error bound (the fast path of the step graph)
+// ---------------------------------------------------------------------------------------
+
+/// Unit roundoff of f64 (round to nearest), `u = 2^-53`.
+const U: f64 = f64::EPSILON / 2.0;
+/// Absolute slack added to the bound of every rounded operation of [`Ev`] whose result is
+/// not known to be exact: `2^-900`, far above any underflow error (`2^-1074` per rounded
+/// operation, in the value or in the bound's own terms).
+const TINY: f64 = f64::from_bits((1023 - 900) << 52);
+/// Factor applied to a computed bound where it is used (`1 + 2^-30`): it covers the
+/// rounding of the bound computations themselves (see [`Ev`]).
+const INFLATE: f64 = 1.0 + 1.0 / 1_073_741_824.0;
+/// Bound constant of a level-1 quantity, `4u (1 + 2u)` (see [`Frame`]).
+const C1: f64 = 4.0 * U * (1.0 + 2.0 * U);
+
+/// A plain f64 value `v` with a bound `e` of its distance from an exact real number.
+///
+/// Contract: the exact value `x` of the quantity satisfies `|x - v| <= e (1 + 2^-39)`, and
+/// `e == 0` means `x == v` exactly. The operations keep it:
+/// - `a + b`: `|x_a + x_b - fl(v_a + v_b)| <= e_a + e_b + u |v|` (the rounding of a sum is
+///   at most `u |v|` of the rounded sum, and zero when the sum is subnormal); when both
+///   inputs are exact the rounding error is computed exactly (TwoSum) and is the bound;
+/// - `a * b`: `x_a x_b - v_a v_b = (x_a - v_a) v_b + v_a (x_b - v_b) + (x_a - v_a)(x_b - v_b)`,
+///   so `e = |v_a| e_b + |v_b| e_a + e_a e_b + u |v|`; a product with an exact zero is an
+///   exact zero;
+/// - `a / b` (only when `4 e_b <= |v_b|`, so `x_b != 0`):
+///   `|x_a / x_b - v_a / v_b| <= (e_a + |v_a / v_b| e_b) / (|v_b| - e_b)`, plus `u |q|` for
+///   the rounding of `q = fl(v_a / v_b)` (`|v_a / v_b| <= |q| (1 + u)`); exact inputs with
+///   `v_a = 0` or `v_a = ±v_b` give the exact `0`, `±1`;
+/// - `sqrt(a)` (only when `4 e_a < v_a`): `|sqrt x_a - sqrt v_a| = |x_a - v_a| /
+///   (sqrt x_a + sqrt v_a) <= e_a / sqrt v_a <= e_a (1 + u) / s`, plus `u s` for the
+///   rounding of `s = fl(sqrt v_a)`.
+///
+/// Every rounded (inexact) operation adds [`TINY`] to its bound. Each bound is computed in
+/// f64 from the terms above, dropping only factors `(1 + u)`; every term is a nonnegative
+/// product or sum (the one difference, `|v_b| - e_b >= 3|v_b|/4`, is relatively as accurate),
+/// so a computed bound falls short of the exact evaluation of its formula by at most a factor
+/// `(1 + u)^k` per operation, `k <= 8`, or, on underflow, by at most `2^-1072` in absolute
+/// terms, which the `TINY` in that same bound makes relatively `2^-172` (the exact TwoSum
+/// bound has no shortfall). A
+/// formula is at most quadratic in the input bounds, so over the at most 8 levels of
+/// operations a quantity here goes through, the total shortfall is below
+/// `(1 + u)^(2^8 * 16) <= 1 + 2^-40`: hence the contract's `1 + 2^-39`, which [`INFLATE`]
+/// (applied, and rounded, where a bound is used) covers. Overflow gives infinite or NaN
+/// values or bounds, which every user treats as "undecided".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ev {
+    pub(crate) v: f64,
+    pub(crate) e: f64,
+}
+
+impl Ev {
+    /// An exactly known value.
+    #[inline(always)]
+    pub(crate) const fn exact(v: f64) -> Ev {
+        Ev { v, e: 0.0 }
+    }
+
+    #[inline(always)]
+    fn is_exact(&self) -> bool {
+        self.e == 0.0
+    }
+
+    #[inline(always)]
+    pub(crate) fn neg(self) -> Ev {
+        Ev {
+            v: -self.v,
+            e: self.e,
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn add(self, o: Ev) -> Ev {
+        let v = self.v + o.v;
+        if self.is_exact() && o.is_exact() {
+            // TwoSum (Knuth): the rounding error of v, exactly (NaN on overflow)
+            let bb = v - self.v;
+            let err = (self.v - (v - bb)) + (o.v - bb);
+            return Ev { v, e: err.abs() };
+        }
+        Ev {
+            v,
+            e: self.e + o.e + U * v.abs() + TINY,
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn sub(self, o: Ev) -> Ev {
+        self.add(o.neg())
+    }
+
+    #[inline(always)]
+    pub(crate) fn mul(self, o: Ev) -> Ev {
+        if (self.v == 0.0 && self.is_exact()) || (o.v == 0.0 && o.is_exact()) {
+            return Ev::exact(0.0);
+        }
+        let v = self.v * o.v;
+        Ev {
+            v,
+            e: self.v.abs() * o.e + o.v.abs() * self.e + self.e * o.e + U * v.abs() + TINY,
+        }
+    }
+
+    /// `None` when the divisor is not certified away from zero (by a factor 4).
+    #[inline(always)]
+    pub(crate) fn div(self, o: Ev) -> Option<Ev> {
+        let b = o.v.abs();
+        if !(4.0 * o.e <= b && b > 0.0) {
+            return None;
+        }
+        if self.is_exact() {
+            if self.v == 0.0 {
+                return Some(Ev::exact(0.0));
+            }
+            if o.is_exact() && self.v == o.v {
+                return Some(Ev::exact(1.0));
+            }
+            if o.is_exact() && self.v == -o.v {
+                return Some(Ev::exact(-1.0));
+            }
+        }
+        let q = self.v / o.v;
+        Some(Ev {
+            v: q,
+            e: (self.e + q.abs() * o.e) / (b - o.e) + U * q.abs() + TINY,
+        })
+    }
+
+    /// `None` when the radicand is not certified positive (by a factor 4).
+    #[inline(always)]
+    fn sqrt(self) -> Option<Ev> {
+        if !(4.0 * self.e < self.v) {
+            return None;
+        }
+        let s = self.v.sqrt();
+        Some(Ev {
+            v: s,
+            e: self.e / s + U * s + TINY,
+        })
+    }
+
+    /// The bound as used: `e (1 + 2^-30)` rounded (at least the contract's bound).
+    #[inline(always)]
+    fn used_bound(&self) -> f64 {
+        self.e * INFLATE
+    }
+
+    /// The exact sign when the bound decides it (`Some(0)` only for an exact zero).
+    #[inline(always)]
+    pub(crate) fn sign(&self) -> Option<i8> {
+        if self.is_exact() {
+            return if self.v > 0.0 {
+                Some(1)
+            } else if self.v < 0.0 {
+                Some(-1)
+            } else if self.v == 0.0 {
+                Some(0)
+            } else {
+                None
+            };
+        }
+        let b = self.used_bound();
+        if self.v > b {
+            Some(1)
+        } else if -self.v > b {
+            Some(-1)
+        } else {
+            None
+        }
+    }
+
+    /// A float at most the exact value (NaN when undecided).
+    #[inline(always)]
+    pub(crate) fn lower(&self) -> f64 {
+        if self.is_exact() {
+            self.v
+        } else {
+            (self.v - self.used_bound()).next_down()
+        }
+    }
+
+    /// A float at least the exact value (NaN when undecided).
+    #[inline(always)]
+    pub(crate) fn upper(&self) -> f64 {
+        if self.is_exact() {
+            self.v
+        } else {
+            (self.v + self.used_bound()).next_up()
+        }
+    }
+
+    /// The enclosure as an [`Interval`].
+    #[inline(always)]
+    pub(crate) fn interval(&self) -> Interval {
+        Interval {
+            lo: self.lower(),
+            hi: self.upper(),
+        }
+    }
+
+    /// An `Ev` of an exact value enclosed by `iv` (NaN parts for an undecided interval).
+    #[inline]
+    fn from_interval(iv: Interval) -> Ev {
+        if iv.is_point() {
+            return Ev::exact(iv.lo);
+        }
+        // |x - lo| <= hi - lo <= next_up(fl(hi - lo)); NaN or infinite ends stay NaN/inf
+        Ev {
+            v: iv.lo,
+            e: (iv.hi - iv.lo).next_up(),
+        }
+    }
+
+}
+
+/// One edge in plain f64: its start vertex, its vector (rounded differences), `D = |d|^2`
+/// and `sqrt(D)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct EdgeF {
+    x: f64,
+    y: f64,
+    dx: f64,
+    dy: f64,
+    big: Ev,
+    len: Ev,
+}
+
+/// Per-polygon data of the plain-f64 path ([`Frame::node`], [`Frame::step_set_enc`]).
+///
+/// A *level-1* quantity is `p1 ± p2` with `p1, p2` rounded products of two rounded
+/// differences of coordinates (`det(d_i, d_j)`, `dot(d_i, d_j)`, `det(v_j - v_i, d_j)`,
+/// `|d|^2`, ...). With `fl(a - b) = (a - b)/(1 + d)`, `|d| <= u`, each exact product is the
+/// rounded one times three factors `(1 + d)`, and the final sum rounds by `u` of its result, so
+/// `|exact - computed| <= (3u + 3u^2 + u^3)(|p1| + |p2|) + u |p1 ± p2| <= 4u (1 + 2u)(|p1| + |p2|)`
+/// ([`C1`]). On a well-scaled polygon (coordinates 0 or in `[2^-300, 2^300]`) nonzero
+/// differences are at least `2^-352` and products at most `2^602`: no underflow, no overflow.
+/// When every coordinate involved is `k 2^m` for one `m` with `|k| < 2^25` ("lattice"
+/// coordinates, as the random polygons of [`crate::random`]), differences are below
+/// `2^26 2^m`, products below `2^52 2^(2m)` and sums of two below `2^53 2^(2m)`: every
+/// level-1 quantity is exact (bound 0).
+pub(crate) struct Frame {
+    /// `C1`, or 0 when the level-1 quantities are exact.
+    c1: f64,
+    /// Every edge's data (polygons of at most [`FRAME_CACHE_EDGES`] edges), else empty.
+    cache: Vec<EdgeF>,
+}
+
+/// Largest polygon whose edges [`Frame`] precomputes (larger ones compute them per use).
+const FRAME_CACHE_EDGES: usize = 64;
+
+impl Frame {
+    /// The frame of `p` for the edges of `ordered`; `None` when `p` is not well scaled (the
+    /// interval path then decides).
+    pub(crate) fn new(p: &Polygon, ordered: &[(u32, u32)]) -> Option<Frame> {
+        if !p.is_well_scaled() {
+            return None;
+        }
+        let n = p.n();
+        let v = p.vertices();
+        // lattice test over the vertices of the edges involved (all of them when cached)
+        let (mut hi_e, mut lo_e) = (i32::MIN, i32::MAX);
+        let mut scan = |x: f64| {
+            if x != 0.0 {
+                let bits = x.to_bits();
+                let be = ((bits >> 52) & 0x7ff) as i32;
+                // a normal float: |x| = mant 2^(be - 1075), mant in [2^52, 2^53)
+                let mant = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+                lo_e = lo_e.min(be - 1075 + mant.trailing_zeros() as i32);
+                hi_e = hi_e.max(be - 1022);
+            }
+        };
+        if n <= FRAME_CACHE_EDGES {
+            for q in v {
+                scan(q.x);
+                scan(q.y);
+            }
+        } else {
+            for &(i, j) in ordered {
+                for e in [i as usize, j as usize] {
+                    let (a, b) = (&v[e], &v[if e + 1 == n { 0 } else { e + 1 }]);
+                    scan(a.x);
+                    scan(a.y);
+                    scan(b.x);
+                    scan(b.y);
+                }
+            }
+        }
+        // (well scaled: no subnormal coordinates, so `be >= 1`)
+        let exact = hi_e == i32::MIN || hi_e - lo_e <= 25;
+        let c1 = if exact { 0.0 } else { C1 };
+        let mut f = Frame {
+            c1,
+            cache: Vec::new(),
+        };
+        if n <= FRAME_CACHE_EDGES {
+            f.cache = (0..n).map(|e| f.compute_edge(p, e)).collect();
+        }
+        Some(f)
+    }
+
+    /// The level-1 `a1 b2 - a2 b1` of rounded differences.
+    #[inline(always)]
+    fn det1(&self, a1: f64, a2: f64, b1: f64, b2: f64) -> Ev {
+        let t1 = a1 * b2;
+        let t2 = a2 * b1;
+        Ev {
+            v: t1 - t2,
+            e: self.c1 * (t1.abs() + t2.abs()),
+        }
+    }
+
+    /// The level-1 `a1 b1 + a2 b2` of rounded differences.
+    #[inline(always)]
+    fn dot1(&self, a1: f64, a2: f64, b1: f64, b2: f64) -> Ev {
+        let t1 = a1 * b1;
+        let t2 = a2 * b2;
+        Ev {
+            v: t1 + t2,
+            e: self.c1 * (t1.abs() + t2.abs()),
+        }
+    }
+
+    fn compute_edge(&self, p: &Polygon, e: usize) -> EdgeF {
+        let v = p.vertices();
+        let n = v.len();
+        let (a, b) = (&v[e], &v[if e + 1 == n { 0 } else { e + 1 }]);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let big = self.dot1(dx, dy, dx, dy);
+        // D > 0 exactly (a valid edge), and certified so by a factor 4 (4 c1 < 1)
+        let mut len = big.sqrt().unwrap_or(Ev {
+            v: f64::NAN,
+            e: f64::NAN,
+        });
+        if big.is_exact() && len.v.mul_add(len.v, -big.v) == 0.0 {
+            len = Ev::exact(len.v); // a perfect square (the fma residual is exact)
+        }
+        EdgeF {
+            x: a.x,
+            y: a.y,
+            dx,
+            dy,
+            big,
+            len,
+        }
+    }
+
+    #[inline(always)]
+    fn edge(&self, p: &Polygon, e: usize) -> EdgeF {
+        match self.cache.get(e) {
+            Some(f) => *f,
+            None => self.compute_edge(p, e),
+        }
+    }
+
+    /// Exact `sign det(d_a, d_b)` ([`det_sign`] when the bound does not decide).
+    #[inline(always)]
+    fn det_sign(&self, p: &Polygon, a: &EdgeF, b: &EdgeF, ia: usize, ib: usize) -> i8 {
+        match self.det1(a.dx, a.dy, b.dx, b.dy).sign() {
+            Some(s) => s,
+            None => det_sign(p, ia, ib),
+        }
+    }
+
+    /// The node `(i, j)` in plain f64 ([`NodeData::new_without_theta`]'s values, enclosed
+    /// with [`Ev`] bounds); `None` when a divisor or radicand is not certified (the interval
+    /// path then computes it).
+    pub(crate) fn node(&self, p: &Polygon, i: usize, j: usize) -> Option<(NodeData, NodeF)> {
+        let (ei, ej) = (self.edge(p, i), self.edge(p, j));
+        let dd = self.det1(ei.dx, ei.dy, ej.dx, ej.dy);
+        let sgn = dd.sign()?;
+        if sgn == 0 {
+            return None;
+        }
+        let (sig_i, sig_j) = (-sgn, sgn);
+        let dot_ij = self.dot1(ei.dx, ei.dy, ej.dx, ej.dy);
+        // fl(v_i - v_j) = -fl(v_j - v_i): both are rounded differences
+        let (wx, wy) = (ej.x - ei.x, ej.y - ei.y);
+        let n_i = self.det1(wx, wy, ej.dx, ej.dy); // det(v_j - v_i, d_j)
+        let n_j = self.det1(-wx, -wy, ei.dx, ei.dy); // det(v_i - v_j, d_i)
+        let lam_i = n_i.div(dd)?;
+        let lam_j = n_j.div(dd.neg())?;
+        let pos_i = lam_i.mul(ei.len);
+        let pos_j = lam_j.mul(ej.len);
+        // an endpoint of e_i on line j: v_i iff det(v_i - v_j, d_j) = -n_i = 0, v_{i+1} iff
+        // det(v_i + d_i - v_j, d_j) = dd - n_i = 0 (exact values; the same for e_j on line i:
+        // -n_j = 0 or -n_j - dd = 0)
+        let touch_i = if n_i.is_exact() && dd.is_exact() {
+            n_i.v == 0.0 || n_i.v == dd.v
+        } else {
+            match (n_i.sign(), n_i.sub(dd).sign()) {
+                (Some(a), Some(b)) => a == 0 || b == 0,
+                _ => touches_line(p, i, j),
+            }
+        };
+        let touch_j = if n_j.is_exact() && dd.is_exact() {
+            n_j.v == 0.0 || n_j.v == -dd.v
+        } else {
+            match (n_j.sign(), n_j.add(dd).sign()) {
+                (Some(a), Some(b)) => a == 0 || b == 0,
+                _ => touches_line(p, j, i),
+            }
+        };
+        let one = Ev::exact(1.0);
+        let near = |sig: i8, lam: Ev| if sig > 0 { lam.neg() } else { lam.sub(one) };
+        let ndot = dot_ij.neg();
+        let lo_i = if touch_i {
+            None
+        } else {
+            Some(near(sig_i, lam_i).mul(ei.big.div(ndot)?).mul(ej.len))
+        };
+        let lo_j = if touch_j {
+            None
+        } else {
+            Some(near(sig_j, lam_j).mul(ej.big.div(ndot)?).mul(ei.len))
+        };
+        let b = |sig: i8, len: Ev, pos: Ev| if sig > 0 { len.sub(pos) } else { pos };
+        let hi = [b(sig_i, ei.len, pos_i), b(sig_j, ej.len, pos_j)];
+        let lo = [lo_i, lo_j];
+        // one sum: infinite or NaN iff some term is (or the sum overflows: then rejected too)
+        let mut total = lam_i.v + lam_i.e + pos_i.v + pos_i.e + pos_j.v + pos_j.e;
+        total += hi[0].v + hi[0].e + hi[1].v + hi[1].e;
+        for x in lo.iter().flatten() {
+            total += x.v + x.e;
+        }
+        if !total.is_finite() {
+            return None;
+        }
+        // the intervals are filled by `Graph::fill_intervals` (unbounded until then)
+        let whole = Interval {
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+        };
+        let nd = NodeData {
+            i: i as u32,
+            j: j as u32,
+            sense: -sgn,
+            sig_i,
+            sig_j,
+            lo: [lo_i.map(|_| whole), lo_j.map(|_| whole)],
+            hi: [whole; 2],
+            pos_i: whole,
+            pos_j: whole,
+            lam_i: whole,
+            theta: f64::NAN,
+        };
+        let (rl, rh) = reduce_bounds(lo, hi);
+        let nf = NodeF {
+            lam_i,
+            pos_i,
+            pos_j,
+            lo,
+            hi,
+            land: Coords::new(pos_j, sig_j, rl, rh),
+            start: Coords::new(pos_i, sig_i, rl, rh),
+            from_intervals: false,
+        };
+        Some((nd, nf))
+    }
+
+    /// [`step_set_enc`] in plain f64 (the same outer enclosure up to rounding: a bound whose
+    /// divisor is not certified is left out, which only widens it).
+    pub(crate) fn step_set_enc(
+        &self,
+        ctx: &Ctx,
+        nd: &NodeData,
+        nf: &NodeF,
+        k: usize,
+    ) -> Option<(f64, f64)> {
+        let p = ctx.p;
+        let (i, j) = (nd.i as usize, nd.j as usize);
+        let (ei, ej, ek) = (self.edge(p, i), self.edge(p, j), self.edge(p, k));
+        // tracker_dirs with the frame's signs
+        let s = nd.sense;
+        let det_ij = -s;
+        let det_ik = self.det_sign(p, &ei, &ek, i, k);
+        let det_jk = self.det_sign(p, &ej, &ek, j, k);
+        if det_ij == 0 || det_jk != det_ij || -det_ik != det_ij {
+            return None;
+        }
+        let mu_i = self.dot1(ei.dx, ei.dy, ek.dx, ek.dy); // d_i . d_k
+        let mu_j = self.dot1(ej.dx, ej.dy, ek.dx, ek.dy);
+        let sgn_of = |m: Ev, a: usize| match m.sign() {
+            Some(x) => x,
+            None => dot_sgn(p, a, k),
+        };
+        let mut dirs = [(0u8, 0i8); 4];
+        let mut count = 0;
+        dirs[count] = (0, nd.sig_i * sgn_of(mu_i, i));
+        count += 1;
+        dirs[count] = (1, nd.sig_j * sgn_of(mu_j, j));
+        count += 1;
+        let a = nd.sig_i * det_ik;
+        let b = -nd.sig_j * det_jk;
+        if a == s && b == s {
+            dirs[count] = (2, 1);
+            count += 1;
+        }
+        if a == -s && b == -s {
+            dirs[count] = (3, -1);
+            count += 1;
+        }
+        let mut lo = nd.lo_enc();
+        let mut hi = nd.hi_enc();
+        // tau = (dot(v_i - v_k, d_k) + lambda dot(d_i, d_k)) / D_k
+        let c = self.dot1(ei.x - ek.x, ei.y - ek.y, ek.dx, ek.dy);
+        let t = c.add(nf.lam_i.mul(mu_i)).div(ek.big);
+        for &(wd, m) in &dirs[..count] {
+            if m == 0 {
+                if !tau_on_edge(ctx, i, j, k) {
+                    return None;
+                }
+                continue;
+            }
+            let Some(t) = t else { continue };
+            // rho = (b - tau) * factor
+            let factor = match wd {
+                0 | 1 => {
+                    let (mu, sig, len) = if wd == 0 {
+                        (mu_i, nd.sig_i, ei.len)
+                    } else {
+                        (mu_j, nd.sig_j, ej.len)
+                    };
+                    let mu = if sig > 0 { mu } else { mu.neg() };
+                    match ek.big.div(mu) {
+                        Some(q) => q.mul(len),
+                        None => continue,
+                    }
+                }
+                2 => ek.len,
+                _ => ek.len.neg(),
+            };
+            for b in [0u8, 1] {
+                let v = Ev::exact(f64::from(b)).sub(t).mul(factor);
+                if (m > 0) == (b == 0) {
+                    lo = lo.max(v.lower());
+                } else {
+                    hi = hi.min(v.upper());
+                }
+            }
+        }
+        Some((lo, hi))
+    }
+}
+
+/// The bounds of `I_ij` that decide it: the lower ends `lo` (both `None`: the open 0) and the
+/// upper ends `hi`, with a bound left out (`None`) where the other one of its kind certainly
+/// dominates it (a larger lower end, a smaller upper end): `max(l0, l1) <= x` iff
+/// `l0 <= x` when `l0 > l1`, and so on, so the decisions are the same.
+fn reduce_bounds(lo: [Option<Ev>; 2], hi: [Ev; 2]) -> ([Option<Ev>; 2], [Option<Ev>; 2]) {
+    let mut rl = lo;
+    if let (Some(a), Some(b)) = (lo[0], lo[1]) {
+        match a.sub(b).sign() {
+            Some(1) => rl[1] = None,
+            Some(-1) => rl[0] = None,
+            _ => {}
+        }
+    }
+    let mut rh = [Some(hi[0]), Some(hi[1])];
+    match hi[0].sub(hi[1]).sign() {
+        Some(1) => rh[0] = None,
+        Some(-1) => rh[1] = None,
+        _ => {}
+    }
+    (rl, rh)
+}
+
+/// The deciding bounds of a node's interval as coordinates along one of its lines:
+/// `X = pos + sig rho` for `rho` in `I_ij` (`pos` the apex's position on that line).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Coords {
+    /// Lower bounds `(X, open)` (`None`: none there).
+    lows: [Option<(Ev, bool)>; 2],
+    /// Upper bounds `(X, open)`.
+    ups: [Option<(Ev, bool)>; 2],
+}
+
+impl Coords {
+    /// From the apex position `pos`, the ray's sign `sig` and the deciding lower ends `lo`
+    /// and upper ends `hi` ([`reduce_bounds`]; both lower ends `None`: the open 0).
+    fn new(pos: Ev, sig: i8, lo: [Option<Ev>; 2], hi: [Option<Ev>; 2]) -> Coords {
+        let lows: [Option<(Ev, bool)>; 2] = if lo[0].is_none() && lo[1].is_none() {
+            [Some((pos, true)), None] // the open 0: X = pos
+        } else {
+            lo.map(|r| r.map(|r| (if sig > 0 { pos.add(r) } else { pos.sub(r) }, false)))
+        };
+        let ups = hi.map(|r| r.map(|r| (if sig > 0 { pos.add(r) } else { pos.sub(r) }, false)));
+        if sig > 0 {
+            Coords { lows, ups }
+        } else {
+            Coords {
+                lows: ups,
+                ups: lows,
+            }
+        }
+    }
+}
+
+/// Plain-f64 data of a node beside its [`NodeData`]: the enclosures of `lambda(i, j)`, the
+/// apex positions, the interval's ends, and the interval as coordinates along line `j`
+/// (where the step lands) and line `i` (where it starts).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NodeF {
+    lam_i: Ev,
+    pos_i: Ev,
+    pos_j: Ev,
+    lo: [Option<Ev>; 2],
+    hi: [Ev; 2],
+    land: Coords,
+    start: Coords,
+    /// Derived from the node's own intervals (which stay as they are).
+    from_intervals: bool,
+}
+
+impl NodeF {
+    /// From the interval enclosures of a node.
+    fn from_node(nd: &NodeData) -> NodeF {
+        let lo = [nd.lo[0].map(Ev::from_interval), nd.lo[1].map(Ev::from_interval)];
+        let hi = [Ev::from_interval(nd.hi[0]), Ev::from_interval(nd.hi[1])];
+        let (pos_i, pos_j) = (Ev::from_interval(nd.pos_i), Ev::from_interval(nd.pos_j));
+        let (rl, rh) = reduce_bounds(lo, hi);
+        NodeF {
+            lam_i: Ev::from_interval(nd.lam_i),
+            pos_i,
+            pos_j,
+            lo,
+            hi,
+            land: Coords::new(pos_j, nd.sig_j, rl, rh),
+            start: Coords::new(pos_i, nd.sig_i, rl, rh),
+            from_intervals: true,
+        }
+    }
+
+    /// Writes the enclosures into the node's intervals.
+    fn fill(&self, nd: &mut NodeData) {
+        if self.from_intervals {
+            return;
+        }
+        nd.lam_i = self.lam_i.interval();
+        nd.pos_i = self.pos_i.interval();
+        nd.pos_j = self.pos_j.interval();
+        nd.hi = [self.hi[0].interval(), self.hi[1].interval()];
+        for (l, f) in nd.lo.iter_mut().zip(self.lo) {
+            *l = f.map(|x| x.interval());
+        }
+    }
+}
+
+/// Compatibility of the arc `a -> b` (Def 3.5) from the coordinates along the shared line:
+/// `Some(answer)` when every comparison is decided, `None` otherwise. The landing set of `a`
+/// and the start set of `b` are intervals of that line; they meet iff each lower bound of
+/// one is at most each upper bound of the other (strictly when one of the two is open).
+/// The comparisons within one node always hold for a strict pair (`max(a)/cos theta <=
+/// min(b)`, `b > 0`), so only the cross comparisons are made.
+#[inline]
+fn compat_coords(a: &NodeF, b: &NodeF) -> Option<bool> {
+    let mut undecided = false;
+    for (lows, ups) in [(&a.land.lows, &b.start.ups), (&b.start.lows, &a.land.ups)] {
+        for &(l, lo_open) in lows.iter().flatten() {
+            for &(u, up_open) in ups.iter().flatten() {
+                match u.sub(l).sign() {
+                    Some(1) => {}
+                    Some(0) if !(lo_open || up_open) => {}
+                    Some(_) => return Some(false),
+                    None => undecided = true,
+                }
+            }
+        }
+    }
+    if undecided {
+        None
+    } else {
+        Some(true)
+    }
+}
+
 /// Internal arc: `to` is the node `(j, k)`; `sigma` the slope of the transfer
 /// `rho' = sigma rho + c` along line `j`.
 #[derive(Debug, Clone, Copy)]
@@ -211,6 +887,13 @@ pub(crate) struct Graph {
     pub(crate) arcs: Vec<ArcData>,
     /// Candidate arcs whose compatibility needed the exact path.
     pub(crate) exact_compat: u64,
+    /// Plain-f64 data of every node (beside `nodes`).
+    pub(crate) nf: Vec<NodeF>,
+    /// The plain-f64 frame (`None`: the polygon is not well scaled).
+    pub(crate) frame: Option<Frame>,
+    /// Are the nodes' intervals filled ([`Graph::fill_intervals`])? Until then the nodes of
+    /// the plain-f64 path carry unbounded (valid, useless) enclosures.
+    pub(crate) filled: bool,
 }
 
 impl Graph {
@@ -225,6 +908,26 @@ impl Graph {
     pub(crate) fn out_arcs(&self, v: usize) -> impl Iterator<Item = (usize, &ArcData)> {
         let (a, b) = (self.out[v] as usize, self.out[v + 1] as usize);
         (a..b).map(move |k| (k, &self.arcs[k]))
+    }
+
+    /// Fills the nodes' interval enclosures from their plain-f64 data (before anything reads
+    /// `lo`, `hi`, `pos_i`, `pos_j` or `lam_i` as numbers).
+    pub(crate) fn fill_intervals(&mut self) {
+        if !self.filled {
+            for (nd, f) in self.nodes.iter_mut().zip(&self.nf) {
+                f.fill(nd);
+            }
+            self.filled = true;
+        }
+    }
+
+    /// [`step_set_enc`] of node `v` with the tracker on `e_k` (plain f64 when the polygon is
+    /// well scaled).
+    pub(crate) fn step_set_enc(&self, ctx: &Ctx, v: usize, k: usize) -> Option<(f64, f64)> {
+        match &self.frame {
+            Some(f) => f.step_set_enc(ctx, &self.nodes[v], &self.nf[v], k),
+            None => step_set_enc(ctx, &self.nodes[v], k),
+        }
     }
 }
 
@@ -334,7 +1037,8 @@ pub(crate) fn nonempty(ctx: &Ctx, lows: &[Bound], ups: &[Bound]) -> Option<bool>
 }
 
 /// Compatibility of `a -> b` through the interval filter only: `Some(answer)` when every
-/// pair of bounds is decided, `None` otherwise.
+/// pair of bounds is decided, `None` otherwise (the former filter; tests compare with it).
+#[cfg(test)]
 fn compat_fast(a: &NodeData, b: &NodeData) -> Option<bool> {
     let mut lows: [(Interval, bool); 4] = [(Interval::point(0.0), false); 4];
     let mut ups: [(Interval, bool); 4] = [(Interval::point(0.0), false); 4];
@@ -400,9 +1104,28 @@ fn compat_fast(a: &NodeData, b: &NodeData) -> Option<bool> {
 }
 
 /// Is the arc `a -> b` compatible (Def 3.5)? Exact; an undecided exact sign keeps the arc
-/// (an over-approximation, sound for every later proof).
+/// (an over-approximation, sound for every later proof). The former filter, kept for tests.
+#[cfg(test)]
 pub(crate) fn compatible(ctx: &Ctx, a: &NodeData, b: &NodeData, exact_count: &mut u64) -> bool {
     if let Some(ans) = compat_fast(a, b) {
+        return ans;
+    }
+    *exact_count += 1;
+    let (lows, ups) = compat_bounds(ctx, a, b);
+    nonempty(ctx, &lows, &ups).unwrap_or(true)
+}
+
+/// [`compatible`] with the plain-f64 coordinates of both nodes as the filter (the same exact
+/// answer; the exact path only where a comparison is undecided).
+fn compatible_f(
+    ctx: &Ctx,
+    a: &NodeData,
+    b: &NodeData,
+    fa: &NodeF,
+    fb: &NodeF,
+    exact_count: &mut u64,
+) -> bool {
+    if let Some(ans) = compat_coords(fa, fb) {
         return ans;
     }
     *exact_count += 1;
@@ -418,26 +1141,125 @@ pub(crate) fn strict_pairs_of(p: &Polygon) -> Result<Vec<(usize, usize)>> {
 /// Builds the internal step graph from the strict pairs.
 pub(crate) fn build_graph(ctx: &Ctx, pairs: &[(usize, usize)]) -> Graph {
     let mut g = build_graph_ordered(ctx, &ordered_pairs(pairs));
+    g.fill_intervals();
     g.fill_thetas(ctx.p);
     g
 }
+
+/// Largest step graph (nodes) whose arcs are found by trying every same-sense continuation
+/// (a double loop over the in- and out-nodes of each edge); larger ones sweep the landing
+/// intervals along each edge.
+const SMALL_SWEEP: usize = 64;
 
 /// [`build_graph`] from the ordered pairs ([`ordered_pairs`] of the strict pairs), with the
 /// nodes' `theta` not yet computed (NaN: call [`Graph::fill_thetas`] before using them).
 pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
     let p = ctx.p;
-    let nodes: Vec<NodeData> = ordered
-        .iter()
-        .map(|&(i, j)| NodeData::new_without_theta(p, i as usize, j as usize))
-        .collect();
-    // arcs: per middle edge j, sweep the landing intervals (in-nodes (i, j)) against the
-    // start intervals (out-nodes (j, k)) along line j, per sense; exact check of candidates
+    let frame = Frame::new(p, ordered);
+    let mut nodes: Vec<NodeData> = Vec::with_capacity(ordered.len());
+    let mut nf: Vec<NodeF> = Vec::with_capacity(ordered.len());
+    for &(i, j) in ordered {
+        let (i, j) = (i as usize, j as usize);
+        match frame.as_ref().and_then(|f| f.node(p, i, j)) {
+            Some((nd, f)) => {
+                nodes.push(nd);
+                nf.push(f);
+            }
+            None => {
+                let nd = NodeData::new_without_theta(p, i, j);
+                nf.push(NodeF::from_node(&nd));
+                nodes.push(nd);
+            }
+        }
+    }
+    let mut exact_compat = 0u64;
+    let mut g = Graph {
+        nodes,
+        out: Vec::new(),
+        arcs: Vec::new(),
+        exact_compat: 0,
+        nf,
+        frame,
+        filled: false,
+    };
+    let (out, arcs) = if g.nodes.len() <= SMALL_SWEEP {
+        arcs_by_pairs(ctx, ordered, &g.nodes, &g.nf, &mut exact_compat)
+    } else {
+        g.fill_intervals(); // (the sweep reads them)
+        arcs_by_sweep(ctx, ordered, &g.nodes, &g.nf, &mut exact_compat)
+    };
+    g.out = out;
+    g.arcs = arcs;
+    g.exact_compat = exact_compat;
+    g
+}
+
+/// The arcs (CSR) by trying, for each node `(i, j)` in order, every out-node `(j, k)` (a run of
+/// the sorted list, in increasing `k`): already sorted by `(from, to)`.
+fn arcs_by_pairs(
+    ctx: &Ctx,
+    ordered: &[(u32, u32)],
+    nodes: &[NodeData],
+    nf: &[NodeF],
+    exact_compat: &mut u64,
+) -> (Vec<u32>, Vec<ArcData>) {
+    let m = nodes.len();
+    let mut out = Vec::with_capacity(m + 1);
+    let mut arcs: Vec<ArcData> = Vec::with_capacity(2 * m);
+    out.push(0u32);
+    for (a, na) in nodes.iter().enumerate() {
+        let j = na.j;
+        let first = ordered.partition_point(|&(x, _)| x < j);
+        for (b, &(x, k)) in ordered.iter().enumerate().skip(first) {
+            if x != j {
+                break;
+            }
+            let nb = &nodes[b];
+            if k == na.i || nb.sense != na.sense {
+                continue;
+            }
+            if compatible_f(ctx, na, nb, &nf[a], &nf[b], exact_compat) {
+                arcs.push(ArcData {
+                    to: b as u32,
+                    sigma: na.sig_j * nb.sig_i,
+                });
+            }
+        }
+        out.push(arcs.len() as u32);
+    }
+    (out, arcs)
+}
+
+/// The arcs (CSR): per middle edge `j`, sweep the landing intervals (in-nodes `(i, j)`)
+/// against the start intervals (out-nodes `(j, k)`) along line `j`, per sense; exact check
+/// of the candidates.
+fn arcs_by_sweep(
+    ctx: &Ctx,
+    ordered: &[(u32, u32)],
+    nodes: &[NodeData],
+    nf: &[NodeF],
+    exact_compat: &mut u64,
+) -> (Vec<u32>, Vec<ArcData>) {
     // arcs as (from, arc), sorted into CSR at the end (one buffer, not one per node)
     let mut arc_list: Vec<(u32, ArcData)> = Vec::new();
-    let mut exact_compat = 0u64;
     let mut events: Vec<(f64, u8, u32)> = Vec::new();
     let mut act_in: Vec<u32> = Vec::new();
     let mut act_out: Vec<u32> = Vec::new();
+    let mut try_arc = |a: u32, b: u32, list: &mut Vec<(u32, ArcData)>| {
+        let (na, nb) = (&nodes[a as usize], &nodes[b as usize]);
+        if nb.j == na.i || nb.sense != na.sense {
+            return;
+        }
+        if compatible_f(ctx, na, nb, &nf[a as usize], &nf[b as usize], exact_compat) {
+            list.push((
+                a,
+                ArcData {
+                    to: b,
+                    sigma: na.sig_j * nb.sig_i,
+                },
+            ));
+        }
+    };
     let mut o1 = 0usize;
     while o1 < nodes.len() {
         // the out-nodes (j, k) of one edge j: a run of the sorted list
@@ -477,12 +1299,12 @@ pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
                 if kind == 0 {
                     if is_out {
                         for &a in &act_in {
-                            try_arc(ctx, &nodes, a, id, &mut arc_list, &mut exact_compat);
+                            try_arc(a, id, &mut arc_list);
                         }
                         act_out.push(id);
                     } else {
                         for &b in &act_out {
-                            try_arc(ctx, &nodes, id, b, &mut arc_list, &mut exact_compat);
+                            try_arc(id, b, &mut arc_list);
                         }
                         act_in.push(id);
                     }
@@ -504,12 +1326,7 @@ pub(crate) fn build_graph_ordered(ctx: &Ctx, ordered: &[(u32, u32)]) -> Graph {
         out[v + 1] += out[v];
     }
     let arcs: Vec<ArcData> = arc_list.into_iter().map(|(_, a)| a).collect();
-    Graph {
-        nodes,
-        out,
-        arcs,
-        exact_compat,
-    }
+    (out, arcs)
 }
 
 /// The ordered pairs `(i, j)` and `(j, i)` of the unordered pairs, sorted.
@@ -621,29 +1438,6 @@ fn coord_range(pos: Interval, sig: i8, lo: f64, hi: f64) -> (f64, f64) {
         if a.is_nan() { f64::NEG_INFINITY } else { a },
         if b.is_nan() { f64::INFINITY } else { b },
     )
-}
-
-fn try_arc(
-    ctx: &Ctx,
-    nodes: &[NodeData],
-    a: u32,
-    b: u32,
-    list: &mut Vec<(u32, ArcData)>,
-    exact: &mut u64,
-) {
-    let (na, nb) = (&nodes[a as usize], &nodes[b as usize]);
-    if nb.j == na.i || nb.sense != na.sense {
-        return;
-    }
-    if compatible(ctx, na, nb, exact) {
-        list.push((
-            a,
-            ArcData {
-                to: b,
-                sigma: na.sig_j * nb.sig_i,
-            },
-        ));
-    }
 }
 
 /// The step graph of `p` (SPEC 6): nodes `(i, j)` for each ordered strict pair, arcs
