@@ -297,6 +297,7 @@ fn edge_continuation_n<const N: usize>(
 ) -> Option<(bool, bool, usize)> {
     let mut succ = [0u64; N];
     let mut indeg = [0u32; N];
+    let mut outdeg = [0u32; N];
     let mut prev: Option<(usize, usize)> = None;
     let mut top = 0usize;
     for &(i, j) in pairs {
@@ -312,24 +313,23 @@ fn edge_continuation_n<const N: usize>(
         };
         succ[x] |= 1u64 << y;
         indeg[y] += 1;
+        outdeg[x] += 1;
         top = top.max(j + 1);
     }
     let m = 2 * pairs.len();
     let (mut sq_deg, mut arcs) = (0usize, 0usize);
+    // vertices with arcs in and out (sources and sinks are on no cycle)
+    let mut alive = 0u64;
     for e in 0..top {
-        let (o, d) = (succ[e].count_ones() as usize, indeg[e] as usize);
+        let (o, d) = (outdeg[e] as usize, indeg[e] as usize);
         sq_deg += (o + d) * (o + d);
         arcs += 2 * o * d;
+        alive |= u64::from(o * d != 0) << e;
     }
     if sq_deg > 16 * m + 1024 {
         return Some((false, false, 0));
     }
-    // peel sinks among the edges 0..top
-    let mut alive: u64 = if top == 64 {
-        u64::MAX
-    } else {
-        (1u64 << top) - 1
-    };
+    // peel sinks (of the remaining graph)
     loop {
         let mut peeled = 0u64;
         let mut rest = alive;
@@ -550,8 +550,43 @@ fn fixed_point(ctx: &Ctx, g: &mut Graph) -> Residual {
             converged: true,
         };
     }
-    let (comp, sizes) = tarjan(nn, &g.out, &|a| g.arcs[a].to as usize);
-    let cyclic = |v: usize| sizes[comp[v] as usize] > 1;
+    // strongly connected components: Tarjan's, or for small graphs the transitive closure
+    // of successor masks (`v` is on a cycle iff it reaches itself; the arc `v -> w` stays
+    // inside a component iff `w` reaches `v`)
+    let small = nn <= SMALL_GRAPH;
+    let mut reach = [0u64; SMALL_GRAPH];
+    let (comp, sizes) = if small {
+        for (v, r) in reach.iter_mut().enumerate().take(nn) {
+            for (_, arc) in g.out_arcs(v) {
+                *r |= 1u64 << arc.to;
+            }
+        }
+        for k in 0..nn {
+            let (bit, rk) = (1u64 << k, reach[k]);
+            for r in reach.iter_mut().take(nn) {
+                if *r & bit != 0 {
+                    *r |= rk;
+                }
+            }
+        }
+        (Vec::new(), Vec::new())
+    } else {
+        tarjan(nn, &g.out, &|a| g.arcs[a].to as usize)
+    };
+    let cyclic = |v: usize| {
+        if small {
+            (reach[v] >> v) & 1 == 1
+        } else {
+            sizes[comp[v] as usize] > 1
+        }
+    };
+    let same_comp = |v: usize, w: usize| {
+        if small {
+            (reach[w] >> v) & 1 == 1
+        } else {
+            comp[w] == comp[v]
+        }
+    };
     let n_cyclic = (0..nn).filter(|&v| cyclic(v)).count();
     let na = g.arcs.len();
     let mut sa: Vec<Option<Z>> = vec![None; na];
@@ -563,7 +598,7 @@ fn fixed_point(ctx: &Ctx, g: &mut Graph) -> Residual {
         }
         for (a, arc) in g.out_arcs(v) {
             let w = arc.to as usize;
-            if comp[w] != comp[v] {
+            if !same_comp(v, w) {
                 continue;
             }
             let nd = &g.nodes[v];

@@ -441,6 +441,8 @@ pub(crate) struct Frame {
     c1: f64,
     /// Every edge's data (polygons of at most [`FRAME_CACHE_EDGES`] edges), else empty.
     cache: Vec<EdgeF>,
+    /// The data of the edges of the pairs, sorted by edge (larger polygons), else empty.
+    sparse: Vec<(u32, EdgeF)>,
 }
 
 /// Largest polygon whose edges [`Frame`] precomputes (larger ones compute them per use).
@@ -489,9 +491,18 @@ impl Frame {
         let mut f = Frame {
             c1,
             cache: Vec::new(),
+            sparse: Vec::new(),
         };
         if n <= FRAME_CACHE_EDGES {
             f.cache = (0..n).map(|e| f.compute_edge(p, e)).collect();
+        } else {
+            let mut es: Vec<u32> = ordered.iter().flat_map(|&(i, j)| [i, j]).collect();
+            es.sort_unstable();
+            es.dedup();
+            f.sparse = es
+                .into_iter()
+                .map(|e| (e, f.compute_edge(p, e as usize)))
+                .collect();
         }
         Some(f)
     }
@@ -542,12 +553,14 @@ impl Frame {
         }
     }
 
+    /// The data of edge `e`, which must be an edge of the pairs the frame was made for.
     #[inline(always)]
-    fn edge(&self, p: &Polygon, e: usize) -> EdgeF {
-        match self.cache.get(e) {
-            Some(f) => *f,
-            None => self.compute_edge(p, e),
+    fn edge(&self, e: usize) -> &EdgeF {
+        if !self.cache.is_empty() {
+            return &self.cache[e];
         }
+        let k = self.sparse.partition_point(|x| (x.0 as usize) < e);
+        &self.sparse[k].1
     }
 
     /// Exact `sign det(d_a, d_b)` ([`det_sign`] when the bound does not decide).
@@ -563,7 +576,7 @@ impl Frame {
     /// with [`Ev`] bounds); `None` when a divisor or radicand is not certified (the interval
     /// path then computes it).
     pub(crate) fn node(&self, p: &Polygon, i: usize, j: usize) -> Option<(NodeData, NodeF)> {
-        let (ei, ej) = (self.edge(p, i), self.edge(p, j));
+        let (ei, ej) = (self.edge(i), self.edge(j));
         let dd = self.det1(ei.dx, ei.dy, ej.dx, ej.dy);
         let sgn = dd.sign()?;
         if sgn == 0 {
@@ -666,12 +679,12 @@ impl Frame {
     ) -> Option<(f64, f64)> {
         let p = ctx.p;
         let (i, j) = (nd.i as usize, nd.j as usize);
-        let (ei, ej, ek) = (self.edge(p, i), self.edge(p, j), self.edge(p, k));
+        let (ei, ej, ek) = (self.edge(i), self.edge(j), self.edge(k));
         // tracker_dirs with the frame's signs
         let s = nd.sense;
         let det_ij = -s;
-        let det_ik = self.det_sign(p, &ei, &ek, i, k);
-        let det_jk = self.det_sign(p, &ej, &ek, j, k);
+        let det_ik = self.det_sign(p, ei, ek, i, k);
+        let det_jk = self.det_sign(p, ej, ek, j, k);
         if det_ij == 0 || det_jk != det_ij || -det_ik != det_ij {
             return None;
         }
@@ -766,28 +779,59 @@ fn reduce_bounds(lo: [Option<Ev>; 2], hi: [Ev; 2]) -> ([Option<Ev>; 2], [Option<
 /// `X = pos + sig rho` for `rho` in `I_ij` (`pos` the apex's position on that line).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Coords {
-    /// Lower bounds `(X, open)` (`None`: none there).
-    lows: [Option<(Ev, bool)>; 2],
-    /// Upper bounds `(X, open)`.
-    ups: [Option<(Ev, bool)>; 2],
+    /// Lower bounds `lo[..n_lo]`.
+    lo: [Ev; 2],
+    /// Upper bounds `hi[..n_hi]`.
+    hi: [Ev; 2],
+    n_lo: u8,
+    n_hi: u8,
+    /// Is the (only) lower bound open (the open 0 of `rho`)?
+    open_lo: bool,
+    /// Is the (only) upper bound open?
+    open_hi: bool,
 }
 
 impl Coords {
     /// From the apex position `pos`, the ray's sign `sig` and the deciding lower ends `lo`
     /// and upper ends `hi` ([`reduce_bounds`]; both lower ends `None`: the open 0).
+    #[inline(always)]
     fn new(pos: Ev, sig: i8, lo: [Option<Ev>; 2], hi: [Option<Ev>; 2]) -> Coords {
-        let lows: [Option<(Ev, bool)>; 2] = if lo[0].is_none() && lo[1].is_none() {
-            [Some((pos, true)), None] // the open 0: X = pos
+        let zero = Ev::exact(0.0);
+        let mut a = [zero; 2]; // images of the lower ends of rho
+        let mut na = 0usize;
+        let open = lo[0].is_none() && lo[1].is_none();
+        if open {
+            a[0] = pos;
+            na = 1;
         } else {
-            lo.map(|r| r.map(|r| (if sig > 0 { pos.add(r) } else { pos.sub(r) }, false)))
-        };
-        let ups = hi.map(|r| r.map(|r| (if sig > 0 { pos.add(r) } else { pos.sub(r) }, false)));
+            for r in lo.into_iter().flatten() {
+                a[na] = if sig > 0 { pos.add(r) } else { pos.sub(r) };
+                na += 1;
+            }
+        }
+        let mut b = [zero; 2]; // images of the upper ends
+        let mut nb = 0usize;
+        for r in hi.into_iter().flatten() {
+            b[nb] = if sig > 0 { pos.add(r) } else { pos.sub(r) };
+            nb += 1;
+        }
         if sig > 0 {
-            Coords { lows, ups }
+            Coords {
+                lo: a,
+                hi: b,
+                n_lo: na as u8,
+                n_hi: nb as u8,
+                open_lo: open,
+                open_hi: false,
+            }
         } else {
             Coords {
-                lows: ups,
-                ups: lows,
+                lo: b,
+                hi: a,
+                n_lo: nb as u8,
+                n_hi: na as u8,
+                open_lo: false,
+                open_hi: open,
             }
         }
     }
@@ -852,12 +896,13 @@ impl NodeF {
 #[inline]
 fn compat_coords(a: &NodeF, b: &NodeF) -> Option<bool> {
     let mut undecided = false;
-    for (lows, ups) in [(&a.land.lows, &b.start.ups), (&b.start.lows, &a.land.ups)] {
-        for &(l, lo_open) in lows.iter().flatten() {
-            for &(u, up_open) in ups.iter().flatten() {
-                match u.sub(l).sign() {
+    for (l, u) in [(&a.land, &b.start), (&b.start, &a.land)] {
+        let open = l.open_lo || u.open_hi;
+        for x in &l.lo[..l.n_lo as usize] {
+            for y in &u.hi[..u.n_hi as usize] {
+                match y.sub(*x).sign() {
                     Some(1) => {}
-                    Some(0) if !(lo_open || up_open) => {}
+                    Some(0) if !open => {}
                     Some(_) => return Some(false),
                     None => undecided = true,
                 }
