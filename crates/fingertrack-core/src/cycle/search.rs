@@ -1412,7 +1412,7 @@ mod tests {
                 polys.push(Polygon::new(&v).unwrap());
             }
         }
-        let mut cyclic = 0;
+        let (mut cyclic, mut edge_checked) = (0, 0);
         for p in &polys {
             let pairs = strict_pairs_of(p).unwrap();
             let ordered = ordered_pairs(&pairs);
@@ -1426,6 +1426,19 @@ mod tests {
                 small_continuation_acyclic(p, &ordered),
                 (acyclic, cto.len())
             );
+            // the test on the edge digraph: the same answers, and the same cheapness
+            let mut sq_deg = 0usize;
+            for e in 0..p.n() {
+                let d = ordered.iter().filter(|&&(i, _)| i as usize == e).count();
+                sq_deg += d * d;
+            }
+            let cheap = sq_deg <= 16 * ordered.len() + 1024;
+            let got = edge_continuation(p, &pairs).unwrap();
+            assert_eq!(got.0, cheap);
+            if cheap {
+                assert_eq!(got, (true, acyclic, cto.len()));
+            }
+            edge_checked += 1;
             let (mut s1, mut s2) = ([0u64; SMALL_GRAPH], [0u64; SMALL_GRAPH]);
             let a2 = continuation_masks_searched(p, &ordered, &mut s2);
             if let Some(a1) = continuation_masks(p, &ordered, &mut s1) {
@@ -1433,7 +1446,10 @@ mod tests {
             }
             cyclic += usize::from(!acyclic);
         }
-        assert!(cyclic > 100, "{cyclic}");
+        assert!(
+            cyclic > 100 && edge_checked > 3000,
+            "{cyclic} {edge_checked}"
+        );
     }
 
     /// The mask test of the step graph equals Tarjan's (some component of two or more

@@ -327,7 +327,9 @@ impl Ev {
     /// `None` when the radicand is not certified positive (by a factor 4).
     #[inline(always)]
     fn sqrt(self) -> Option<Ev> {
-        if !(4.0 * self.e < self.v) {
+        // (false for NaN too)
+        let certified = 4.0 * self.e < self.v;
+        if !certified {
             return None;
         }
         let s = self.v.sqrt();
@@ -408,7 +410,6 @@ impl Ev {
             e: (iv.hi - iv.lo).next_up(),
         }
     }
-
 }
 
 /// One edge in plain f64: its start vertex, its vector (rounded differences), `D = |d|^2`
@@ -856,7 +857,10 @@ pub(crate) struct NodeF {
 impl NodeF {
     /// From the interval enclosures of a node.
     fn from_node(nd: &NodeData) -> NodeF {
-        let lo = [nd.lo[0].map(Ev::from_interval), nd.lo[1].map(Ev::from_interval)];
+        let lo = [
+            nd.lo[0].map(Ev::from_interval),
+            nd.lo[1].map(Ev::from_interval),
+        ];
         let hi = [Ev::from_interval(nd.hi[0]), Ev::from_interval(nd.hi[1])];
         let (pos_i, pos_j) = (Ev::from_interval(nd.pos_i), Ev::from_interval(nd.pos_j));
         let (rl, rh) = reduce_bounds(lo, hi);
@@ -1912,5 +1916,244 @@ mod tests {
             }
             checked += 1;
         }
+    }
+
+    /// Is the exact rational `x` inside the `Ev`'s enclosure?
+    fn ev_contains(x: &Rational, e: &Ev) -> bool {
+        let (lo, hi) = (e.lower(), e.upper());
+        lo.is_finite()
+            && hi.is_finite()
+            && rational_from_f64(lo) <= *x
+            && *x <= rational_from_f64(hi)
+    }
+
+    /// Chains of `Ev` operations on random floats of all magnitudes (down to `2^-1070`, into
+    /// the subnormal range, and cancellations) enclose the exact rational results; an exact
+    /// `Ev` is the exact value; the sign is the exact sign when decided.
+    #[test]
+    fn ev_operations_enclose_exact_results() {
+        let mut r = crate::random::SplitMix64::new(91);
+        let unit =
+            |r: &mut crate::random::SplitMix64| (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut checked = 0;
+        for _ in 0..4000 {
+            let scale = [1.0, 1e-300, 2f64.powi(-1000), 1e250, 3.0][r.below(5) as usize];
+            let mut vals: Vec<(Ev, Rational)> = (0..4)
+                .map(|_| {
+                    let x = (unit(&mut r) - 0.5) * scale;
+                    let x = if r.below(4) == 0 { x.round() } else { x };
+                    (Ev::exact(x), rational_from_f64(x))
+                })
+                .collect();
+            for _ in 0..8 {
+                let a = r.below(vals.len() as u64) as usize;
+                let b = r.below(vals.len() as u64) as usize;
+                let (ea, xa) = vals[a].clone();
+                let (eb, xb) = vals[b].clone();
+                let out = match r.below(4) {
+                    0 => Some((ea.add(eb), xa + xb)),
+                    1 => Some((ea.sub(eb), xa - xb)),
+                    2 => Some((ea.mul(eb), xa * xb)),
+                    _ => ea.div(eb).map(|q| (q, xa / xb)),
+                };
+                let Some((e, x)) = out else { continue };
+                if !(e.v.is_finite() && e.e.is_finite()) {
+                    continue;
+                }
+                assert!(ev_contains(&x, &e), "{e:?} {x}");
+                if e.e == 0.0 {
+                    assert_eq!(rational_from_f64(e.v), x);
+                }
+                if let Some(sg) = e.sign() {
+                    assert_eq!(sg, crate::numeric::rational_sign(&x));
+                }
+                checked += 1;
+                vals.push((e, x));
+            }
+        }
+        assert!(checked > 20000, "{checked}");
+        // square roots: sqrt(x) in [lower, upper] iff lower^2 <= x <= upper^2 (lower >= 0)
+        for _ in 0..2000 {
+            let x = unit(&mut r) * [1.0, 1e-280, 1e280][r.below(3) as usize];
+            let d = Ev { v: x, e: x * 1e-15 };
+            let Some(s) = d.sqrt() else { continue };
+            let lo = rational_from_f64(s.lower().max(0.0));
+            let hi = rational_from_f64(s.upper());
+            let (xl, xh) = (
+                rational_from_f64(x - x * 1e-15),
+                rational_from_f64(x + x * 1e-15),
+            );
+            assert!(lo.clone() * lo <= xl && xh <= hi.clone() * hi);
+        }
+    }
+
+    /// Random, lattice and skewed polygons: float coordinates (general mode), integer ones
+    /// (exact level 1), axis-parallel edges (perfect squares), one-ulp perturbations.
+    fn frame_polygons() -> Vec<Polygon> {
+        let mut out = Vec::new();
+        let mut r = crate::random::SplitMix64::new(23);
+        while out.len() < 600 {
+            let n = 3 + r.below(7) as usize;
+            let kind = r.below(4);
+            let v: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    let (x, y) = (r.below(2001) as f64, r.below(2001) as f64);
+                    match kind {
+                        0 => [x * 0.37 - 300.0, y * 0.11 - 90.0],
+                        1 => [x - 1000.0, y],
+                        2 => [(x / 200.0).round(), (y / 200.0).round()],
+                        _ => [x * 1e-7 + 1.0, y * 3e5],
+                    }
+                })
+                .collect();
+            let mut v = if kind == 2 {
+                let pts: Vec<(i64, i64)> = v.iter().map(|q| (q[0] as i64, q[1] as i64)).collect();
+                crate::random::lattice_hull(&pts)
+                    .into_iter()
+                    .map(|(x, y)| [x as f64, y as f64])
+                    .collect()
+            } else {
+                v
+            };
+            if r.below(5) == 0 && !v.is_empty() {
+                let i = r.below(v.len() as u64) as usize;
+                v[i][0] = v[i][0].next_up();
+            }
+            if let Ok(p) = Polygon::new(&v) {
+                out.push(p);
+            }
+        }
+        for n in 3..=12 {
+            for seed in 0..30 {
+                out.push(
+                    Polygon::new(&crate::random::random_convex_polygon(n, seed).unwrap()).unwrap(),
+                );
+            }
+        }
+        out
+    }
+
+    /// [`Frame::node`]'s enclosures contain the exact values (against exact rationals), its
+    /// signs and touch flags are the exact ones, and [`Frame::step_set_enc`] is an outer
+    /// enclosure of the exact step set (as [`step_set_enc`]).
+    #[test]
+    fn frame_enclosures_contain_the_exact_values() {
+        let (mut nodes, mut exact_mode, mut steps) = (0, 0, 0);
+        for p in frame_polygons() {
+            let pairs = strict_pairs_of(&p).unwrap();
+            let ordered = ordered_pairs(&pairs);
+            let Some(frame) = Frame::new(&p, &ordered) else {
+                continue;
+            };
+            exact_mode += usize::from(frame.c1 == 0.0);
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            for &(a, b) in &ordered {
+                let (a, b) = (a as usize, b as usize);
+                let Some((mut nd, nf)) = frame.node(&p, a, b) else {
+                    continue;
+                };
+                nodes += 1;
+                nf.fill(&mut nd);
+                let old = NodeData::new_without_theta(&p, a, b);
+                assert_eq!(
+                    (nd.sense, nd.sig_i, nd.sig_j),
+                    (old.sense, old.sig_i, old.sig_j)
+                );
+                assert_eq!(nd.lo_open(), old.lo_open());
+                assert_eq!(
+                    (nd.lo[0].is_some(), nd.lo[1].is_some()),
+                    (old.lo[0].is_some(), old.lo[1].is_some())
+                );
+                let (au, bu) = (a as u32, b as u32);
+                let lam = crate::cycle::quantity::lambda::<Rational>(&p, a, b);
+                assert!(ev_contains(&lam, &nf.lam_i));
+                assert!(contains(&p, nd.pos_i, coeff(&p, Prim::Pos(au, bu)), a));
+                assert!(contains(&p, nd.pos_j, coeff(&p, Prim::Pos(bu, au)), b));
+                if let Some(iv) = nd.lo[0] {
+                    assert!(contains(&p, iv, coeff(&p, Prim::LowCos(au, bu)), b));
+                }
+                if let Some(iv) = nd.lo[1] {
+                    assert!(contains(&p, iv, coeff(&p, Prim::LowCos(bu, au)), a));
+                }
+                for (h, x, y, sig) in [(nd.hi[0], a, b, nd.sig_i), (nd.hi[1], b, a, nd.sig_j)] {
+                    let l = crate::cycle::quantity::lambda::<Rational>(&p, x, y);
+                    let q = if sig > 0 {
+                        Rational::from_i64(1) - l
+                    } else {
+                        l
+                    };
+                    assert!(contains(&p, h, q, x));
+                }
+                for k in 0..p.n() {
+                    if k == a || k == b {
+                        continue;
+                    }
+                    let set = step_set(&ctx, &nd, k);
+                    let enc = frame.step_set_enc(&ctx, &nd, &nf, k);
+                    assert_eq!(set.empty, enc.is_none());
+                    let Some((lo, hi)) = enc else { continue };
+                    steps += 1;
+                    let exact = |bd: &Bound| ctx.radical_sum(&bd.form);
+                    let max_low = set
+                        .lows
+                        .iter()
+                        .map(|(bd, _)| crate::cycle::quantity::precise_value(&exact(bd)))
+                        .fold(0.0f64, f64::max);
+                    let min_up = set
+                        .ups
+                        .iter()
+                        .map(|(bd, _)| crate::cycle::quantity::precise_value(&exact(bd)))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        lo <= max_low + 1e-12 * (1.0 + max_low.abs()),
+                        "{lo} {max_low}"
+                    );
+                    assert!(hi >= min_up - 1e-12 * (1.0 + min_up.abs()), "{hi} {min_up}");
+                }
+            }
+        }
+        assert!(
+            nodes > 2000 && exact_mode > 200 && steps > 2000,
+            "{nodes} {exact_mode} {steps}"
+        );
+    }
+
+    /// The coordinate filter decides compatibility as the exact test does (whenever it
+    /// decides), and the small graphs' arcs equal the sweep's.
+    #[test]
+    fn coordinate_compatibility_equals_exact() {
+        let mut decided = 0;
+        for p in frame_polygons() {
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let pairs = strict_pairs_of(&p).unwrap();
+            let ordered = ordered_pairs(&pairs);
+            let g = build_graph_ordered(&ctx, &ordered);
+            for (a, na) in g.nodes.iter().enumerate() {
+                for (b, nb) in g.nodes.iter().enumerate() {
+                    if nb.i != na.j || nb.j == na.i || nb.sense != na.sense {
+                        continue;
+                    }
+                    let (lows, ups) = compat_bounds(&ctx, na, nb);
+                    let want = nonempty(&ctx, &lows, &ups).unwrap();
+                    if let Some(got) = compat_coords(&g.nf[a], &g.nf[b]) {
+                        assert_eq!(got, want);
+                        decided += 1;
+                    }
+                    let mut c = 0;
+                    assert_eq!(compatible(&ctx, na, nb, &mut c), want);
+                    let arc = g.out_arcs(a).any(|(_, x)| x.to as usize == b);
+                    assert_eq!(arc, want);
+                }
+            }
+            let mut c = 0;
+            let (o1, a1) = arcs_by_pairs(&ctx, &ordered, &g.nodes, &g.nf, &mut c);
+            let mut filled = build_graph_ordered(&ctx, &ordered);
+            filled.fill_intervals();
+            let (o2, a2) = arcs_by_sweep(&ctx, &ordered, &filled.nodes, &filled.nf, &mut c);
+            assert_eq!(o1, o2);
+            let key = |a: &[ArcData]| a.iter().map(|x| (x.to, x.sigma)).collect::<Vec<_>>();
+            assert_eq!(key(&a1), key(&a2));
+        }
+        assert!(decided > 1000, "{decided}");
     }
 }
