@@ -418,3 +418,45 @@ fn compatible_cycle_with_positive_landings_is_not_a_cycle() {
     );
     assert!(find_robust_cycles(&h, 9).unwrap().is_empty());
 }
+
+/// The seeds `s < 20000` of the rotatable `random_convex_polygon(8, s)` (the first part of
+/// the differential corpus: 93 octagons, 186 certified walks).
+const ROTATABLE_OCTAGON_SEEDS: [u64; 93] = [
+    90, 98, 132, 339, 477, 748, 1225, 1367, 1474, 1536, 1562, 1943, 1985, 2015, 2025, 2080, 2290,
+    2721, 2787, 3324, 3473, 3594, 3596, 3666, 3858, 4461, 4845, 4846, 4888, 4889, 5292, 5538, 5775,
+    5789, 5840, 5844, 6393, 7848, 7877, 8314, 8383, 8437, 8498, 8603, 8731, 8787, 8903, 9361, 9383,
+    10012, 10256, 10870, 10904, 10945, 11364, 11607, 11661, 11944, 12204, 12365, 12471, 12919,
+    13219, 13800, 13864, 13975, 14230, 14261, 14704, 15031, 15183, 15532, 15640, 15939, 15947,
+    16138, 16284, 16344, 16711, 16860, 16957, 17462, 17502, 17604, 17845, 18008, 18320, 18498,
+    18511, 18845, 19313, 19491, 19628,
+];
+
+/// Profiling driver of the walk checks and certificates (ignored: run it under
+/// `valgrind --tool=callgrind`): `analyze` on the rotatable octagons of the differential
+/// corpus only, `FT_PROFILE_REPEAT` times (default 1); `check_graph_walk`'s inclusive count
+/// divided by 186 times the repeat count is the cost of one certified walk. Checks that every
+/// one of them is rotatable with a cycle.
+#[test]
+#[ignore]
+fn profile_rotatable_octagons() {
+    use fingertrack_core::analysis::{analyze, AnalysisOptions};
+    let repeat: usize = std::env::var("FT_PROFILE_REPEAT")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let rings: Vec<Vec<[f64; 2]>> = ROTATABLE_OCTAGON_SEEDS
+        .iter()
+        .map(|&s| fingertrack_core::random::random_convex_polygon(8, s).unwrap())
+        .collect();
+    let polys: Vec<Polygon> = rings.iter().map(|r| Polygon::new(r).unwrap()).collect();
+    let opts = AnalysisOptions::default();
+    let mut cycles = 0usize;
+    for _ in 0..repeat {
+        for p in &polys {
+            let a = analyze(p, &opts).unwrap();
+            cycles += usize::from(a.cycle.is_some());
+        }
+    }
+    assert_eq!(cycles, repeat * polys.len());
+    eprintln!("{cycles} rotatable analyses");
+}

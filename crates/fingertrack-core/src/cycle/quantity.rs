@@ -19,7 +19,9 @@ use crate::numeric::{Interval, Rational, Scalar};
 use crate::polygon::Polygon;
 use crate::predicates::{cross_sign, dot_sign, orient};
 use std::cell::{Cell, RefCell};
+use std::collections::hash_map::DefaultHasher;
 use std::collections::HashMap;
+use std::hash::BuildHasherDefault;
 
 /// One radical quantity `coefficient * sqrt(D_radicand)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -112,7 +114,13 @@ pub(crate) fn lambda<T: Field>(p: &Polygon, e: usize, o: usize) -> T {
 
 /// `tau = s_k(V_ij)`: the parameter on edge `k` of the foot of the apex of `{i, j}`.
 pub(crate) fn tau<T: Field>(p: &Polygon, i: usize, j: usize, k: usize) -> T {
-    let l = lambda::<T>(p, i, j);
+    tau_with_lambda(p, lambda::<T>(p, i, j), i, k)
+}
+
+/// [`tau`] from `l = lambda(i, j)` (the same operations in the same order: with `l` from
+/// [`lambda`] the same value, bit for bit in [`Interval`]).
+#[inline]
+pub(crate) fn tau_with_lambda<T: Field>(p: &Polygon, l: T, i: usize, k: usize) -> T {
     let vi = vtx::<T>(p, i);
     let di = dvec::<T>(p, i);
     let vk = vtx::<T>(p, k);
@@ -216,11 +224,33 @@ pub(crate) fn touches_line(p: &Polygon, x: usize, y: usize) -> bool {
 pub(crate) fn coeff<T: Field>(p: &Polygon, prim: Prim) -> T {
     match prim {
         Prim::Len(_) => T::from_i64(1),
-        Prim::Pos(e, o) => lambda::<T>(p, e as usize, o as usize),
+        Prim::Pos(e, o) | Prim::LowCos(e, o) => coeff_with(
+            p,
+            prim,
+            lambda::<T>(p, e as usize, o as usize),
+            T::from_i64(0),
+        ),
+        Prim::Track { i, j, k, .. } => coeff_with(
+            p,
+            prim,
+            T::from_i64(0),
+            tau::<T>(p, i as usize, j as usize, k as usize),
+        ),
+    }
+}
+
+/// [`coeff`] from `lam = lambda(e, o)` of the prim's pair (`(e, o)` = `(x, y)` for
+/// [`Prim::Pos`] and [`Prim::LowCos`]; unused otherwise) and, for [`Prim::Track`],
+/// `tau = tau(i, j, k)` (unused otherwise): the operations of
+/// [`coeff`] in the same order, so the same value (bit for bit in [`Interval`]) when `lam`
+/// and `tau` are.
+pub(crate) fn coeff_with<T: Field>(p: &Polygon, prim: Prim, lam: T, tau: T) -> T {
+    match prim {
+        Prim::Len(_) => T::from_i64(1),
+        Prim::Pos(..) => lam,
         Prim::LowCos(x, y) => {
             let (x, y) = (x as usize, y as usize);
-            let l = lambda::<T>(p, x, y);
-            // a_x / sqrt(D_x) = sigma (s_near - lambda): s_near = 0 for sigma = +1, 1 for -1
+            let l = lam;
             let near = if ray_sigma(p, x, y) > 0 {
                 -l
             } else {
@@ -232,7 +262,7 @@ pub(crate) fn coeff<T: Field>(p: &Polygon, prim: Prim) -> T {
         }
         Prim::Track { i, j, k, w, b } => {
             let (i, j, k) = (i as usize, j as usize, k as usize);
-            let bt = T::from_i64(i64::from(b)) - tau::<T>(p, i, j, k);
+            let bt = T::from_i64(i64::from(b)) - tau;
             match w {
                 0 | 1 => {
                     let (x, y) = if w == 0 { (i, j) } else { (j, i) };
@@ -248,7 +278,9 @@ pub(crate) fn coeff<T: Field>(p: &Polygon, prim: Prim) -> T {
     }
 }
 
-/// A certified enclosure of a prim's value.
+/// A certified enclosure of a prim's value ([`Ctx::form`] computes the same enclosure with
+/// cached subexpressions; this is its reference).
+#[cfg_attr(not(test), allow(dead_code))]
 #[inline]
 pub(crate) fn prim_iv(p: &Polygon, prim: Prim) -> Interval {
     let c = coeff::<Interval>(p, prim);
@@ -301,6 +333,13 @@ impl Form {
         f
     }
 
+    /// [`Form::combine`] into `out` (its old terms are dropped; its buffer is reused).
+    pub(crate) fn combine_into(&self, a: i64, other: &Form, b: i64, out: &mut Form) {
+        out.terms.clear();
+        out.add_form(self, a);
+        out.add_form(other, b);
+    }
+
     pub(crate) fn scaled(&self, k: i64) -> Form {
         if k == 0 {
             return Form::zero();
@@ -351,14 +390,47 @@ pub(crate) struct Ctx<'a> {
     stats: Cell<ExactStats>,
     /// The polygon's size (largest bounding-box extent), computed on first use.
     scale: Cell<f64>,
-    coeffs: RefCell<HashMap<Prim, Rational>>,
-    radicands: RefCell<HashMap<u32, Rational>>,
+    coeffs: RefCell<ExactCache<Prim>>,
+    radicands: RefCell<ExactCache<u32>>,
     /// Enclosures of the prims used so far (at most [`IV_CACHE`]).
     ivs: RefCell<Vec<(Prim, Interval)>>,
+    /// Enclosures of `lambda(e, o)` used so far (at most [`IV_CACHE`]).
+    lams: RefCell<Vec<((u32, u32), Interval)>>,
+    /// Enclosures of `tau(i, j, k)` used so far (at most [`IV_CACHE`]).
+    taus: RefCell<Vec<(TauKey, Interval)>>,
+    /// The polygon's diameter ([`Polygon::diameter`]), computed on first use.
+    diameter: Cell<f64>,
 }
+
+/// A cache of exact values; its hasher has fixed keys, so that an empty cache costs nothing
+/// to build or drop (`RandomState::new` reads thread-local keys: about 60 instructions per
+/// context, for every polygon, while the exact path is rare).
+type ExactCache<K> = HashMap<K, Rational, BuildHasherDefault<DefaultHasher>>;
+
+/// `(i, j, k)` of a cached `tau(i, j, k)`.
+type TauKey = (u32, u32, u32);
 
 /// Prim enclosures [`Ctx::form`] remembers.
 const IV_CACHE: usize = 64;
+
+/// Looks `key` up in a short cache list, or computes, remembers (while the list is shorter
+/// than [`IV_CACHE`]) and returns its value.
+#[inline]
+fn cached<K: PartialEq + Copy, V: Copy>(
+    cache: &RefCell<Vec<(K, V)>>,
+    key: K,
+    compute: impl FnOnce() -> V,
+) -> V {
+    if let Some(v) = cache.borrow().iter().find(|c| c.0 == key).map(|c| c.1) {
+        return v;
+    }
+    let v = compute();
+    let mut c = cache.borrow_mut();
+    if c.len() < IV_CACHE {
+        c.push((key, v));
+    }
+    v
+}
 
 impl<'a> Ctx<'a> {
     pub(crate) fn new(p: &'a Polygon, exact_budget: u64) -> Self {
@@ -367,10 +439,54 @@ impl<'a> Ctx<'a> {
             exact_budget,
             stats: Cell::new(ExactStats::default()),
             scale: Cell::new(f64::NAN),
-            coeffs: RefCell::new(HashMap::new()),
-            radicands: RefCell::new(HashMap::new()),
+            coeffs: RefCell::new(HashMap::default()),
+            radicands: RefCell::new(HashMap::default()),
             ivs: RefCell::new(Vec::new()),
+            lams: RefCell::new(Vec::new()),
+            taus: RefCell::new(Vec::new()),
+            diameter: Cell::new(f64::NAN),
         }
+    }
+
+    /// [`Polygon::diameter`], computed once per context.
+    pub(crate) fn diameter(&self) -> f64 {
+        let d = self.diameter.get();
+        if !d.is_nan() {
+            return d;
+        }
+        let d = self.p.diameter();
+        self.diameter.set(d);
+        d
+    }
+
+    /// The enclosure of `lambda(e, o)` ([`lambda`] in [`Interval`]), computed once per
+    /// context.
+    pub(crate) fn lambda_iv(&self, e: u32, o: u32) -> Interval {
+        cached(&self.lams, (e, o), || {
+            lambda::<Interval>(self.p, e as usize, o as usize)
+        })
+    }
+
+    /// The enclosure of `tau(i, j, k)` ([`tau`] in [`Interval`], bit for bit), computed once
+    /// per context.
+    pub(crate) fn tau_iv(&self, i: u32, j: u32, k: u32) -> Interval {
+        cached(&self.taus, (i, j, k), || {
+            tau_with_lambda(self.p, self.lambda_iv(i, j), i as usize, k as usize)
+        })
+    }
+
+    /// [`prim_iv`] with the shared subexpressions `lambda` and `tau` taken from this
+    /// context's caches: the same operations on the same values, so the same enclosure bit
+    /// for bit (a step's tracker prims share one `tau`, its node's prims one `lambda`).
+    fn prim_iv_cached(&self, prim: Prim) -> Interval {
+        let p = self.p;
+        let (lam, tau) = match prim {
+            Prim::Len(e) => return sq_len::<Interval>(p, e as usize).sqrt(),
+            Prim::Pos(e, o) | Prim::LowCos(e, o) => (self.lambda_iv(e, o), Interval::point(0.0)),
+            Prim::Track { i, j, k, .. } => (Interval::point(0.0), self.tau_iv(i, j, k)),
+        };
+        let c = coeff_with::<Interval>(p, prim, lam, tau);
+        c * sq_len::<Interval>(p, prim.radicand() as usize).sqrt()
     }
 
     pub(crate) fn stats(&self) -> ExactStats {
@@ -383,20 +499,7 @@ impl<'a> Ctx<'a> {
         if mult == 0 {
             return Form::zero();
         }
-        let iv = {
-            let cached = self.ivs.borrow().iter().find(|c| c.0 == prim).map(|c| c.1);
-            match cached {
-                Some(iv) => iv,
-                None => {
-                    let iv = prim_iv(self.p, prim);
-                    let mut c = self.ivs.borrow_mut();
-                    if c.len() < IV_CACHE {
-                        c.push((prim, iv));
-                    }
-                    iv
-                }
-            }
-        };
+        let iv = cached(&self.ivs, prim, || self.prim_iv_cached(prim));
         Form {
             terms: vec![(prim, mult, iv)],
         }
@@ -511,7 +614,11 @@ impl<'a> Ctx<'a> {
     /// Half the value of `f` (the certificate's forms are doubled): like [`Ctx::value`], but
     /// halved before rounding to f64, so that a doubled form near `f64::MAX` stays finite.
     pub(crate) fn half_value(&self, f: &Form) -> f64 {
-        let iv = f.iv();
+        self.half_value_iv(f, f.iv())
+    }
+
+    /// [`Ctx::half_value`] with `iv = f.iv()` already computed.
+    pub(crate) fn half_value_iv(&self, f: &Form, iv: Interval) -> f64 {
         let w = iv.hi - iv.lo;
         if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-12 * iv.mid().abs().max(self.scale()) {
             return 0.5 * iv.mid();
@@ -576,6 +683,62 @@ pub(crate) fn precise_value_pow2(s: &RadicalSum, k: i64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every prim of random convex polygons and lattice polygons (ties: parallel and
+    /// perpendicular edges): the enclosure of [`Ctx::form`] (cached `lambda` and `tau`) is
+    /// bit for bit that of [`prim_iv`], and a second lookup returns it again.
+    #[test]
+    fn cached_prim_enclosures_equal_the_direct_ones() {
+        let mut r = crate::random::SplitMix64::new(3);
+        let mut checked = 0;
+        for s in 0..400u64 {
+            let ring: Vec<[f64; 2]> = if s % 2 == 0 {
+                crate::random::random_convex_polygon(3 + (s % 11) as usize, s).unwrap()
+            } else {
+                let pts: Vec<(i64, i64)> = (0..9)
+                    .map(|_| (r.below(6) as i64, r.below(6) as i64))
+                    .collect();
+                let h = crate::random::lattice_hull(&pts);
+                h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
+            };
+            let Ok(p) = Polygon::new(&ring) else { continue };
+            let n = p.n() as u32;
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let mut prims = Vec::new();
+            for e in 0..n {
+                prims.push(Prim::Len(e));
+                for o in 0..n {
+                    if o == e || det_sign(&p, e as usize, o as usize) == 0 {
+                        continue;
+                    }
+                    prims.push(Prim::Pos(e, o));
+                    prims.push(Prim::LowCos(e, o));
+                    for k in (0..n).filter(|&k| k != e && k != o) {
+                        for w in 0..4 {
+                            for b in 0..2 {
+                                let (i, j) = (e, o);
+                                prims.push(Prim::Track { i, j, k, w, b });
+                            }
+                        }
+                    }
+                }
+            }
+            for &prim in &prims {
+                let want = prim_iv(&p, prim);
+                for _ in 0..2 {
+                    let got = ctx.form(prim, 1).terms[0].2;
+                    let same =
+                        |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+                    assert!(
+                        same(got.lo, want.lo) && same(got.hi, want.hi),
+                        "{prim:?} {ring:?}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+    }
 
     #[test]
     fn precise_value_matches_known_numbers() {

@@ -17,7 +17,6 @@ use super::step_graph::{step_set, Bound, NodeData, StepFailure, StepSet};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::grip::Direction;
-use crate::numeric::Interval;
 use crate::polygon::Polygon;
 use num_traits::ToPrimitive;
 
@@ -35,8 +34,8 @@ pub(crate) struct WalkState {
 }
 
 /// Result of constraining a walk state.
-pub(crate) enum Adv {
-    Ok(WalkState),
+pub(crate) enum Adv<T = WalkState> {
+    Ok(T),
     Empty,
     Unknown,
 }
@@ -79,7 +78,16 @@ pub(crate) fn insert(ctx: &Ctx, cur: &mut Option<Bound>, cand: Bound, lower: boo
 
 /// Adds `cand` to a list of lower (or upper) bounds, dropping what the filter proves
 /// dominated (an equal closed bound is dominated by an equal open one).
+#[cfg_attr(not(test), allow(dead_code))]
 fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
+    if add_bound_keeps(list, &cand, lower) {
+        list.push(cand);
+    }
+}
+
+/// [`add_bound`] without the push: drops what `cand` dominates and tells whether `cand`
+/// itself is to be added (the caller pushes it).
+fn add_bound_keeps(list: &mut Vec<Bound>, cand: &Bound, lower: bool) -> bool {
     let civ = cand.form.iv();
     let mut keep = true;
     list.retain(|b| {
@@ -113,9 +121,7 @@ fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
             }
         }
     });
-    if keep {
-        list.push(cand);
-    }
+    keep
 }
 
 /// Is `lo <= up` (strict if either is open)? Exact; `None` when undecided.
@@ -136,6 +142,9 @@ impl WalkState {
     }
 
     /// Intersects `J` with the conditions `set` of the current step (bounds on `rho_t`).
+    /// (The walk checks use [`WalkState::constrain_in_place`]; this copying form stays for
+    /// other callers and as the reference of the tests.)
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn constrain(&self, ctx: &Ctx, set: &StepSet, with_tracker: bool) -> Adv {
         if set.empty {
             return Adv::Empty;
@@ -181,7 +190,75 @@ impl WalkState {
         Adv::Ok(st)
     }
 
-    /// Moves to the next step through the transfer `rho' = sigma rho + shift`.
+    /// [`WalkState::constrain`] in place (`self` is left unspecified unless the answer is
+    /// `Ok`): the same bounds, kept and dropped in the same order, and the same comparisons,
+    /// without copying the state. `added` is scratch space.
+    fn constrain_in_place(
+        &mut self,
+        ctx: &Ctx,
+        set: &StepSet,
+        with_tracker: bool,
+        added: &mut Vec<(Bound, bool)>,
+    ) -> Adv<()> {
+        if set.empty {
+            return Adv::Empty;
+        }
+        let s = i64::from(self.s);
+        added.clear();
+        for (bounds, is_lower) in [(&set.lows, true), (&set.ups, false)] {
+            for (b, tracker) in bounds {
+                if *tracker && !with_tracker {
+                    continue;
+                }
+                // rho_0 = s (rho_t - C)
+                let form = b.form.combine(s, &self.c, -s);
+                let lower = is_lower == (self.s > 0);
+                let cand = Bound { form, open: b.open };
+                let list = if lower { &mut self.lows } else { &mut self.ups };
+                if add_bound_keeps(list, &cand, lower) {
+                    list.push(cand.clone());
+                }
+                added.push((cand, lower));
+            }
+        }
+        // non-empty iff every lower bound is below every upper bound; only pairs involving
+        // a new bound can fail ([`ordered`] with scale 1 is `ctx.cmp(up, lo)`)
+        let mut unknown = false;
+        for (b, lower) in added.iter() {
+            let (ls, us): (&[Bound], &[Bound]) = if *lower {
+                (std::slice::from_ref(b), &self.ups)
+            } else {
+                (&self.lows, std::slice::from_ref(b))
+            };
+            for l in ls {
+                for u in us {
+                    match ctx.cmp(&u.form, &l.form) {
+                        Some(x) if x > 0 || (x == 0 && !l.open && !u.open) => {}
+                        Some(_) => return Adv::Empty,
+                        None => unknown = true,
+                    }
+                }
+            }
+        }
+        if unknown {
+            return Adv::Unknown;
+        }
+        Adv::Ok(())
+    }
+
+    /// [`WalkState::moved`] in place.
+    fn move_in_place(&mut self, sigma: i8, shift: &Form) {
+        let k = i64::from(sigma);
+        for t in &mut self.c.terms {
+            t.1 *= k;
+        }
+        self.c.add_form(shift, 1);
+        self.s *= sigma;
+    }
+
+    /// Moves to the next step through the transfer `rho' = sigma rho + shift` (the walk
+    /// checks use [`WalkState::move_in_place`]).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn moved(&self, sigma: i8, shift: &Form) -> WalkState {
         let mut c = self.c.scaled(i64::from(sigma));
         c.add_form(shift, 1);
@@ -374,6 +451,7 @@ fn evaluate_nodes(
     let m = nodes.len();
     let mut steps = Vec::with_capacity(m);
     let mut st = WalkState::start();
+    let mut added = Vec::new();
     for k in 0..m {
         let nd = nodes[k];
         let next = nodes[(k + 1) % m];
@@ -387,8 +465,8 @@ fn evaluate_nodes(
             });
         }
         let (s, c) = (st.s, st.c.clone());
-        st = match st.constrain(ctx, &set, with_tracker) {
-            Adv::Ok(x) => x,
+        match st.constrain_in_place(ctx, &set, with_tracker, &mut added) {
+            Adv::Ok(()) => {}
             Adv::Empty => {
                 return Err(if with_tracker {
                     WalkFailure::Tracker
@@ -401,7 +479,7 @@ fn evaluate_nodes(
         let sigma = nd.sig_j * next.sig_i;
         let shift = super::step_graph::shift_form(ctx, &nd, &next);
         steps.push(StepEval { nd, set, s, c });
-        st = st.moved(sigma, &shift);
+        st.move_in_place(sigma, &shift);
     }
     let closure = st.close(ctx);
     Ok((steps, st, closure))
@@ -452,8 +530,9 @@ pub(crate) fn check_graph_walk(
     }
 }
 
-fn lambda_f64(p: &Polygon, i: usize, j: usize) -> f64 {
-    let iv = lambda::<Interval>(p, i, j);
+fn lambda_f64(ctx: &Ctx, i: usize, j: usize) -> f64 {
+    let p = ctx.p;
+    let iv = ctx.lambda_iv(i as u32, j as u32);
     if iv.lo.is_finite() && iv.hi - iv.lo <= 1e-15 * iv.mid().abs().max(1e-300) {
         iv.mid()
     } else {
@@ -494,7 +573,7 @@ pub(crate) fn certify(
     let mut angles = Vec::with_capacity(m);
     for (k, st) in steps.iter().enumerate() {
         let (i, j) = (st.nd.i as usize, st.nd.j as usize);
-        let l = lambda_f64(p, i, j);
+        let l = lambda_f64(ctx, i, j);
         let v = p.vertex(i);
         let d = p.edge_vector(i);
         apexes.push(Point::new(v.x + l * d.x, v.y + l * d.y));
@@ -510,6 +589,7 @@ pub(crate) fn certify(
     // for an exact tie
     let mut min_margin = f64::INFINITY;
     let mut slack_steps = Vec::with_capacity(m);
+    let mut margin2 = Form::zero();
     for (k, st) in steps.iter().enumerate() {
         let mut ss = StepSlack {
             fixed_lower: f64::INFINITY,
@@ -519,13 +599,14 @@ pub(crate) fn certify(
         };
         for (bounds, lower) in [(&st.set.lows, true), (&st.set.ups, false)] {
             for (b, tracker) in bounds {
-                let margin2 = if lower {
-                    rho2[k].combine(1, &b.form, -2)
+                if lower {
+                    rho2[k].combine_into(1, &b.form, -2, &mut margin2);
                 } else {
-                    b.form.combine(2, &rho2[k], -1)
-                };
-                let mut v = ctx.half_value(&margin2);
-                if margin2.iv().sign().is_none() && ctx.sign(&margin2) == Some(0) {
+                    b.form.combine_into(2, &rho2[k], -1, &mut margin2);
+                }
+                let iv = margin2.iv();
+                let mut v = ctx.half_value_iv(&margin2, iv);
+                if iv.sign().is_none() && ctx.sign(&margin2) == Some(0) {
                     v = 0.0;
                 }
                 let slot = match (lower, *tracker) {
@@ -545,7 +626,7 @@ pub(crate) fn certify(
     if !min_margin.is_finite() {
         min_margin = 0.0;
     }
-    let diameter = p.diameter();
+    let diameter = ctx.diameter();
     let fingers = if m == 3 { 3 } else { 4 };
     let mut schedule = Vec::with_capacity(m);
     for k in 0..m {
@@ -741,4 +822,127 @@ pub fn landing_solution(l: &[f64]) -> Result<LandingSolution> {
         base[k + 1] = l[k] - base[k];
     }
     Ok(LandingSolution::Family { base })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::step_graph::{build_graph, strict_pairs_of};
+    use crate::random::{random_convex_polygon, SplitMix64};
+
+    /// The evaluation of a walk with the copying [`WalkState::constrain`] and
+    /// [`WalkState::moved`] (the code before the in-place forms): the reference.
+    fn evaluate_reference(
+        ctx: &Ctx,
+        nodes: &[NodeData],
+        with_tracker: bool,
+    ) -> std::result::Result<(Vec<(i8, Form)>, WalkState), WalkFailure> {
+        let m = nodes.len();
+        let mut steps = Vec::new();
+        let mut st = WalkState::start();
+        for k in 0..m {
+            let nd = nodes[k];
+            let next = nodes[(k + 1) % m];
+            let set = step_set(ctx, &nd, next.j as usize);
+            if set.empty {
+                return Err(WalkFailure::NormalsNotSpanning { step: k });
+            }
+            let (s, c) = (st.s, st.c.clone());
+            st = match st.constrain(ctx, &set, with_tracker) {
+                Adv::Ok(x) => x,
+                Adv::Empty => return Err(WalkFailure::Tracker),
+                Adv::Unknown => return Err(WalkFailure::Unknown),
+            };
+            let shift = super::super::step_graph::shift_form(ctx, &nd, &next);
+            steps.push((s, c));
+            st = st.moved(nd.sig_j * next.sig_i, &shift);
+        }
+        Ok((steps, st))
+    }
+
+    fn same_bounds(a: &[Bound], b: &[Bound]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| x.open == y.open && x.form == y.form)
+    }
+
+    /// Random convex polygons, lattice hulls (ties) and their closed walks of length 3 to 6
+    /// in the step graph: the in-place evaluation keeps and drops the same bounds (as the
+    /// same forms, term for term) and reaches the same outcome as the copying reference.
+    #[test]
+    fn in_place_walk_states_equal_the_copying_ones() {
+        let mut r = SplitMix64::new(17);
+        let mut rings: Vec<Vec<[f64; 2]>> = (0..300u64)
+            .map(|s| random_convex_polygon(3 + (s % 9) as usize, s).unwrap())
+            .collect();
+        for _ in 0..300 {
+            let pts: Vec<(i64, i64)> = (0..8)
+                .map(|_| (r.below(7) as i64, r.below(7) as i64))
+                .collect();
+            let h = crate::random::lattice_hull(&pts);
+            rings.push(h.iter().map(|&(x, y)| [x as f64, y as f64]).collect());
+        }
+        let (mut walks, mut feasible) = (0usize, 0usize);
+        for ring in &rings {
+            let Ok(p) = Polygon::new(ring) else { continue };
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let Ok(pairs) = strict_pairs_of(&p) else {
+                continue;
+            };
+            let g = build_graph(&ctx, &pairs);
+            // closed walks from every node, depth-first, at most 6 steps and 40 walks
+            let mut budget = 40;
+            for v0 in 0..g.nodes.len() {
+                let mut stack: Vec<(usize, Vec<usize>)> = vec![(v0, vec![v0])];
+                while let Some((v, path)) = stack.pop() {
+                    for (_, arc) in g.out_arcs(v) {
+                        let w = arc.to as usize;
+                        if w == v0 && path.len() >= 3 && budget > 0 {
+                            budget -= 1;
+                            let nodes: Vec<NodeData> = path.iter().map(|&x| g.nodes[x]).collect();
+                            for tracker in [false, true] {
+                                walks += 1;
+                                let new = evaluate_nodes(&ctx, &nodes, tracker);
+                                let old = evaluate_reference(&ctx, &nodes, tracker);
+                                match (new, old) {
+                                    (Ok((steps, st, closure)), Ok((rsteps, rst))) => {
+                                        feasible += usize::from(matches!(
+                                            closure,
+                                            Closure::Feasible { .. }
+                                        ));
+                                        assert_eq!(steps.len(), rsteps.len());
+                                        for (a, b) in steps.iter().zip(&rsteps) {
+                                            assert!(a.s == b.0 && a.c == b.1);
+                                        }
+                                        assert!(st.s == rst.s && st.c == rst.c);
+                                        assert!(same_bounds(&st.lows, &rst.lows));
+                                        assert!(same_bounds(&st.ups, &rst.ups));
+                                    }
+                                    (Err(a), Err(b)) => {
+                                        let class = |f: WalkFailure| match f {
+                                            WalkFailure::Unknown => 0,
+                                            WalkFailure::Tracker | WalkFailure::Intervals => 1,
+                                            _ => 2,
+                                        };
+                                        assert_eq!(class(a), class(b), "{ring:?}");
+                                    }
+                                    _ => panic!("outcomes differ on {ring:?} {path:?}"),
+                                }
+                            }
+                        }
+                        if path.len() < 6 && w != v0 && !path.contains(&w) {
+                            let mut q = path.clone();
+                            q.push(w);
+                            stack.push((w, q));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            walks > 500 && feasible > 20,
+            "{walks} walks, {feasible} feasible"
+        );
+    }
 }
