@@ -13,6 +13,7 @@
 //! are measured from `v_x` along `t_x`: `Pos(x, y) = lambda(x, y) sqrt(D_x)` is the apex,
 //! `Len(x) = sqrt(D_x)` is `v_{x+1}`.
 
+use crate::numeric::ddouble::Dd;
 use crate::numeric::radical::{Field, RadicalSum};
 use crate::numeric::unreduced::Unreduced;
 use crate::numeric::{Interval, Rational, Scalar};
@@ -261,21 +262,26 @@ pub(crate) fn coeff_with<T: Field>(p: &Polygon, prim: Prim, lam: T, tau: T) -> T
             near * dot(&dx, &dx) * T::from_i64(-1).div(dot(&dx, &dy))
         }
         Prim::Track { i, j, k, w, b } => {
-            let (i, j, k) = (i as usize, j as usize, k as usize);
             let bt = T::from_i64(i64::from(b)) - tau;
             match w {
-                0 | 1 => {
-                    let (x, y) = if w == 0 { (i, j) } else { (j, i) };
-                    let dx = dvec::<T>(p, x);
-                    let dk = dvec::<T>(p, k);
-                    let mu = dot(&dx, &dk) * T::from_i64(i64::from(ray_sigma(p, x, y)));
-                    bt * dot(&dk, &dk).div(mu)
-                }
+                0 | 1 => bt * track_factor::<T>(p, i, j, k, w),
                 2 => bt,
                 _ => -bt,
             }
         }
     }
+}
+
+/// The factor `D_k / (sigma(x; y) d_x . d_k)` of a [`Prim::Track`] coefficient with `w` 0
+/// (`(x, y) = (i, j)`) or 1 (`(j, i)`): the coefficient is `(b - tau) * factor`.
+#[inline]
+pub(crate) fn track_factor<T: Field>(p: &Polygon, i: u32, j: u32, k: u32, w: u8) -> T {
+    let (i, j, k) = (i as usize, j as usize, k as usize);
+    let (x, y) = if w == 0 { (i, j) } else { (j, i) };
+    let dx = dvec::<T>(p, x);
+    let dk = dvec::<T>(p, k);
+    let mu = dot(&dx, &dk) * T::from_i64(i64::from(ray_sigma(p, x, y)));
+    dot(&dk, &dk).div(mu)
 }
 
 /// A certified enclosure of a prim's value ([`Ctx::form`] computes the same enclosure with
@@ -318,6 +324,21 @@ impl Form {
 
     /// `self += mult * other`.
     pub(crate) fn add_form(&mut self, other: &Form, mult: i64) {
+        if mult == 0 {
+            return;
+        }
+        if self.terms.is_empty() {
+            // the terms of a form have distinct prims and nonzero multipliers: nothing to
+            // merge (the same terms, in the same order, as adding them one by one)
+            self.terms.extend(
+                other
+                    .terms
+                    .iter()
+                    .map(|&(prim, m, iv)| (prim, m * mult, iv)),
+            );
+            return;
+        }
+        self.terms.reserve(other.terms.len());
         for &(prim, m, iv) in &other.terms {
             self.add_prim(prim, m * mult, iv);
         }
@@ -393,13 +414,15 @@ pub(crate) struct Ctx<'a> {
     coeffs: RefCell<ExactCache<Prim>>,
     radicands: RefCell<ExactCache<u32>>,
     /// Enclosures of the prims used so far (at most [`IV_CACHE`]).
-    ivs: RefCell<Vec<(Prim, Interval)>>,
-    /// Enclosures of `lambda(e, o)` used so far (at most [`IV_CACHE`]).
-    lams: RefCell<Vec<((u32, u32), Interval)>>,
-    /// Enclosures of `tau(i, j, k)` used so far (at most [`IV_CACHE`]).
-    taus: RefCell<Vec<(TauKey, Interval)>>,
+    ivs: RefCell<KeyCache<Interval>>,
+    /// Enclosures of the shared subexpressions of prims used so far (at most [`IV_CACHE`]):
+    /// `lambda(e, o)`, `tau(i, j, k)`, `sqrt(D_e)` and [`track_factor`].
+    subs: RefCell<KeyCache<Interval>>,
     /// The polygon's diameter ([`Polygon::diameter`]), computed on first use.
     diameter: Cell<f64>,
+    /// Double-double values of the prims used by [`Ctx::precise_fast`] (at most
+    /// [`IV_CACHE`]).
+    dds: RefCell<KeyCache<Dd>>,
 }
 
 /// A cache of exact values; its hasher has fixed keys, so that an empty cache costs nothing
@@ -407,29 +430,72 @@ pub(crate) struct Ctx<'a> {
 /// context, for every polygon, while the exact path is rare).
 type ExactCache<K> = HashMap<K, Rational, BuildHasherDefault<DefaultHasher>>;
 
-/// `(i, j, k)` of a cached `tau(i, j, k)`.
-type TauKey = (u32, u32, u32);
-
 /// Prim enclosures [`Ctx::form`] remembers.
-const IV_CACHE: usize = 64;
+const IV_CACHE: usize = 128;
 
 /// Looks `key` up in a short cache list, or computes, remembers (while the list is shorter
 /// than [`IV_CACHE`]) and returns its value.
 #[inline]
-fn cached<K: PartialEq + Copy, V: Copy>(
-    cache: &RefCell<Vec<(K, V)>>,
-    key: K,
-    compute: impl FnOnce() -> V,
-) -> V {
-    if let Some(v) = cache.borrow().iter().find(|c| c.0 == key).map(|c| c.1) {
-        return v;
+fn cached<V: Copy>(cache: &RefCell<KeyCache<V>>, key: u128, compute: impl FnOnce() -> V) -> V {
+    {
+        let c = cache.borrow();
+        if let Some(pos) = c.keys.iter().position(|&k| k == key) {
+            return c.vals[pos];
+        }
     }
     let v = compute();
     let mut c = cache.borrow_mut();
-    if c.len() < IV_CACHE {
-        c.push((key, v));
+    if c.keys.len() < IV_CACHE {
+        if c.keys.is_empty() {
+            c.keys.reserve(16);
+            c.vals.reserve(16);
+        }
+        c.keys.push(key);
+        c.vals.push(v);
     }
     v
+}
+
+/// A short cache: keys (packed into `u128`, searched linearly) and values.
+#[derive(Debug)]
+struct KeyCache<V> {
+    keys: Vec<u128>,
+    vals: Vec<V>,
+}
+
+impl<V> Default for KeyCache<V> {
+    fn default() -> Self {
+        KeyCache {
+            keys: Vec::new(),
+            vals: Vec::new(),
+        }
+    }
+}
+
+impl Prim {
+    /// An injective packing of the prim into 128 bits (the key of [`Ctx`]'s caches).
+    #[inline]
+    fn key(&self) -> u128 {
+        let w = |x: u32| u128::from(x);
+        match *self {
+            Prim::Len(e) => w(e),
+            Prim::Pos(e, o) => 1 << 124 | w(e) << 32 | w(o),
+            Prim::LowCos(x, y) => 2 << 124 | w(x) << 32 | w(y),
+            Prim::Track { i, j, k, w: d, b } => {
+                3 << 124
+                    | (u128::from(d) << 8 | u128::from(b)) << 96
+                    | w(i) << 64
+                    | w(j) << 32
+                    | w(k)
+            }
+        }
+    }
+}
+
+/// The key of a pair `(e, o)` or a triple `(i, j, k)` (with a tag).
+#[inline]
+fn key3(tag: u8, a: u32, b: u32, c: u32) -> u128 {
+    u128::from(tag) << 96 | u128::from(a) << 64 | u128::from(b) << 32 | u128::from(c)
 }
 
 impl<'a> Ctx<'a> {
@@ -441,11 +507,95 @@ impl<'a> Ctx<'a> {
             scale: Cell::new(f64::NAN),
             coeffs: RefCell::new(HashMap::default()),
             radicands: RefCell::new(HashMap::default()),
-            ivs: RefCell::new(Vec::new()),
-            lams: RefCell::new(Vec::new()),
-            taus: RefCell::new(Vec::new()),
+            ivs: RefCell::default(),
+            subs: RefCell::default(),
             diameter: Cell::new(f64::NAN),
+            dds: RefCell::default(),
         }
+    }
+
+    /// The prim's value as a [`Dd`] (its formula of [`coeff`] times the square root of its
+    /// radicand, evaluated in [`Dd`]), computed once per context.
+    fn prim_dd(&self, prim: Prim) -> Dd {
+        cached(&self.dds, prim.key(), || {
+            let p = self.p;
+            let root = sq_len::<Dd>(p, prim.radicand() as usize).sqrt();
+            match prim {
+                Prim::Len(_) => root,
+                _ => coeff::<Dd>(p, prim) * root,
+            }
+        })
+    }
+
+    /// `precise_value_pow2(&self.radical_sum(f), k)` (for `k` in `-4..=4`), bit for bit,
+    /// without the exact numbers when a double-double evaluation decides it; `None` when it
+    /// does not (then only the exact path knows the answer).
+    ///
+    /// # Why the answer is the same
+    /// Let `V = sum_t q_t sqrt(r_t)` be the exact value (the terms of
+    /// [`Ctx::radical_sum`]; `T_t = |q_t| sqrt(r_t)` is `|m|` times the prim's value, so
+    /// `T_t <= Tmax` computed from the prims' enclosures). [`precise_value_pow2`] computes
+    /// `acc = sum_t trunc(qn_t isqrt(rn_t rd_t 4^S) / (qd_t rd_t))` with
+    /// `S = max(180 - emax, 0)`, then `top = floor(acc / 2^drop)` (`drop = max(bits(acc) -
+    /// 64, 0)`; `>>` of a negative `BigInt` rounds down, so `|top - acc/2^drop| < 1`),
+    /// converts `top` (at most 64 bits, or exactly `-2^64`) to f64 by round-to-nearest-even
+    /// (`RN`) and multiplies by `2^(drop - S + k)` in two exact power-of-two steps. So its
+    /// result is `RN(X) 2^k` with `X = top 2^(drop - S)`, as long as that is a normal float
+    /// (checked below: `2^-899 <= |hi| <= 2^899`). Now:
+    /// - each term of `acc` is within `1 + |q_t| / rd_t <= 1 + T_t` of `q_t sqrt(r_t) 2^S`
+    ///   (`isqrt` is below the root by less than 1, times `|qn_t| / (qd_t rd_t) = |q_t| /
+    ///   rd_t = T_t / sqrt(rn_t rd_t) <= T_t`; `trunc` adds less than 1): so
+    ///   `|acc 2^-S - V| <= E 2^-S` with `E = n (1 + Tmax)` for `n` terms;
+    /// - `emax = max_t (bits(qn_t) - bits(qd_t) + trunc((bits(rn_t) - bits(rd_t)) / 2) + 1)`
+    ///   and `bits(a) - bits(b) < log2(a/b) + 1`, `trunc(x/2) <= (x + 1)/2`, so
+    ///   `emax < log2 Tmax + 3`; with `Tmax <= 2^177`, `S = 180 - emax > 0` and
+    ///   `2^-S < 8 Tmax 2^-180`: `E 2^-S <= n (1 + Tmax) Tmax 2^-177`;
+    /// - `|X - acc 2^-S| < 2^(drop - S) <= |acc| 2^(-S-63) <= (|V| + E 2^-S) 2^-63`
+    ///   (0 when `drop = 0`).
+    ///
+    /// Hence `|X - V| <= delta = E 2^-S + (|V| + E 2^-S) 2^-63`, and `|V - (hi + lo)| <= err`
+    /// from the [`Dd`] sum of the prims. If the interval `hi + lo +- (err + delta)` lies
+    /// strictly inside the rounding cell of `hi = RN(hi + lo)` (closer to `hi` than half
+    /// the gap to either neighbour), `RN(X) = hi`, and the result is `hi 2^k`.
+    pub(crate) fn precise_fast(&self, f: &Form, k: i32) -> Option<f64> {
+        if !(-4..=4).contains(&k) {
+            return None;
+        }
+        let mut acc = Dd::from_f64(0.0);
+        let mut tmax = 0.0f64;
+        for &(prim, m, iv) in &f.terms {
+            if iv.lo.is_nan() || iv.hi.is_nan() {
+                return None;
+            }
+            let v = self.prim_dd(prim);
+            acc = acc + Dd::from_i64(m) * v;
+            // |m| < 2^53 (else from_i64 poisons the sum), so `m as f64` is exact
+            tmax = tmax.max((m as f64).abs() * iv.lo.abs().max(iv.hi.abs()));
+        }
+        const UP: f64 = 1.0 + 1.0 / 281_474_976_710_656.0; // 1 + 2^-48
+        let tmax = tmax * UP;
+        let (hi, lo) = (acc.hi, acc.lo);
+        let a = hi.abs();
+        if !(acc.valid()
+            && tmax <= 2f64.powi(177)
+            && (2f64.powi(-899)..=2f64.powi(899)).contains(&a))
+        {
+            return None;
+        }
+        let n = f.terms.len() as f64;
+        let e2s = n * (1.0 + tmax) * tmax * 2f64.powi(-177) * UP;
+        let v_mag = (a + lo.abs() + acc.err + e2s) * UP;
+        let delta = (acc.err + e2s + v_mag * 2f64.powi(-63)) * UP;
+        // distance of hi + lo to the ends of hi's rounding cell (gaps: exact differences)
+        let gap_up = hi.next_up() - hi;
+        let gap_down = hi - hi.next_down();
+        let room = (0.5 * gap_up - lo).min(0.5 * gap_down + lo);
+        // `room` is rounded by at most u |room|
+        let bound = room * (1.0 - 1.0 / 281_474_976_710_656.0);
+        if delta.partial_cmp(&bound) != Some(std::cmp::Ordering::Less) {
+            return None;
+        }
+        Some(hi * 2f64.powi(k))
     }
 
     /// [`Polygon::diameter`], computed once per context.
@@ -462,7 +612,7 @@ impl<'a> Ctx<'a> {
     /// The enclosure of `lambda(e, o)` ([`lambda`] in [`Interval`]), computed once per
     /// context.
     pub(crate) fn lambda_iv(&self, e: u32, o: u32) -> Interval {
-        cached(&self.lams, (e, o), || {
+        cached(&self.subs, key3(0, e, o, 0), || {
             lambda::<Interval>(self.p, e as usize, o as usize)
         })
     }
@@ -470,23 +620,47 @@ impl<'a> Ctx<'a> {
     /// The enclosure of `tau(i, j, k)` ([`tau`] in [`Interval`], bit for bit), computed once
     /// per context.
     pub(crate) fn tau_iv(&self, i: u32, j: u32, k: u32) -> Interval {
-        cached(&self.taus, (i, j, k), || {
+        cached(&self.subs, key3(1, i, j, k), || {
             tau_with_lambda(self.p, self.lambda_iv(i, j), i as usize, k as usize)
         })
     }
 
-    /// [`prim_iv`] with the shared subexpressions `lambda` and `tau` taken from this
-    /// context's caches: the same operations on the same values, so the same enclosure bit
-    /// for bit (a step's tracker prims share one `tau`, its node's prims one `lambda`).
+    /// The enclosure of `sqrt(D_e)` (`sq_len` in [`Interval`], then `sqrt`), computed once
+    /// per context.
+    fn root_iv(&self, e: u32) -> Interval {
+        cached(&self.subs, key3(2, e, 0, 0), || {
+            sq_len::<Interval>(self.p, e as usize).sqrt()
+        })
+    }
+
+    /// The enclosure of [`track_factor`], computed once per context.
+    fn track_factor_iv(&self, i: u32, j: u32, k: u32, w: u8) -> Interval {
+        cached(&self.subs, key3(3 + w, i, j, k), || {
+            track_factor::<Interval>(self.p, i, j, k, w)
+        })
+    }
+
+    /// [`prim_iv`] with the shared subexpressions (`lambda`, `tau`, `sqrt(D_e)`,
+    /// [`track_factor`]) taken from this context's caches: the same operations on the same
+    /// values, so the same enclosure bit for bit (a step's tracker prims share one `tau`,
+    /// its node's prims one `lambda`).
     fn prim_iv_cached(&self, prim: Prim) -> Interval {
         let p = self.p;
-        let (lam, tau) = match prim {
-            Prim::Len(e) => return sq_len::<Interval>(p, e as usize).sqrt(),
-            Prim::Pos(e, o) | Prim::LowCos(e, o) => (self.lambda_iv(e, o), Interval::point(0.0)),
-            Prim::Track { i, j, k, .. } => (Interval::point(0.0), self.tau_iv(i, j, k)),
+        let c = match prim {
+            Prim::Len(e) => return self.root_iv(e),
+            Prim::Pos(e, o) | Prim::LowCos(e, o) => {
+                coeff_with::<Interval>(p, prim, self.lambda_iv(e, o), Interval::point(0.0))
+            }
+            Prim::Track { i, j, k, w, b } => {
+                let bt = Interval::from_i64(i64::from(b)) - self.tau_iv(i, j, k);
+                match w {
+                    0 | 1 => bt * self.track_factor_iv(i, j, k, w),
+                    2 => bt,
+                    _ => -bt,
+                }
+            }
         };
-        let c = coeff_with::<Interval>(p, prim, lam, tau);
-        c * sq_len::<Interval>(p, prim.radicand() as usize).sqrt()
+        c * self.root_iv(prim.radicand())
     }
 
     pub(crate) fn stats(&self) -> ExactStats {
@@ -499,7 +673,7 @@ impl<'a> Ctx<'a> {
         if mult == 0 {
             return Form::zero();
         }
-        let iv = cached(&self.ivs, prim, || self.prim_iv_cached(prim));
+        let iv = cached(&self.ivs, prim.key(), || self.prim_iv_cached(prim));
         Form {
             terms: vec![(prim, mult, iv)],
         }
@@ -608,7 +782,8 @@ impl<'a> Ctx<'a> {
         if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-12 * iv.mid().abs().max(self.scale()) {
             return iv.mid();
         }
-        precise_value(&self.radical_sum(f))
+        self.precise_fast(f, 0)
+            .unwrap_or_else(|| precise_value(&self.radical_sum(f)))
     }
 
     /// Half the value of `f` (the certificate's forms are doubled): like [`Ctx::value`], but
@@ -623,7 +798,8 @@ impl<'a> Ctx<'a> {
         if iv.lo.is_finite() && iv.hi.is_finite() && w <= 1e-12 * iv.mid().abs().max(self.scale()) {
             return 0.5 * iv.mid();
         }
-        precise_value_pow2(&self.radical_sum(f), -1)
+        self.precise_fast(f, -1)
+            .unwrap_or_else(|| precise_value_pow2(&self.radical_sum(f), -1))
     }
 }
 
@@ -683,6 +859,126 @@ pub(crate) fn precise_value_pow2(s: &RadicalSum, k: i64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The prims of a polygon (every recipe the cycle code can form, with non-parallel
+    /// pairs).
+    fn all_prims(p: &Polygon) -> Vec<Prim> {
+        let n = p.n() as u32;
+        let mut prims = Vec::new();
+        for e in 0..n {
+            prims.push(Prim::Len(e));
+            for o in 0..n {
+                if o == e || det_sign(p, e as usize, o as usize) == 0 {
+                    continue;
+                }
+                prims.push(Prim::Pos(e, o));
+                prims.push(Prim::LowCos(e, o));
+                for k in (0..n).filter(|&k| k != e && k != o) {
+                    for w in 0..4 {
+                        for b in 0..2 {
+                            let (i, j) = (e, o);
+                            prims.push(Prim::Track { i, j, k, w, b });
+                        }
+                    }
+                }
+            }
+        }
+        prims
+    }
+
+    /// The fast path of the precise values equals [`precise_value_pow2`] bit for bit
+    /// whenever it answers, on random integer combinations of 1 to 8 prims (with
+    /// cancellations: a prim and its negative plus a small remainder) of random convex
+    /// polygons (far apexes for larger `n`), lattice polygons and rescaled copies (`2^-300`
+    /// and `2^200`), and it answers on nearly all of those of scale 1.
+    #[test]
+    fn fast_precise_values_equal_the_exact_ones() {
+        let mut r = crate::random::SplitMix64::new(29);
+        let (mut tried, mut answered) = (0usize, 0usize);
+        for s in 0..120u64 {
+            let mut ring: Vec<[f64; 2]> = if s % 3 != 2 {
+                crate::random::random_convex_polygon(3 + (s % 30) as usize, s).unwrap()
+            } else {
+                let pts: Vec<(i64, i64)> = (0..9)
+                    .map(|_| (r.below(9) as i64, r.below(9) as i64))
+                    .collect();
+                let h = crate::random::lattice_hull(&pts);
+                h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
+            };
+            let scale = [1.0, 2f64.powi(-300), 2f64.powi(200)][(s % 5 % 3) as usize];
+            for v in &mut ring {
+                v[0] *= scale;
+                v[1] *= scale;
+            }
+            let Ok(p) = Polygon::new(&ring) else { continue };
+            let prims = all_prims(&p);
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            for _ in 0..40 {
+                let mut f = Form::zero();
+                for _ in 0..1 + r.below(8) {
+                    let prim = prims[r.below(prims.len() as u64) as usize];
+                    let m = r.below(7) as i64 - 3;
+                    f.add_form(&ctx.form(prim, m), 1);
+                }
+                if r.coin() && !f.is_empty() {
+                    // near cancellation: f - f' where f' is f without its last term
+                    let mut g = f.clone();
+                    let last = g.terms.pop().unwrap();
+                    f.add_form(&g, -1);
+                    f.add_prim(last.0, 1, last.2);
+                }
+                if f.is_empty() {
+                    continue;
+                }
+                for k in [0i32, -1] {
+                    tried += usize::from(scale == 1.0);
+                    if let Some(v) = ctx.precise_fast(&f, k) {
+                        answered += usize::from(scale == 1.0);
+                        let want = precise_value_pow2(&ctx.radical_sum(&f), i64::from(k));
+                        assert_eq!(v.to_bits(), want.to_bits(), "{f:?} {ring:?}");
+                    }
+                }
+            }
+        }
+        // (the rescaled copies are mostly outside the double-double model: exact path)
+        assert!(
+            tried > 2000 && answered * 10 > tried * 9,
+            "{answered} / {tried}"
+        );
+    }
+
+    /// Exact ties and one-ulp neighbours: `1 + h` with `h = 2^-53` (exactly halfway between
+    /// 1 and its successor) and `h` one ulp above or below, as the sum of two edge
+    /// lengths: the fast path declines (or agrees with the exact path); far from a tie it
+    /// answers, with the exact path's result.
+    #[test]
+    fn fast_precise_values_at_rounding_ties() {
+        let h0 = 2f64.powi(-53);
+        let mut declined = 0;
+        for h in [h0, h0.next_up(), h0.next_down(), 2f64.powi(-60), 3.0 * h0] {
+            let p = Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [1.0, h]]).unwrap();
+            let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let mut f = ctx.form(Prim::Len(0), 1);
+            f.add_form(&ctx.form(Prim::Len(1), 1), 1);
+            for k in [0i32, -1] {
+                let want = precise_value_pow2(&ctx.radical_sum(&f), i64::from(k));
+                match ctx.precise_fast(&f, k) {
+                    Some(v) => assert_eq!(v.to_bits(), want.to_bits(), "h = {h:e}"),
+                    None => declined += 1,
+                }
+                if h == 2f64.powi(-60) {
+                    assert_eq!(ctx.precise_fast(&f, k), Some(2f64.powi(k)));
+                }
+            }
+            // exact zero: Len(0) - Len(0) of a square's equal edges
+            let q = Polygon::new(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
+            let cq = Ctx::new(&q, crate::numeric::radical::DEFAULT_WORK_BUDGET);
+            let mut z = cq.form(Prim::Len(0), 1);
+            z.add_form(&cq.form(Prim::Len(1), -1), 1);
+            assert_eq!(cq.precise_fast(&z, 0), None);
+        }
+        assert!(declined >= 6, "{declined}");
+    }
 
     /// Every prim of random convex polygons and lattice polygons (ties: parallel and
     /// perpendicular edges): the enclosure of [`Ctx::form`] (cached `lambda` and `tau`) is

@@ -17,6 +17,7 @@
 //! assert_eq!(s, 1); // 0.1 is stored as 0.1000000000000000055511151231257827
 //! ```
 
+pub(crate) mod ddouble;
 mod interval;
 pub mod radical;
 pub(crate) mod unreduced;
