@@ -296,16 +296,167 @@ pub(crate) fn prim_iv(p: &Polygon, prim: Prim) -> Interval {
     }
 }
 
+/// One term of a [`Form`]: `(prim, multiplier, enclosure of the prim)`.
+pub(crate) type Term = (Prim, i64, Interval);
+
+/// Terms a [`Terms`] list holds without a heap allocation.
+const INLINE_TERMS: usize = 6;
+
+/// The list of a form's terms: up to [`INLINE_TERMS`] inline, more on the heap (most forms
+/// of a walk check have few terms; a heap list costs an allocation per form and per copy).
+/// It dereferences to a slice of its terms, in order.
+#[derive(Clone)]
+#[allow(clippy::large_enum_variant)] // inline on purpose: the point is to avoid the heap
+pub(crate) enum Terms {
+    /// `buf[..len]`.
+    Inline { len: u32, buf: [Term; INLINE_TERMS] },
+    /// More than [`INLINE_TERMS`] terms at some point.
+    Heap(Vec<Term>),
+}
+
+const NO_TERM: Term = (Prim::Len(0), 0, Interval { lo: 0.0, hi: 0.0 });
+
+impl Terms {
+    /// The empty list.
+    #[inline]
+    pub(crate) fn new() -> Self {
+        Terms::Inline {
+            len: 0,
+            buf: [NO_TERM; INLINE_TERMS],
+        }
+    }
+
+    /// An empty list with room for `n` terms.
+    #[inline]
+    fn with_capacity(n: usize) -> Self {
+        if n <= INLINE_TERMS {
+            Terms::new()
+        } else {
+            Terms::Heap(Vec::with_capacity(n))
+        }
+    }
+
+    /// Appends a term.
+    #[inline]
+    pub(crate) fn push(&mut self, t: Term) {
+        match self {
+            Terms::Inline { len, buf } => {
+                let n = *len as usize;
+                if n < INLINE_TERMS {
+                    buf[n] = t;
+                    *len += 1;
+                } else {
+                    let mut v = Vec::with_capacity(2 * INLINE_TERMS);
+                    v.extend_from_slice(&buf[..]);
+                    v.push(t);
+                    *self = Terms::Heap(v);
+                }
+            }
+            Terms::Heap(v) => v.push(t),
+        }
+    }
+
+    /// Removes and returns the last term.
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<Term> {
+        match self {
+            Terms::Inline { len, buf } => {
+                if *len == 0 {
+                    None
+                } else {
+                    *len -= 1;
+                    Some(buf[*len as usize])
+                }
+            }
+            Terms::Heap(v) => v.pop(),
+        }
+    }
+
+    /// Removes the term at `pos`, replacing it by the last one (as `Vec::swap_remove`).
+    #[inline]
+    fn swap_remove(&mut self, pos: usize) -> Term {
+        let last = self.len() - 1;
+        self.swap(pos, last);
+        self.pop().unwrap_or(NO_TERM)
+    }
+
+    /// Removes every term.
+    #[inline]
+    fn clear(&mut self) {
+        match self {
+            Terms::Inline { len, .. } => *len = 0,
+            Terms::Heap(v) => v.clear(),
+        }
+    }
+
+    /// Makes room for `n` more terms.
+    #[inline]
+    fn reserve(&mut self, n: usize) {
+        match self {
+            Terms::Inline { len, buf } => {
+                let k = *len as usize;
+                if k + n > INLINE_TERMS {
+                    let mut v = Vec::with_capacity(k + n);
+                    v.extend_from_slice(&buf[..k]);
+                    *self = Terms::Heap(v);
+                }
+            }
+            Terms::Heap(v) => v.reserve(n),
+        }
+    }
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Terms::new()
+    }
+}
+
+impl std::ops::Deref for Terms {
+    type Target = [Term];
+    #[inline]
+    fn deref(&self) -> &[Term] {
+        match self {
+            Terms::Inline { len, buf } => &buf[..*len as usize],
+            Terms::Heap(v) => v,
+        }
+    }
+}
+
+impl std::ops::DerefMut for Terms {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut [Term] {
+        match self {
+            Terms::Inline { len, buf } => &mut buf[..*len as usize],
+            Terms::Heap(v) => v,
+        }
+    }
+}
+
+impl PartialEq for Terms {
+    fn eq(&self, o: &Terms) -> bool {
+        **self == **o
+    }
+}
+
+impl std::fmt::Debug for Terms {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        (**self).fmt(f)
+    }
+}
+
 /// An integer combination of prims (terms with equal prims merged).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct Form {
     /// `(prim, multiplier, enclosure of the prim)`.
-    pub(crate) terms: Vec<(Prim, i64, Interval)>,
+    pub(crate) terms: Terms,
 }
 
 impl Form {
     pub(crate) fn zero() -> Self {
-        Form { terms: Vec::new() }
+        Form {
+            terms: Terms::new(),
+        }
     }
 
     pub(crate) fn add_prim(&mut self, prim: Prim, mult: i64, iv: Interval) {
@@ -330,16 +481,14 @@ impl Form {
         if self.terms.is_empty() {
             // the terms of a form have distinct prims and nonzero multipliers: nothing to
             // merge (the same terms, in the same order, as adding them one by one)
-            self.terms.extend(
-                other
-                    .terms
-                    .iter()
-                    .map(|&(prim, m, iv)| (prim, m * mult, iv)),
-            );
+            self.terms.reserve(other.terms.len());
+            for &(prim, m, iv) in other.terms.iter() {
+                self.terms.push((prim, m * mult, iv));
+            }
             return;
         }
         self.terms.reserve(other.terms.len());
-        for &(prim, m, iv) in &other.terms {
+        for &(prim, m, iv) in other.terms.iter() {
             self.add_prim(prim, m * mult, iv);
         }
     }
@@ -347,7 +496,7 @@ impl Form {
     /// `a * self + b * other`.
     pub(crate) fn combine(&self, a: i64, other: &Form, b: i64) -> Form {
         let mut f = Form {
-            terms: Vec::with_capacity(self.terms.len() + other.terms.len()),
+            terms: Terms::with_capacity(self.terms.len() + other.terms.len()),
         };
         f.add_form(self, a);
         f.add_form(other, b);
@@ -366,11 +515,13 @@ impl Form {
             return Form::zero();
         }
         Form {
-            terms: self
-                .terms
-                .iter()
-                .map(|&(prim, m, iv)| (prim, m * k, iv))
-                .collect(),
+            terms: {
+                let mut t = self.terms.clone();
+                for x in t.iter_mut() {
+                    x.1 *= k;
+                }
+                t
+            },
         }
     }
 
@@ -381,7 +532,7 @@ impl Form {
     /// Certified enclosure of the value.
     pub(crate) fn iv(&self) -> Interval {
         let mut acc = Interval::point(0.0);
-        for &(_, m, iv) in &self.terms {
+        for &(_, m, iv) in self.terms.iter() {
             acc = match m {
                 1 => acc + iv,
                 -1 => acc - iv,
@@ -563,7 +714,7 @@ impl<'a> Ctx<'a> {
         }
         let mut acc = Dd::from_f64(0.0);
         let mut tmax = 0.0f64;
-        for &(prim, m, iv) in &f.terms {
+        for &(prim, m, iv) in f.terms.iter() {
             if iv.lo.is_nan() || iv.hi.is_nan() {
                 return None;
             }
@@ -675,7 +826,11 @@ impl<'a> Ctx<'a> {
         }
         let iv = cached(&self.ivs, prim.key(), || self.prim_iv_cached(prim));
         Form {
-            terms: vec![(prim, mult, iv)],
+            terms: {
+                let mut t = Terms::new();
+                t.push((prim, mult, iv));
+                t
+            },
         }
     }
 
@@ -701,7 +856,7 @@ impl<'a> Ctx<'a> {
     /// The exact value of a form as a radical sum.
     pub(crate) fn radical_sum(&self, f: &Form) -> RadicalSum {
         let mut s = RadicalSum::new();
-        for &(prim, m, _) in &f.terms {
+        for &(prim, m, _) in f.terms.iter() {
             let q = self.exact_coeff(prim) * Rational::from_i64(m);
             // radicands are squared lengths: never negative
             let _ = s.push(q, self.exact_radicand(prim.radicand()));

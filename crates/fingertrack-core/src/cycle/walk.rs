@@ -17,6 +17,7 @@ use super::step_graph::{step_set, Bound, NodeData, StepFailure, StepSet};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::grip::Direction;
+use crate::numeric::Interval;
 use crate::polygon::Polygon;
 use num_traits::ToPrimitive;
 
@@ -41,6 +42,7 @@ pub(crate) enum Adv<T = WalkState> {
 }
 
 /// Result of closing a walk.
+#[allow(clippy::large_enum_variant)] // one per walk check: boxing would cost more
 pub(crate) enum Closure {
     /// Feasible; `rho0x2` is twice the certified start `rho_0`.
     Feasible { lap: LapMap, rho0x2: Form },
@@ -87,6 +89,7 @@ fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
 
 /// [`add_bound`] without the push: drops what `cand` dominates and tells whether `cand`
 /// itself is to be added (the caller pushes it).
+#[cfg_attr(not(test), allow(dead_code))]
 fn add_bound_keeps(list: &mut Vec<Bound>, cand: &Bound, lower: bool) -> bool {
     let civ = cand.form.iv();
     let mut keep = true;
@@ -122,6 +125,60 @@ fn add_bound_keeps(list: &mut Vec<Bound>, cand: &Bound, lower: bool) -> bool {
         }
     });
     keep
+}
+
+/// [`add_bound_keeps`] on a list and the enclosures of its forms (`ivs[t] =
+/// list[t].form.iv()`, kept in step), with `civ = cand.form.iv()`: the same decisions
+/// from the same enclosures, without recomputing them.
+fn add_bound_keeps_iv(
+    list: &mut Vec<Bound>,
+    ivs: &mut Vec<Interval>,
+    cand: &Bound,
+    civ: Interval,
+    lower: bool,
+) -> bool {
+    let mut keep = true;
+    let mut w = 0;
+    for r in 0..list.len() {
+        let mut retain = true;
+        if keep {
+            let biv = ivs[r];
+            let d = if lower { civ - biv } else { biv - civ };
+            let b = &list[r];
+            match d.sign() {
+                Some(1) => retain = false, // b dominated
+                Some(-1) => keep = false,  // cand dominated
+                sign => {
+                    if sign == Some(0) || cand.form == b.form {
+                        // the same value: keep the open one (an intersection)
+                        if b.open || !cand.open {
+                            keep = false;
+                        } else {
+                            retain = false;
+                        }
+                    }
+                }
+            }
+        }
+        if retain {
+            list.swap(w, r);
+            ivs.swap(w, r);
+            w += 1;
+        }
+    }
+    list.truncate(w);
+    ivs.truncate(w);
+    keep
+}
+
+/// `ctx.cmp(a, b)` with `ai = a.iv()` and `bi = b.iv()` already known (the same filter,
+/// then the same exact sign).
+#[inline]
+fn cmp_iv(ctx: &Ctx, a: &Form, ai: Interval, b: &Form, bi: Interval) -> Option<i8> {
+    if let Some(s) = (ai - bi).sign() {
+        return Some(s);
+    }
+    ctx.sign(&a.combine(1, b, -1))
 }
 
 /// Is `lo <= up` (strict if either is open)? Exact; `None` when undecided.
@@ -193,12 +250,16 @@ impl WalkState {
     /// [`WalkState::constrain`] in place (`self` is left unspecified unless the answer is
     /// `Ok`): the same bounds, kept and dropped in the same order, and the same comparisons,
     /// without copying the state. `added` is scratch space.
+    ///
+    /// `ivs` holds the enclosures of the forms of `self.lows` and `self.ups` (kept in step
+    /// by this function; empty for the start state).
     fn constrain_in_place(
         &mut self,
         ctx: &Ctx,
         set: &StepSet,
         with_tracker: bool,
-        added: &mut Vec<(Bound, bool)>,
+        added: &mut Vec<(Bound, Interval, bool)>,
+        ivs: &mut [Vec<Interval>; 2],
     ) -> Adv<()> {
         if set.empty {
             return Adv::Empty;
@@ -214,29 +275,38 @@ impl WalkState {
                 let form = b.form.combine(s, &self.c, -s);
                 let lower = is_lower == (self.s > 0);
                 let cand = Bound { form, open: b.open };
-                let list = if lower { &mut self.lows } else { &mut self.ups };
-                if add_bound_keeps(list, &cand, lower) {
+                let civ = cand.form.iv();
+                let (list, liv) = if lower {
+                    (&mut self.lows, &mut ivs[0])
+                } else {
+                    (&mut self.ups, &mut ivs[1])
+                };
+                if add_bound_keeps_iv(list, liv, &cand, civ, lower) {
                     list.push(cand.clone());
+                    liv.push(civ);
                 }
-                added.push((cand, lower));
+                added.push((cand, civ, lower));
             }
         }
         // non-empty iff every lower bound is below every upper bound; only pairs involving
         // a new bound can fail ([`ordered`] with scale 1 is `ctx.cmp(up, lo)`)
         let mut unknown = false;
-        for (b, lower) in added.iter() {
-            let (ls, us): (&[Bound], &[Bound]) = if *lower {
-                (std::slice::from_ref(b), &self.ups)
+        for (b, biv, lower) in added.iter() {
+            let other = if *lower {
+                (&self.ups, &ivs[1])
             } else {
-                (&self.lows, std::slice::from_ref(b))
+                (&self.lows, &ivs[0])
             };
-            for l in ls {
-                for u in us {
-                    match ctx.cmp(&u.form, &l.form) {
-                        Some(x) if x > 0 || (x == 0 && !l.open && !u.open) => {}
-                        Some(_) => return Adv::Empty,
-                        None => unknown = true,
-                    }
+            for (o, &oiv) in other.0.iter().zip(other.1.iter()) {
+                let (l, liv, u, uiv) = if *lower {
+                    (b, *biv, o, oiv)
+                } else {
+                    (o, oiv, b, *biv)
+                };
+                match cmp_iv(ctx, &u.form, uiv, &l.form, liv) {
+                    Some(x) if x > 0 || (x == 0 && !l.open && !u.open) => {}
+                    Some(_) => return Adv::Empty,
+                    None => unknown = true,
                 }
             }
         }
@@ -249,7 +319,7 @@ impl WalkState {
     /// [`WalkState::moved`] in place.
     fn move_in_place(&mut self, sigma: i8, shift: &Form) {
         let k = i64::from(sigma);
-        for t in &mut self.c.terms {
+        for t in self.c.terms.iter_mut() {
             t.1 *= k;
         }
         self.c.add_form(shift, 1);
@@ -452,6 +522,7 @@ fn evaluate_nodes(
     let mut steps = Vec::with_capacity(m);
     let mut st = WalkState::start();
     let mut added = Vec::new();
+    let mut ivs = [Vec::new(), Vec::new()];
     for k in 0..m {
         let nd = nodes[k];
         let next = nodes[(k + 1) % m];
@@ -465,7 +536,7 @@ fn evaluate_nodes(
             });
         }
         let (s, c) = (st.s, st.c.clone());
-        match st.constrain_in_place(ctx, &set, with_tracker, &mut added) {
+        match st.constrain_in_place(ctx, &set, with_tracker, &mut added, &mut ivs) {
             Adv::Ok(()) => {}
             Adv::Empty => {
                 return Err(if with_tracker {
