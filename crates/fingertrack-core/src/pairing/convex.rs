@@ -48,6 +48,9 @@ pub(crate) struct BandRanges {
     /// `acute[i] == 1` when `d_i · d_{i+1} < 0` (exact): the angle at `v_{i+1}` is acute, so
     /// the neighbours `e_i`, `e_{i+1}` are a strict pair.
     pub(crate) acute: Vec<u8>,
+    /// False when every band has `hi[i] - lo[i] < SCAN_LIMIT` (then no query of the listing
+    /// is long); true when some band may be longer.
+    pub(crate) maybe_long: bool,
 }
 
 /// Steps probed one by one from the hint before the search starts galloping.
@@ -177,21 +180,28 @@ fn band_ranges_chunked(v: &[Point], chunk: usize, well_scaled: bool) -> Result<B
     let mut hi = vec![0u32; n];
     let mut acute = vec![0u8; n];
     let ext = if well_scaled { extents(v) } else { (0.0, 0.0) };
-    if n > chunk {
+    let maybe_long = if n > chunk {
         lo.par_chunks_mut(chunk)
             .zip(hi.par_chunks_mut(chunk))
             .zip(acute.par_chunks_mut(chunk))
             .enumerate()
-            .for_each(|(c, ((lo, hi), acute))| {
+            .map(|(c, ((lo, hi), acute))| {
                 ranges_of_chunk(v, c * chunk, lo, hi, acute, well_scaled, ext)
-            });
+            })
+            .reduce(|| false, |a, b| a | b)
     } else {
-        ranges_of_chunk(v, 0, &mut lo, &mut hi, &mut acute, well_scaled, ext);
-    }
-    Ok(BandRanges { lo, hi, acute })
+        ranges_of_chunk(v, 0, &mut lo, &mut hi, &mut acute, well_scaled, ext)
+    };
+    Ok(BandRanges {
+        lo,
+        hi,
+        acute,
+        maybe_long,
+    })
 }
 
-/// The stripped ranges of edges `first .. first + lo.len()`.
+/// The stripped ranges of edges `first .. first + lo.len()`; returns whether some band of
+/// the chunk may be long ([`BandRanges::maybe_long`]).
 ///
 /// With offsets relative to edge `i`, `sigma_i` is the first `o` in `[2, n - 1]` with
 /// `val_i(v_{i+o}) <= D_i` (`n` if none) and `tau_i + 1` the first with `val_i(v_{i+o}) < 0`.
@@ -214,7 +224,7 @@ fn ranges_of_chunk(
     acute: &mut [u8],
     well_scaled: bool,
     ext: (f64, f64),
-) {
+) -> bool {
     if well_scaled {
         ranges_of_chunk_walk(v, first, lo, hi, acute, ext)
     } else {
@@ -223,8 +233,13 @@ fn ranges_of_chunk(
 }
 
 /// [`ranges_of_chunk`] for a well-scaled polygon: each edge after the chunk's first by
-/// [`window_edge`], where it gives up by [`walk_edge`], and where that gives up (and for the
-/// chunk's first edge) by the galloping searches of [`search_edge`].
+/// [`window_edge`], where it gives up by [`walk_or_search`] (the walks of [`walk_edge`], then
+/// the galloping searches of [`search_edge`], which also answer the chunk's first edge).
+///
+/// The acute flags come from `sigma`: `sigma_i = 2` exactly when `val_i(v_{i+2}) <= D_i`,
+/// i.e. `(v_{i+2} - v_{i+1})·d_i <= 0`, so `sigma_i > 2` proves `d_i·d_{i+1} > 0` (not
+/// acute) and only edges with `sigma_i = 2` (at most 7: a convex polygon has at most 3 acute
+/// and 4 right angles) evaluate [`acute_between`].
 fn ranges_of_chunk_walk(
     v: &[Point],
     first: usize,
@@ -232,41 +247,145 @@ fn ranges_of_chunk_walk(
     hi: &mut [u32],
     acute: &mut [u8],
     ext: (f64, f64),
-) {
+) -> bool {
     let n = v.len();
-    let m = lo.len();
-    let mut prev: Option<(usize, usize)> = None;
-    let mut d_prev = (0.0, 0.0);
-    for k in 0..m {
-        let i = first + k;
-        let a = &v[i];
-        let b = &v[if i + 1 == n { 0 } else { i + 1 }];
-        let d = (b.x - a.x, b.y - a.y);
-        if k > 0 {
-            acute[k - 1] = acute_between::<true>(v, i - 1, d_prev, d);
+    let m = lo.len().min(hi.len()).min(acute.len());
+    if m == 0 {
+        return false;
+    }
+    // the lanes: LANES runs of consecutive edges, stepped in turn (each lane's answers depend
+    // on its previous edge's only, so the lanes' dependency chains overlap in the core); the
+    // last lane also takes the remainder
+    let len = if m >= LANES * 2 { m / LANES } else { m };
+    let lanes = if len < m { LANES } else { 1 };
+    let wrap = |k: usize| if k >= n { k - n } else { k };
+    let mut state = [(0usize, 0usize, Point::new(0.0, 0.0)); LANES];
+    let mut long = false;
+    for (l, st) in state.iter_mut().enumerate().take(lanes) {
+        let k = l * len;
+        let (sigma, tau1) = search_edge::<true>(v, first + k, None);
+        long |= store_range(
+            v,
+            &mut lo[k],
+            &mut hi[k],
+            &mut acute[k],
+            first + k,
+            sigma,
+            tau1,
+        );
+        *st = (sigma, tau1, v[wrap(first + k + 1)]);
+    }
+    let mut step = |k: usize, st: &mut (usize, usize, Point)| {
+        long |= window_step(v, first, k, st, ext, lo, hi, acute)
+    };
+    if lanes == LANES {
+        for t in 1..len {
+            let [s0, s1, s2, s3] = &mut state;
+            step(t, s0);
+            step(len + t, s1);
+            step(2 * len + t, s2);
+            step(3 * len + t, s3);
         }
-        d_prev = d;
-        let walked = match prev {
-            Some((ps, pt)) => {
-                window_edge(v, i, a, d, ext, ps, pt).or_else(|| walk_edge(v, i, a, d, ext, ps, pt))
+    } else {
+        for (l, st) in state.iter_mut().enumerate().take(lanes) {
+            for t in 1..len {
+                step(l * len + t, st);
             }
-            None => None,
-        };
-        let (sigma, tau1) = match walked {
-            Some(r) => r,
-            None => search_edge::<true>(v, i, prev),
-        };
-        // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
-        lo[k] = (sigma - 1).max(2) as u32;
-        hi[k] = (tau1 - 1).min(n - 2) as u32;
-        prev = Some((sigma, tau1));
+        }
     }
-    if m > 0 {
-        let i = first + m; // the edge after the chunk
-        let wrap = |k: usize| if k >= n { k - n } else { k };
-        let (a, b) = (&v[wrap(i)], &v[wrap(i + 1)]);
-        acute[m - 1] = acute_between::<true>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
+    // the remainder, after the last lane's run
+    let last = &mut state[lanes - 1];
+    for k in lanes * len..m {
+        step(k, last);
     }
+    long
+}
+
+/// One edge (`first + k`) of a lane of [`ranges_of_chunk_walk`]: its range from the lane's
+/// state `(sigma, tau1, start vertex)` of the previous edge, which it then replaces. Returns
+/// whether the band may be long ([`BandRanges::maybe_long`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn window_step(
+    v: &[Point],
+    first: usize,
+    k: usize,
+    st: &mut (usize, usize, Point),
+    ext: (f64, f64),
+    lo: &mut [u32],
+    hi: &mut [u32],
+    acute: &mut [u8],
+) -> bool {
+    let n = v.len();
+    let i = first + k;
+    let (ps, pt, a) = *st;
+    let b = v[if i + 1 == n { 0 } else { i + 1 }];
+    let d = (b.x - a.x, b.y - a.y);
+    let (sigma, tau1, long) =
+        if let Some((sigma, tau1)) = window_edge::<WINDOW, 2>(v, i, &a, d, ext, ps, pt) {
+            // the window gives 3 <= sigma <= tau1 <= n - 1 and tau1 - sigma < WINDOW <
+            // SCAN_LIMIT: no neighbour to strip, not acute, not long
+            lo[k] = (sigma - 1) as u32;
+            hi[k] = (tau1 - 1) as u32;
+            acute[k] = 0;
+            (sigma, tau1, false)
+        } else {
+            let (sigma, tau1) = walk_or_search(v, i, &a, d, ext, ps, pt);
+            let long = store_range(v, &mut lo[k], &mut hi[k], &mut acute[k], i, sigma, tau1);
+            (sigma, tau1, long)
+        };
+    *st = (sigma, tau1, b);
+    long
+}
+
+/// Lanes of [`ranges_of_chunk_walk`].
+const LANES: usize = 4;
+
+/// Stores edge `i`'s stripped range from `(sigma, tau1)`: `R_i` = offsets `[sigma - 1, tau1 -
+/// 1]` without the neighbours (offsets 1 and n - 1), and its acute flag (see
+/// [`ranges_of_chunk_walk`]); returns whether the band may be long.
+#[inline(always)]
+fn store_range(
+    v: &[Point],
+    lo: &mut u32,
+    hi: &mut u32,
+    acute: &mut u8,
+    i: usize,
+    sigma: usize,
+    tau1: usize,
+) -> bool {
+    let n = v.len();
+    *lo = (sigma - 1).max(2) as u32;
+    *hi = (tau1 - 1).min(n - 2) as u32;
+    *acute = if sigma == 2 { acute_at(v, i) } else { 0 };
+    *hi >= *lo + SCAN_LIMIT as u32
+}
+
+/// The fallback of [`ranges_of_chunk_walk`] (out of line: it keeps the window loop small): a
+/// wider window, the walks, the galloping searches.
+#[inline(never)]
+fn walk_or_search(
+    v: &[Point],
+    i: usize,
+    a: &Point,
+    d: (f64, f64),
+    ext: (f64, f64),
+    ps: usize,
+    pt: usize,
+) -> (usize, usize) {
+    window_edge::<WIDE_WINDOW, 5>(v, i, a, d, ext, ps, pt)
+        .or_else(|| walk_edge(v, i, a, d, ext, ps, pt))
+        .unwrap_or_else(|| search_edge::<true>(v, i, Some((ps, pt))))
+}
+
+/// [`acute_between`] of edge `e` and the next (the rare edges with `sigma = 2`).
+#[cold]
+#[inline(never)]
+fn acute_at(v: &[Point], e: usize) -> u8 {
+    let n = v.len();
+    let at = |k: usize| &v[k % n];
+    let (p, q, r) = (at(e), at(e + 1), at(e + 2));
+    acute_between::<true>(v, e, (q.x - p.x, q.y - p.y), (r.x - q.x, r.y - q.y))
 }
 
 fn ranges_of_chunk_impl(
@@ -275,11 +394,12 @@ fn ranges_of_chunk_impl(
     lo: &mut [u32],
     hi: &mut [u32],
     acute: &mut [u8],
-) {
+) -> bool {
     let n = v.len();
     let m = lo.len();
     let wrap = |k: usize| if k >= n { k - n } else { k };
     let at = |k: usize| &v[wrap(k)];
+    let mut long = false;
     let mut prev: Option<(usize, usize)> = None;
     let mut d_prev = (0.0, 0.0);
     for k in 0..m {
@@ -294,6 +414,7 @@ fn ranges_of_chunk_impl(
         // R_i = offsets [sigma - 1, tau1 - 1]; strip the neighbours (offsets 1 and n - 1)
         lo[k] = (sigma - 1).max(2) as u32;
         hi[k] = (tau1 - 1).min(n - 2) as u32;
+        long |= hi[k] >= lo[k] + SCAN_LIMIT as u32;
         prev = Some((sigma, tau1));
     }
     if m > 0 {
@@ -301,6 +422,7 @@ fn ranges_of_chunk_impl(
         let (a, b) = (at(i), at(i + 1));
         acute[m - 1] = acute_between::<false>(v, i - 1, d_prev, (b.x - a.x, b.y - a.y));
     }
+    long
 }
 
 /// `(sigma_i, tau_i + 1)` of edge `i` by the galloping searches: from the middle for the
@@ -371,24 +493,28 @@ fn thresholds(d: (f64, f64), ext: (f64, f64)) -> [f64; 4] {
 
 /// `fl(X(w))` (as in [`walk_edge`]) for the vertices `w`, no branch.
 #[inline(always)]
-fn window_values(w: &[Point; WINDOW], a: &Point, d: (f64, f64)) -> [f64; WINDOW] {
-    let mut x = [0.0; WINDOW];
+fn window_values<const W: usize>(w: &[Point; W], a: &Point, d: (f64, f64)) -> [f64; W] {
+    let mut x = [0.0; W];
     for (x, p) in x.iter_mut().zip(w) {
         *x = d.0 * (p.x - a.x) + d.1 * (p.y - a.y);
     }
     x
 }
 
-/// How many of `x` are above `t[0]` and above `t[1]` (the sign bit of each rounded
-/// difference `t - x`, which has the sign of the exact difference; no branch).
+/// How many of `x` are above `t[0]` and above `t[1]` (no branch; two lanes per threshold,
+/// so the comparisons run on packed pairs of values).
 #[inline(always)]
-fn counts_above(x: &[f64; WINDOW], t: [f64; 2]) -> [usize; 2] {
-    let mut c = [0u64; 2];
-    for &x in x {
-        c[0] += (t[0] - x).to_bits() >> 63;
-        c[1] += (t[1] - x).to_bits() >> 63;
+fn counts_above<const W: usize>(x: &[f64; W], t: [f64; 2]) -> [usize; 2] {
+    let (mut cs, mut ct) = ([0u64; 2], [0u64; 2]);
+    for pair in x.chunks_exact(2) {
+        for l in 0..2 {
+            cs[l] += (pair[l] > t[0]) as u64;
+        }
+        for l in 0..2 {
+            ct[l] += (pair[l] > t[1]) as u64;
+        }
     }
-    [c[0] as usize, c[1] as usize]
+    [(cs[0] + cs[1]) as usize, (ct[0] + ct[1]) as usize]
 }
 
 /// `(sigma_i, tau_i + 1)` as [`walk_edge`] defines them, from one branch-free window of
@@ -401,9 +527,12 @@ fn counts_above(x: &[f64; WINDOW], t: [f64; 2]) -> [usize; 2] {
 /// window), so they are the offsets `0 .. z` and `z` is the first true offset, the first of
 /// all when `z > 0` or the window starts at offset 2 (the first of the test). For `X < 0`
 /// the offsets before `fs` are false (`X > D > 0`).
+///
+/// The window has `W` offsets from `s = ps - 1 - BACK` (`BACK` before the previous `sigma`);
+/// `(W, BACK)` is `(WINDOW, 2)` first, then `(WIDE_WINDOW, 5)` where that gives up.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn window_edge(
+fn window_edge<const W: usize, const BACK: usize>(
     v: &[Point],
     i: usize,
     a: &Point,
@@ -413,18 +542,21 @@ fn window_edge(
     pt: usize,
 ) -> Option<(usize, usize)> {
     let n = v.len();
-    let s = (ps - 1).saturating_sub(2).max(2);
+    // the window starts at offset s = ps - 1 - BACK >= 3 (the rare edges with ps < BACK + 4
+    // take the fallback) and ends at s + W - 1 <= n - 1 without wrapping around vertex n - 1
+    let s = ps.wrapping_sub(1 + BACK);
     let k = if i + s >= n { i + s - n } else { i + s };
-    if pt - ps > SHORT_BAND || k + WINDOW > n || s + WINDOW > n {
+    if (ps < BACK + 4) | (pt - ps > SHORT_BAND) | (k + W > n) | (s + W > n) {
         return None;
     }
-    let x = window_values(v[k..k + WINDOW].try_into().ok()?, a, d);
+    let x = window_values::<W>(v[k..k + W].try_into().ok()?, a, d);
     let [end_yes, end_no, start_yes, start_no] = thresholds(d, ext);
     // the offsets certainly false for each test; with the offset right after them certainly
     // true, they are exactly the offsets before the first true (the exact tests are
-    // monotone: every certainly false offset precedes every certainly true one)
+    // monotone: every certainly false offset precedes every certainly true one); zs > 0
+    // (one certainly false offset first) makes the first true of the window the first of all
     let [zs, zt] = counts_above(&x, [end_no, start_no]);
-    if (zs == 0 && s != 2) | (zt >= WINDOW) {
+    if (zs == 0) | (zt >= W) {
         return None;
     }
     // zs <= zt (X > D implies X > 0, and the thresholds are ordered likewise)
@@ -432,10 +564,13 @@ fn window_edge(
         return None;
     }
     let (fs, ft) = (s + zs, s + zt);
-    let low = (ps - 1).max(2);
+    let low = ps - 1;
     let tau1 = ft.max(low);
     Some((fs.min(tau1), tau1))
 }
+
+/// Vertices of the second window of [`window_edge`].
+const WIDE_WINDOW: usize = 16;
 
 /// Steps [`walk_first`] takes at most (then the galloping searches take over).
 const MAX_STEPS: usize = 24;
@@ -765,6 +900,80 @@ impl BitTree {
     }
 }
 
+/// The first pass of [`literal_pairs_chunked`] over edges `start .. end`: the pairs to ask
+/// about, in `(i, j)` order, from the ranges alone (no calls): neighbours (with `acute_only`
+/// those at an acute vertex), mutual candidates, and a [`LONG_QUERY`] marker for each long
+/// query.
+#[inline(never)]
+fn asks_of_chunk(
+    lo: &[u32],
+    hi: &[u32],
+    acute: &[u8],
+    acute_only: bool,
+    start: usize,
+    end: usize,
+    asks: &mut Vec<(u32, u32)>,
+) {
+    let n = lo.len();
+    let (hi, acute) = (&hi[..n], &acute[..n]);
+    let end = end.min(n);
+    let start = start.min(end);
+    // asks go to a small buffer without a branch on their outcome (the slot is written, the
+    // count advances by the outcome), flushed into `asks` when nearly full
+    let mut buf = [(0u32, 0u32); ASK_BUFFER];
+    let mut w = 0usize;
+    for i in start..end {
+        if w > ASK_BUFFER - SHORT_PROBES - 3 {
+            asks.extend_from_slice(&buf[..w]);
+            w = 0;
+        }
+        buf[w] = (i as u32, i as u32 + 1);
+        w += ((i + 1 < n) & (!acute_only | (acute[i] != 0))) as usize;
+        let (l, h) = (lo[i] as usize, hi[i] as usize);
+        let first = i + l;
+        if (l <= h) & (first < n) {
+            let stop = (i + h + 1).min(n);
+            // i < j is in the wrapped part of R'_j: j + lo_j <= i + n <= j + hi_j
+            let q = i + n;
+            if stop - first <= SHORT_PROBES {
+                // a fixed number of probes, those past the query masked off
+                for t in 0..SHORT_PROBES {
+                    let j = (first + t).min(n - 1);
+                    let hit =
+                        (first + t < stop) & (j + lo[j] as usize <= q) & (q <= j + hi[j] as usize);
+                    buf[w] = (i as u32, j as u32);
+                    w += hit as usize;
+                }
+            } else if stop - first > SCAN_LIMIT {
+                buf[w] = (i as u32, LONG_QUERY);
+                w += 1;
+            } else {
+                asks.extend_from_slice(&buf[..w]);
+                w = 0;
+                for j in first..stop {
+                    if (j + lo[j] as usize <= q) & (q <= j + hi[j] as usize) {
+                        asks.push((i as u32, j as u32));
+                    }
+                }
+            }
+        }
+        if i == 0 && n >= 3 && (!acute_only || acute[n - 1] != 0) {
+            buf[w] = (0, n as u32 - 1);
+            w += 1;
+        }
+    }
+    asks.extend_from_slice(&buf[..w]);
+}
+
+/// Slots of the buffer of [`asks_of_chunk`].
+const ASK_BUFFER: usize = 256;
+
+/// Queries of at most this many candidates are probed without branches in [`asks_of_chunk`].
+const SHORT_PROBES: usize = 4;
+
+/// The marker of a long query in the listing's first pass (edge indices are below 2^31).
+const LONG_QUERY: u32 = u32::MAX;
+
 /// Queries of at most this many edges are answered by scanning them (each candidate `j` is
 /// tested directly for `i` in its wrapped range); longer ones by the ordered set.
 const SCAN_LIMIT: usize = 16;
@@ -836,21 +1045,24 @@ impl Events {
 /// The literal pairs `i < j` of a strictly convex polygon with the given band ranges
 /// (neighbours and mutual band pairs), each passed through `adjacent` (pairs of neighbours) or
 /// `keep` (the others), which return the record to list or None; the records come in
-/// increasing `(i, j)` order. Chunks of edges run in
-/// parallel; long queries (more than [`SCAN_LIMIT`] candidates, as on the pizza slice) are
-/// answered first by one sequential sweep over the ordered set, and their pairs filtered in
-/// the chunks.
+/// increasing `(i, j)` order. With `acute_only`, `adjacent` is asked only about neighbours
+/// meeting at an acute vertex ([`BandRanges::acute`]) and must return None for the others.
+/// Chunks of edges run in parallel; long queries (more than [`SCAN_LIMIT`] candidates, as on
+/// the pizza slice) are answered first by one sequential sweep over the ordered set, and their
+/// pairs filtered in the chunks.
 pub(crate) fn literal_pairs<T: Send>(
     r: &BandRanges,
+    acute_only: bool,
     adjacent: impl Fn(usize, usize) -> Option<T> + Sync,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
 ) -> Vec<T> {
-    literal_pairs_chunked(r, adjacent, keep, CHUNK)
+    literal_pairs_chunked(r, acute_only, adjacent, keep, CHUNK)
 }
 
 /// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
 fn literal_pairs_chunked<T: Send>(
     r: &BandRanges,
+    acute_only: bool,
     adjacent: impl Fn(usize, usize) -> Option<T> + Sync,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
     size: usize,
@@ -867,52 +1079,43 @@ fn literal_pairs_chunked<T: Send>(
     let is_long = |q: (usize, usize)| q.1 - q.0 >= SCAN_LIMIT;
     // the long queries first (one sequential sweep), as pairs (i, j) sorted; their records
     // are made in the parallel chunks below
-    let long: Vec<(u32, u32)> = if (0..n).any(|i| unwrapped(i).is_some_and(is_long)) {
+    let long: Vec<(u32, u32)> = if r.maybe_long && (0..n).any(|i| unwrapped(i).is_some_and(is_long))
+    {
         long_queries(r, &unwrapped, &is_long)
     } else {
         Vec::new()
     };
-    let (lo, hi) = (&r.lo[..], &r.hi[..]);
+    let (lo, hi, acute) = (&r.lo[..n], &r.hi[..n], &r.acute[..n]);
     let chunk = |c: usize| -> Vec<T> {
-        let mut out = Vec::new();
+        let start = c * size;
         let end = ((c + 1) * size).min(n);
+        let mut asks: Vec<(u32, u32)> = Vec::new();
+        asks_of_chunk(lo, hi, acute, acute_only, start, end, &mut asks);
+        let mut out = Vec::new();
         // the long queries' pairs are sorted by i: one binary search per chunk, then a cursor
-        let mut cursor = long.partition_point(|x| (x.0 as usize) < c * size);
-        for i in c * size..end {
-            if i + 1 < n {
-                if let Some(t) = adjacent(i, i + 1) {
-                    out.push(t);
+        let mut cursor = long.partition_point(|x| (x.0 as usize) < start);
+        for (i, j) in asks {
+            let (i, j) = (i as usize, j);
+            if j == LONG_QUERY {
+                while cursor < long.len() && (long[cursor].0 as usize) < i {
+                    cursor += 1;
                 }
+                while cursor < long.len() && long[cursor].0 as usize == i {
+                    if let Some(t) = keep(i, long[cursor].1 as usize) {
+                        out.push(t);
+                    }
+                    cursor += 1;
+                }
+                continue;
             }
-            let (l, h) = (lo[i] as usize, hi[i] as usize);
-            if l <= h && i + l < n {
-                let (first, last) = (i + l, (i + h).min(n - 1));
-                if last - first >= SCAN_LIMIT {
-                    while cursor < long.len() && (long[cursor].0 as usize) < i {
-                        cursor += 1;
-                    }
-                    while cursor < long.len() && long[cursor].0 as usize == i {
-                        if let Some(t) = keep(i, long[cursor].1 as usize) {
-                            out.push(t);
-                        }
-                        cursor += 1;
-                    }
-                } else {
-                    // i < j is in the wrapped part of R'_j: j + lo_j <= i + n <= j + hi_j
-                    let q = i + n;
-                    for j in first..=last {
-                        if (j + lo[j] as usize <= q) & (q <= j + hi[j] as usize) {
-                            if let Some(t) = keep(i, j) {
-                                out.push(t);
-                            }
-                        }
-                    }
-                }
-            }
-            if i == 0 && n >= 3 {
-                if let Some(t) = adjacent(0, n - 1) {
-                    out.push(t);
-                }
+            let j = j as usize;
+            let record = if j == i + 1 || (i == 0 && j == n - 1) {
+                adjacent(i, j)
+            } else {
+                keep(i, j)
+            };
+            if let Some(t) = record {
+                out.push(t);
             }
         }
         out
@@ -1007,7 +1210,7 @@ mod tests {
             let n = p.n();
             let whole = band_ranges_chunked(p.vertices(), n, p.is_well_scaled()).unwrap();
             let list = |r: &BandRanges, size: usize| {
-                literal_pairs_chunked(r, |i, j| Some((i, j)), |i, j| Some((i, j)), size)
+                literal_pairs_chunked(r, false, |i, j| Some((i, j)), |i, j| Some((i, j)), size)
             };
             let reference = list(&whole, n);
             for e in 0..n {
@@ -1025,6 +1228,35 @@ mod tests {
                 }
             }
             assert_eq!(reference, brute);
+            // maybe_long is exactly "some band holds SCAN_LIMIT + 1 edges or more"
+            let long = (0..n).any(|e| whole.hi[e] >= whole.lo[e] + SCAN_LIMIT as u32);
+            assert_eq!(whole.maybe_long, long);
+            // acute_only: neighbours are asked about only at acute vertices
+            let acute_pair = |i: usize, j: usize| {
+                let k = if j == i + 1 { i } else { n - 1 };
+                whole.acute[k] != 0
+            };
+            let want: Vec<_> = reference
+                .iter()
+                .copied()
+                .filter(|&(i, j)| {
+                    let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+                    !adjacent || acute_pair(i, j)
+                })
+                .collect();
+            for size in [1usize, 7, 64, n] {
+                let got = literal_pairs_chunked(
+                    &whole,
+                    true,
+                    |i, j| {
+                        assert!(acute_pair(i, j), "asked about ({i}, {j})");
+                        Some((i, j))
+                    },
+                    |i, j| Some((i, j)),
+                    size,
+                );
+                assert_eq!(got, want);
+            }
             for size in [1usize, 7, 64] {
                 let r = band_ranges_chunked(p.vertices(), size, p.is_well_scaled()).unwrap();
                 assert_eq!(
@@ -1042,7 +1274,7 @@ mod tests {
             // a filter that keeps every third pair keeps the order
             let third = {
                 let f = |i: usize, j: usize| ((i + j) % 3 == 0).then_some((i, j));
-                literal_pairs_chunked(&whole, f, f, 5)
+                literal_pairs_chunked(&whole, false, f, f, 5)
             };
             let want: Vec<_> = reference
                 .iter()

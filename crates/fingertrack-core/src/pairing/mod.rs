@@ -244,7 +244,7 @@ fn literal_pairs_with<T: Send>(
     Ok(match resolve(p, method)? {
         Method::BinarySearch => {
             let r = convex::band_ranges(p.vertices(), p.is_well_scaled())?;
-            convex::literal_pairs(&r, &keep, &keep)
+            convex::literal_pairs(&r, false, &keep, &keep)
         }
         _ => general::literal_pairs(p, keep),
     })
@@ -334,7 +334,7 @@ pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
         (r.acute[k] != 0).then_some((i, j))
     };
     let others = |i: usize, j: usize| strict_pairable_outlined(p, i, j).then_some((i, j));
-    Ok(convex::literal_pairs(&r, adjacent, others))
+    Ok(convex::literal_pairs(&r, true, adjacent, others))
 }
 
 /// [`filter::strict_pairable`] out of line (keeps the listing loops small).
