@@ -254,12 +254,14 @@ def test_cli_batch_on_junk_files(
     ],
     ids=lambda a: " ".join(a),
 )
-def test_cli_batch_usage_errors_are_not_tracebacks(args: list[str], tmp_path: Path) -> None:
+def test_cli_batch_usage_errors_are_not_tracebacks(
+    args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     src = tmp_path / "in.json"
     src.write_text(json.dumps(TRIANGLE))
     argv = [a.replace("{in}", str(src)) for a in args]
-    with CliRunner().isolated_filesystem(temp_dir=tmp_path):
-        result = CliRunner().invoke(cli_main, argv)
+    monkeypatch.chdir(tmp_path)  # out.jsonl lands in the test's directory
+    result = CliRunner().invoke(cli_main, argv)
     assert result.exception is None or isinstance(result.exception, SystemExit), repr(
         result.exception
     )
