@@ -168,7 +168,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
     }
     let moderate = w <= MODERATE_MAX && lmin >= MODERATE_MIN_L;
     let mut rows = [0u32; N];
-    let mut total = 0usize;
     for i in 0..n {
         let (xi, yi, hi, li) = (dx[i], dy[i], h[i], ll[i]);
         let (pi, pi1) = ((px[i], py[i]), (px[i + 1], py[i + 1]));
@@ -187,7 +186,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
         // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
         let nb = (1u32 << (i + 1)) | (u32::from(i == 0) << (n - 1));
         let mut row = neg & nb;
-        total += usize::from(row != 0) + usize::from(row & row.wrapping_sub(1) != 0);
         let mut cand = neg & !nb;
         // second, the projections (the far end of each edge projects on the other's ray at
         // or beyond its near end), certified by h: `pass` collects the certain passes; a
@@ -229,7 +227,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
                 c &= c - 1;
                 if filter::strict_pairable(p, i, j) {
                     row |= 1u32 << j;
-                    total += 1;
                 }
             }
         }
@@ -271,11 +268,11 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
                 None => filter::strict_pairable(p, i, j),
             };
             row |= u32::from(ok) << j;
-            total += usize::from(ok);
         }
         rows[i] = row;
     }
-    let mut out = Vec::with_capacity(total);
+    // (at most about 2.2 n pairs in searches, SPEC 5; more only reallocates)
+    let mut out = Vec::with_capacity(2 * n + 2);
     for (i, &r) in rows.iter().enumerate() {
         let mut r = r;
         while r != 0 {
