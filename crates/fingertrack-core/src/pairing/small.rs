@@ -1,17 +1,25 @@
 //! The strict pairs of a small convex polygon (at most [`SMALL_N`] edges) by all pairs,
 //! without the band ranges of [`super::convex`] and without allocation beyond the output.
 //!
-//! Every pair `i < j` first goes through the first test of the strict rule, `theta < pi/2`,
-//! i.e. `d_i . d_j < 0` (`d` the edge vectors), evaluated on edge vectors computed once and
-//! certified by the same static filter as [`super::filter::dot_sign`] (identical
-//! floating-point operations; the exact sign when the filter cannot decide). Neighbours are
-//! strict exactly at an acute vertex, i.e. when that sign is negative (as
-//! [`super::convex`]'s `acute` flags). Other pairs then go through the next rejecting steps of
-//! [`super::filter::strict_pairable`] with the same certified signs (`det(d_i, d_j) != 0`, the
-//! far end of each edge projecting at or beyond the other's near end), and only the
-//! survivors (about one pair per edge of a random polygon) through that complete filtered
-//! rule, which decides exactly. So the output is the strict pairs, sorted, exactly as the
-//! band-range method lists them.
+//! The steps of [`super::filter::strict_pairable`] for a convex polygon, each certified by a
+//! static error bound `h_k = 16u |d_k|_1 W` derived once from the coordinate extent `W` (the
+//! derivation is on [`strict_pairs_n`]), with the exact rule wherever a bound does not decide:
+//! 1. per row `i`, branch-free over `j > i`: the sign bits of `d_i . d_j` (`theta < pi/2`
+//!    exactly when negative), certified when the smallest magnitude of the row exceeds `h_i`
+//!    (else the exact signs); neighbours are strict exactly at an acute vertex, i.e. when
+//!    that sign is negative (as [`super::convex`]'s `acute` flags);
+//! 2. per other candidate (about 1.9 per edge of a random octagon): `det(d_i, d_j) != 0`
+//!    and its sign, and the two projection conditions (the far end of each edge projects on
+//!    the other's ray at or beyond its near end), from the dot products of `v_j - v_i` with
+//!    `d_i` and `d_j` and `d_i . d_j`, `|d_i|^2`, `|d_j|^2`; a row in which some candidate
+//!    is not decided goes through the complete filtered rule candidate by candidate;
+//! 3. per survivor (about 0.6 per edge, most of them strict): both same-ray conditions by the
+//!    static stage of the filter's same-ray test (the same operations, so the same certified
+//!    bound; without its range checks at moderate scale, where they cannot fail), the
+//!    complete filtered rule when it does not decide.
+//!
+//! So the output is the strict pairs, sorted, exactly as the band-range method lists them
+//! (and as `wedge`'s exact rule decides them).
 
 use super::filter;
 use crate::geometry::Point;
