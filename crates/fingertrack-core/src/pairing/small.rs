@@ -36,11 +36,11 @@ const _: () = assert!(SMALL_N <= 32);
 pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
     debug_assert!(p.n() <= SMALL_N && p.is_convex() && p.is_well_scaled());
     if p.n() <= 8 {
-        strict_pairs_n::<8>(p)
+        strict_pairs_n::<8, 9>(p)
     } else if p.n() <= 16 {
-        strict_pairs_n::<16>(p)
+        strict_pairs_n::<16, 17>(p)
     } else {
-        strict_pairs_n::<32>(p)
+        strict_pairs_n::<32, 33>(p)
     }
 }
 
@@ -103,7 +103,7 @@ fn min(a: f64, b: f64) -> f64 {
     }
 }
 
-/// [`strict_pairs_small`] with buffers of `N >= n` entries.
+/// [`strict_pairs_small`] with buffers of `N >= n` entries (`N` a power of two, `M = N + 1`).
 ///
 /// # The static error bound
 /// Let `x_k, y_k` be the computed components of `d_k = v_{k+1} - v_k` (each one rounded
@@ -134,14 +134,14 @@ fn min(a: f64, b: f64) -> f64 {
 /// exact value. A sum `s + h` or `s - h` is computed with a correct sign (rounding is
 /// monotone and keeps zero), so `s + h < 0` certifies `s < -h`.
 #[inline(always)]
-fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
-    debug_assert!(N.is_power_of_two());
+fn strict_pairs_n<const N: usize, const M: usize>(p: &Polygon) -> Vec<(usize, usize)> {
+    debug_assert!(N.is_power_of_two() && M == N + 1);
     let v = p.vertices();
     let n = v.len();
     // structure of arrays: vertices (v_n = v_0, then copies of it up to N), edge vectors
     // (zero beyond n), |d|^2, bounds; fixed-length loops (vectorised)
-    let mut px = [0.0f64; 33];
-    let mut py = [0.0f64; 33];
+    let mut px = [0.0f64; M];
+    let mut py = [0.0f64; M];
     for (k, a) in v.iter().enumerate() {
         px[k] = a.x;
         py[k] = a.y;
