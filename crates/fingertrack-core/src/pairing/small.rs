@@ -1,17 +1,25 @@
 //! The strict pairs of a small convex polygon (at most [`SMALL_N`] edges) by all pairs,
 //! without the band ranges of [`super::convex`] and without allocation beyond the output.
 //!
-//! Every pair `i < j` first goes through the first test of the strict rule, `theta < pi/2`,
-//! i.e. `d_i . d_j < 0` (`d` the edge vectors), evaluated on edge vectors computed once and
-//! certified by the same static filter as [`super::filter::dot_sign`] (identical
-//! floating-point operations; the exact sign when the filter cannot decide). Neighbours are
-//! strict exactly at an acute vertex, i.e. when that sign is negative (as
-//! [`super::convex`]'s `acute` flags). Other pairs then go through the next rejecting steps of
-//! [`super::filter::strict_pairable`] with the same certified signs (`det(d_i, d_j) != 0`, the
-//! far end of each edge projecting at or beyond the other's near end), and only the
-//! survivors (about one pair per edge of a random polygon) through that complete filtered
-//! rule, which decides exactly. So the output is the strict pairs, sorted, exactly as the
-//! band-range method lists them.
+//! The steps of [`super::filter::strict_pairable`] for a convex polygon, each certified by a
+//! static error bound `h_k = 16u |d_k|_1 W` derived once from the coordinate extent `W` (the
+//! derivation is on [`strict_pairs_n`]), with the exact rule wherever a bound does not decide:
+//! 1. per row `i`, branch-free over `j > i`: the sign bits of `d_i . d_j` (`theta < pi/2`
+//!    exactly when negative), certified when the smallest magnitude of the row exceeds `h_i`
+//!    (else the exact signs); neighbours are strict exactly at an acute vertex, i.e. when
+//!    that sign is negative (as [`super::convex`]'s `acute` flags);
+//! 2. per other candidate (about 1.9 per edge of a random octagon): `det(d_i, d_j) != 0`
+//!    and its sign, and the two projection conditions (the far end of each edge projects on
+//!    the other's ray at or beyond its near end), from the dot products of `v_j - v_i` with
+//!    `d_i` and `d_j` and `d_i . d_j`, `|d_i|^2`, `|d_j|^2`; a row in which some candidate
+//!    is not decided goes through the complete filtered rule candidate by candidate;
+//! 3. per survivor (about 0.6 per edge, most of them strict): both same-ray conditions by the
+//!    static stage of the filter's same-ray test (the same operations, so the same certified
+//!    bound; without its range checks at moderate scale, where they cannot fail), the
+//!    complete filtered rule when it does not decide.
+//!
+//! So the output is the strict pairs, sorted, exactly as the band-range method lists them
+//! (and as `wedge`'s exact rule decides them).
 
 use super::filter;
 use crate::geometry::Point;
@@ -28,11 +36,11 @@ const _: () = assert!(SMALL_N <= 32);
 pub(super) fn strict_pairs_small(p: &Polygon) -> Vec<(usize, usize)> {
     debug_assert!(p.n() <= SMALL_N && p.is_convex() && p.is_well_scaled());
     if p.n() <= 8 {
-        strict_pairs_n::<8>(p)
+        strict_pairs_n::<8, 9>(p)
     } else if p.n() <= 16 {
-        strict_pairs_n::<16>(p)
+        strict_pairs_n::<16, 17>(p)
     } else {
-        strict_pairs_n::<32>(p)
+        strict_pairs_n::<32, 33>(p)
     }
 }
 
@@ -95,7 +103,7 @@ fn min(a: f64, b: f64) -> f64 {
     }
 }
 
-/// [`strict_pairs_small`] with buffers of `N >= n` entries.
+/// [`strict_pairs_small`] with buffers of `N >= n` entries (`N` a power of two, `M = N + 1`).
 ///
 /// # The static error bound
 /// Let `x_k, y_k` be the computed components of `d_k = v_{k+1} - v_k` (each one rounded
@@ -126,14 +134,14 @@ fn min(a: f64, b: f64) -> f64 {
 /// exact value. A sum `s + h` or `s - h` is computed with a correct sign (rounding is
 /// monotone and keeps zero), so `s + h < 0` certifies `s < -h`.
 #[inline(always)]
-fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
-    debug_assert!(N.is_power_of_two());
+fn strict_pairs_n<const N: usize, const M: usize>(p: &Polygon) -> Vec<(usize, usize)> {
+    debug_assert!(N.is_power_of_two() && M == N + 1);
     let v = p.vertices();
     let n = v.len();
     // structure of arrays: vertices (v_n = v_0, then copies of it up to N), edge vectors
     // (zero beyond n), |d|^2, bounds; fixed-length loops (vectorised)
-    let mut px = [0.0f64; 33];
-    let mut py = [0.0f64; 33];
+    let mut px = [0.0f64; M];
+    let mut py = [0.0f64; M];
     for (k, a) in v.iter().enumerate() {
         px[k] = a.x;
         py[k] = a.y;
@@ -168,7 +176,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
     }
     let moderate = w <= MODERATE_MAX && lmin >= MODERATE_MIN_L;
     let mut rows = [0u32; N];
-    let mut total = 0usize;
     for i in 0..n {
         let (xi, yi, hi, li) = (dx[i], dy[i], h[i], ll[i]);
         let (pi, pi1) = ((px[i], py[i]), (px[i + 1], py[i + 1]));
@@ -187,7 +194,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
         // neighbours: strict exactly at an acute vertex (d_i . d_j < 0, decided)
         let nb = (1u32 << (i + 1)) | (u32::from(i == 0) << (n - 1));
         let mut row = neg & nb;
-        total += usize::from(row != 0) + usize::from(row & row.wrapping_sub(1) != 0);
         let mut cand = neg & !nb;
         // second, the projections (the far end of each edge projects on the other's ray at
         // or beyond its near end), certified by h: `pass` collects the certain passes; a
@@ -229,7 +235,6 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
                 c &= c - 1;
                 if filter::strict_pairable(p, i, j) {
                     row |= 1u32 << j;
-                    total += 1;
                 }
             }
         }
@@ -271,11 +276,11 @@ fn strict_pairs_n<const N: usize>(p: &Polygon) -> Vec<(usize, usize)> {
                 None => filter::strict_pairable(p, i, j),
             };
             row |= u32::from(ok) << j;
-            total += usize::from(ok);
         }
         rows[i] = row;
     }
-    let mut out = Vec::with_capacity(total);
+    // (at most about 2.2 n pairs in searches, SPEC 5; more only reallocates)
+    let mut out = Vec::with_capacity(2 * n + 2);
     for (i, &r) in rows.iter().enumerate() {
         let mut r = r;
         while r != 0 {
