@@ -300,7 +300,7 @@ pub(crate) fn prim_iv(p: &Polygon, prim: Prim) -> Interval {
 pub(crate) type Term = (Prim, i64, Interval);
 
 /// Terms a [`Terms`] list holds without a heap allocation.
-const INLINE_TERMS: usize = 6;
+const INLINE_TERMS: usize = 2;
 
 /// The list of a form's terms: up to [`INLINE_TERMS`] inline, more on the heap (most forms
 /// of a walk check have few terms; a heap list costs an allocation per form and per copy).

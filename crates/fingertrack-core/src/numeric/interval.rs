@@ -173,6 +173,18 @@ impl Mul for Interval {
                 return Interval::rounded(p, self.lo.mul_add(o.lo, -p));
             }
         }
+        if let Some(r) = self.mul_by_signs(o) {
+            return r;
+        }
+        self.mul_general(o)
+    }
+}
+
+impl Interval {
+    /// The general product: the four end products, their min and max widened (NaN when one
+    /// is NaN).
+    #[inline]
+    fn mul_general(self, o: Interval) -> Interval {
         let a = self.lo * o.lo;
         let b = self.lo * o.hi;
         let c = self.hi * o.lo;
@@ -184,6 +196,32 @@ impl Mul for Interval {
             };
         }
         Interval::widen(a.min(b).min(c).min(d), a.max(b).max(c).max(d))
+    }
+
+    /// [`Interval::mul_general`] with two products instead of four when both intervals have
+    /// finite ends and each lies on one side of 0 (the usual case), else `None`. The same
+    /// result: with finite ends no product is NaN; on each sign case the exact minimum and
+    /// maximum of `x y` over the box are the two products taken here, and rounding to
+    /// nearest is monotone, so the rounded products keep that order (the sign of a zero end
+    /// does not matter: `next_down` and `next_up` of `+0` and `-0` are equal).
+    #[inline]
+    fn mul_by_signs(self, o: Interval) -> Option<Interval> {
+        let (a0, a1, b0, b1) = (self.lo, self.hi, o.lo, o.hi);
+        if !(a0.is_finite() && a1.is_finite() && b0.is_finite() && b1.is_finite()) {
+            return None;
+        }
+        let (lo, hi) = if a0 >= 0.0 && b0 >= 0.0 {
+            (a0 * b0, a1 * b1)
+        } else if a1 <= 0.0 && b1 <= 0.0 {
+            (a1 * b1, a0 * b0)
+        } else if a0 >= 0.0 && b1 <= 0.0 {
+            (a1 * b0, a0 * b1)
+        } else if a1 <= 0.0 && b0 >= 0.0 {
+            (a0 * b1, a1 * b0)
+        } else {
+            return None;
+        };
+        Some(Interval::widen(lo, hi))
     }
 }
 
@@ -223,6 +261,55 @@ mod tests {
         let x = Interval::point(1e-200) * Interval::point(1e-200);
         assert_eq!(x.sign(), None);
         assert!(x.lo <= 0.0 && x.hi > 0.0);
+    }
+
+    /// The sign-case product equals the four-product one bit for bit on random intervals
+    /// of every sign pattern (zeros of both signs, ties, huge ends that overflow, tiny ends
+    /// that underflow, infinities and NaN go to the general product).
+    #[test]
+    fn sign_case_products_equal_the_general_ones() {
+        let mut r = crate::random::SplitMix64::new(41);
+        let special = [
+            0.0, -0.0, 1.0, -1.0, 1e300, -1e300, 1e-300, -1e-300, 5e-324, -5e-324,
+        ];
+        let pick = |r: &mut crate::random::SplitMix64| -> f64 {
+            if r.below(4) == 0 {
+                special[r.below(special.len() as u64) as usize]
+            } else {
+                let m = (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                let e = r.below(80) as i32 - 40;
+                let x = m * 2f64.powi(e);
+                if r.coin() {
+                    x
+                } else {
+                    -x
+                }
+            }
+        };
+        let mut fast = 0;
+        for _ in 0..200_000 {
+            let (x0, x1, y0, y1) = (pick(&mut r), pick(&mut r), pick(&mut r), pick(&mut r));
+            let a = Interval {
+                lo: x0.min(x1),
+                hi: x0.max(x1),
+            };
+            let b = Interval {
+                lo: y0.min(y1),
+                hi: y0.max(y1),
+            };
+            let want = a.mul_general(b);
+            if let Some(got) = a.mul_by_signs(b) {
+                fast += 1;
+                assert_eq!(got.lo.to_bits(), want.lo.to_bits(), "{a:?} {b:?}");
+                assert_eq!(got.hi.to_bits(), want.hi.to_bits(), "{a:?} {b:?}");
+            }
+            let full = a * b;
+            let same = |p: f64, q: f64| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan());
+            if !(a.is_point() && b.is_point()) {
+                assert!(same(full.lo, want.lo) && same(full.hi, want.hi));
+            }
+        }
+        assert!(fast > 50_000, "{fast}");
     }
 
     #[test]
