@@ -562,8 +562,8 @@ pub(crate) struct Ctx<'a> {
     stats: Cell<ExactStats>,
     /// The polygon's size (largest bounding-box extent), computed on first use.
     scale: Cell<f64>,
-    coeffs: RefCell<ExactCache<Prim>>,
-    radicands: RefCell<ExactCache<u32>>,
+    coeffs: RefCell<Option<ExactCache<Prim>>>,
+    radicands: RefCell<Option<ExactCache<u32>>>,
     /// Enclosures of the prims used so far (at most [`IV_CACHE`]).
     ivs: RefCell<KeyCache<Interval>>,
     /// Enclosures of the shared subexpressions of prims used so far (at most [`IV_CACHE`]):
@@ -576,9 +576,9 @@ pub(crate) struct Ctx<'a> {
     dds: RefCell<KeyCache<Dd>>,
 }
 
-/// A cache of exact values; its hasher has fixed keys, so that an empty cache costs nothing
-/// to build or drop (`RandomState::new` reads thread-local keys: about 60 instructions per
-/// context, for every polygon, while the exact path is rare).
+/// A cache of exact values (made on first use: most contexts never take the exact path); its
+/// hasher has fixed keys (`RandomState::new` reads thread-local keys: about 60 instructions
+/// per context).
 type ExactCache<K> = HashMap<K, Rational, BuildHasherDefault<DefaultHasher>>;
 
 /// Prim enclosures [`Ctx::form`] remembers.
@@ -656,8 +656,8 @@ impl<'a> Ctx<'a> {
             exact_budget,
             stats: Cell::new(ExactStats::default()),
             scale: Cell::new(f64::NAN),
-            coeffs: RefCell::new(HashMap::default()),
-            radicands: RefCell::new(HashMap::default()),
+            coeffs: RefCell::new(None),
+            radicands: RefCell::new(None),
             ivs: RefCell::default(),
             subs: RefCell::default(),
             diameter: Cell::new(f64::NAN),
@@ -835,21 +835,27 @@ impl<'a> Ctx<'a> {
     }
 
     fn exact_coeff(&self, prim: Prim) -> Rational {
-        if let Some(c) = self.coeffs.borrow().get(&prim) {
+        if let Some(c) = self.coeffs.borrow().as_ref().and_then(|m| m.get(&prim)) {
             return c.clone();
         }
         // (one reduction at the end instead of one per operation: the same rational)
         let c = coeff::<Unreduced>(self.p, prim).reduced();
-        self.coeffs.borrow_mut().insert(prim, c.clone());
+        self.coeffs
+            .borrow_mut()
+            .get_or_insert_with(HashMap::default)
+            .insert(prim, c.clone());
         c
     }
 
     fn exact_radicand(&self, e: u32) -> Rational {
-        if let Some(r) = self.radicands.borrow().get(&e) {
+        if let Some(r) = self.radicands.borrow().as_ref().and_then(|m| m.get(&e)) {
             return r.clone();
         }
         let r = sq_len::<Unreduced>(self.p, e as usize).reduced();
-        self.radicands.borrow_mut().insert(e, r.clone());
+        self.radicands
+            .borrow_mut()
+            .get_or_insert_with(HashMap::default)
+            .insert(e, r.clone());
         r
     }
 
