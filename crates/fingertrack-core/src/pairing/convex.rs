@@ -24,16 +24,18 @@
 //!
 //! On a well-scaled polygon ([`crate::Polygon::is_well_scaled`]) the two searches of an edge
 //! are first answered by one branch-free window of [`WINDOW`] vertices from the previous
-//! edge's answer, then by two short walks, and only then by the galloping searches: every
-//! evaluation there is the plain f64 value of `(w - a)·(b - a)` compared with thresholds
-//! certified once per edge from the coordinate extents (Shewchuk's static bound with the
-//! magnitude bounded by the extents; derivation at [`walk_edge`]); a value between its
-//! thresholds hands the edge to the exact searches. The answers are exactly those of the
-//! galloping searches.
+//! edge's answer, then by a wider window of [`WIDE_WINDOW`], then by two short walks, and
+//! only then by the galloping searches: every evaluation there is the plain f64 value of
+//! `(w - a)·(b - a)` compared with thresholds certified once per edge from the coordinate
+//! extents (Shewchuk's static bound with the magnitude bounded by the extents; derivation at
+//! [`walk_edge`]); a value between its thresholds hands the edge to the exact searches. The
+//! answers are exactly those of the galloping searches. Each chunk is cut into [`LANES`] runs
+//! of consecutive edges stepped in turn: an edge's window depends on its previous edge's
+//! answer, and the lanes' independent chains overlap in the processor.
 //!
 //! Edges are processed in parallel chunks (rayon) of 2^15: the ranges chunk by chunk, the
-//! pairs chunk by chunk (each pair passing the caller's filter, such as the strict test),
-//! concatenated in order.
+//! pairs chunk by chunk (a branch-free first pass lists the candidates from the ranges alone,
+//! then each passes the caller's filter, such as the strict test), concatenated in order.
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -322,7 +324,7 @@ fn window_step(
     let b = v[if i + 1 == n { 0 } else { i + 1 }];
     let d = (b.x - a.x, b.y - a.y);
     let (sigma, tau1, long) =
-        if let Some((sigma, tau1)) = window_edge::<WINDOW, 2>(v, i, &a, d, ext, ps, pt) {
+        if let Some((sigma, tau1)) = window_edge::<WINDOW, 3>(v, i, &a, d, ext, ps, pt) {
             // the window gives 3 <= sigma <= tau1 <= n - 1 and tau1 - sigma < WINDOW <
             // SCAN_LIMIT: no neighbour to strip, not acute, not long
             lo[k] = (sigma - 1) as u32;
@@ -473,7 +475,7 @@ fn search_edge<const WELL_SCALED: bool>(
 }
 
 /// Vertices of the window of [`window_edge`].
-const WINDOW: usize = 8;
+const WINDOW: usize = 12;
 
 /// The certified thresholds of [`walk_edge`] for edge direction `d`: `[D_lo, D_hi, -B, B]`
 /// (`fl(X) < D_lo` certifies `X < D`, `fl(X) > D_hi` certifies `X > D`, and `-B`, `B` the
@@ -518,8 +520,8 @@ fn counts_above<const W: usize>(x: &[f64; W], t: [f64; 2]) -> [usize; 2] {
 }
 
 /// `(sigma_i, tau_i + 1)` as [`walk_edge`] defines them, from one branch-free window of
-/// [`WINDOW`] consecutive offsets starting two before the previous `sigma` (as an offset from
-/// `i`), or None when the window does not certify both (then [`walk_edge`] runs).
+/// `W` consecutive offsets starting `BACK` before the previous `sigma` (as an offset from
+/// `i`), or None when the window does not certify both.
 ///
 /// For each test the offsets whose values lie certainly on the false side (thresholds of
 /// [`thresholds`]) are counted, `z`; when offset `z` of the window is certainly true, the
@@ -529,7 +531,7 @@ fn counts_above<const W: usize>(x: &[f64; W], t: [f64; 2]) -> [usize; 2] {
 /// the offsets before `fs` are false (`X > D > 0`).
 ///
 /// The window has `W` offsets from `s = ps - 1 - BACK` (`BACK` before the previous `sigma`);
-/// `(W, BACK)` is `(WINDOW, 2)` first, then `(WIDE_WINDOW, 5)` where that gives up.
+/// `(W, BACK)` is `(WINDOW, 3)` first, then `(WIDE_WINDOW, 5)` where that gives up.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn window_edge<const W: usize, const BACK: usize>(
