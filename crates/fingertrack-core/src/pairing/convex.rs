@@ -971,7 +971,7 @@ fn asks_of_chunk(
 const ASK_BUFFER: usize = 256;
 
 /// Queries of at most this many candidates are probed without branches in [`asks_of_chunk`].
-const SHORT_PROBES: usize = 4;
+const SHORT_PROBES: usize = 3;
 
 /// The marker of a long query in the listing's first pass (edge indices are below 2^31).
 const LONG_QUERY: u32 = u32::MAX;
