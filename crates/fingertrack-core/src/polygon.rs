@@ -34,6 +34,8 @@ pub struct Polygon {
     input_edge: InputEdges,
     convex: bool,
     well_scaled: bool,
+    /// `(fl(max x - min x), fl(max y - min y))` over the vertices
+    extents: (f64, f64),
 }
 
 /// Nonzero coordinate magnitudes inside which the f64 fast filters of the core cannot
@@ -98,6 +100,7 @@ impl Polygon {
                 input_edge,
                 convex: true,
                 well_scaled: scan.well_scaled,
+                extents: scan.extents,
             });
         }
         Self::validate_general(pts, opts)
@@ -165,8 +168,10 @@ impl Polygon {
         let (lo, hi) = WELL_SCALED_RANGE;
         let ok = |x: f64| x == 0.0 || (lo..=hi).contains(&x.abs());
         let mut well_scaled = true;
+        let mut b = Bounds::new();
         for v in &vertices {
             well_scaled &= ok(v.x) & ok(v.y);
+            b.add(v);
         }
         Polygon {
             vertices,
@@ -174,6 +179,7 @@ impl Polygon {
             input_edge,
             convex,
             well_scaled,
+            extents: b.extents(),
         }
     }
 
@@ -247,6 +253,22 @@ impl Polygon {
     #[inline]
     pub fn is_well_scaled(&self) -> bool {
         self.well_scaled
+    }
+
+    /// The rounded extents `(fl(max x - min x), fl(max y - min y))` of the vertices, found by
+    /// the validation pass. Every rounded coordinate difference of two vertices is at most
+    /// the extent in magnitude (rounding is monotone), which the certified filters of the
+    /// pairing use as one magnitude bound for a whole polygon.
+    ///
+    /// # Examples
+    /// ```
+    /// use fingertrack_core::Polygon;
+    /// let t = Polygon::new(&[[-1.0, 0.5], [6.0, 0.0], [2.0, 5.0]]).unwrap();
+    /// assert_eq!(t.extents(), (7.0, 5.0));
+    /// ```
+    #[inline]
+    pub fn extents(&self) -> (f64, f64) {
+        self.extents
     }
 
     /// Was the input clockwise (and so reversed)?
@@ -413,6 +435,8 @@ struct Scan {
     well_scaled: bool,
     /// `Some(ccw)`: strictly convex and simple, see [`scan`].
     convex_ccw: Option<bool>,
+    /// As [`Polygon::extents`] (meaningful when finite).
+    extents: (f64, f64),
 }
 
 /// One pass over the input: the points, whether every coordinate is finite and well scaled
@@ -443,6 +467,7 @@ fn scan(coords: &[[f64; 2]]) -> Scan {
             finite,
             well_scaled: false,
             convex_ccw: None,
+            extents: (f64::NAN, f64::NAN),
         };
     }
     let half = |p: &Point, q: &Point| {
@@ -452,6 +477,7 @@ fn scan(coords: &[[f64; 2]]) -> Scan {
     let pt = |c: &[f64; 2]| Point::new(c[0], c[1]);
     let (mut left, mut right, mut up, mut down) = (0usize, 0usize, 0usize, 0usize);
     let (mut finite, mut well_scaled) = (true, true);
+    let mut b = Bounds::new();
     let mut prev = pt(&coords[n - 1]);
     let mut cur = pt(&coords[0]);
     let mut h_prev = half(&prev, &cur);
@@ -460,6 +486,7 @@ fn scan(coords: &[[f64; 2]]) -> Scan {
         points.push(cur);
         finite &= cur.x.is_finite() & cur.y.is_finite();
         well_scaled &= scaled(cur.x) & scaled(cur.y);
+        b.add(&cur);
         let o = orient(&prev, &cur, &next);
         left += (o > 0) as usize;
         right += (o < 0) as usize;
@@ -484,6 +511,35 @@ fn scan(coords: &[[f64; 2]]) -> Scan {
         finite,
         well_scaled,
         convex_ccw,
+        extents: b.extents(),
+    }
+}
+
+/// Running coordinate bounds of a vertex sequence.
+struct Bounds {
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Bounds {
+    fn new() -> Self {
+        Bounds {
+            x: (f64::INFINITY, f64::NEG_INFINITY),
+            y: (f64::INFINITY, f64::NEG_INFINITY),
+        }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, p: &Point) {
+        self.x.0 = if p.x < self.x.0 { p.x } else { self.x.0 };
+        self.x.1 = if p.x > self.x.1 { p.x } else { self.x.1 };
+        self.y.0 = if p.y < self.y.0 { p.y } else { self.y.0 };
+        self.y.1 = if p.y > self.y.1 { p.y } else { self.y.1 };
+    }
+
+    /// `(fl(max x - min x), fl(max y - min y))`; NaN or infinite when a coordinate is.
+    fn extents(&self) -> (f64, f64) {
+        (self.x.1 - self.x.0, self.y.1 - self.y.0)
     }
 }
 
@@ -733,6 +789,38 @@ fn check_simple(pts: &[Point], kept: &[usize]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extents_are_those_of_the_canonical_vertices() {
+        let fold = |v: &[Point]| {
+            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for p in v {
+                (x0, x1, y0, y1) = (x0.min(p.x), x1.max(p.x), y0.min(p.y), y1.max(p.y));
+            }
+            (x1 - x0, y1 - y0)
+        };
+        let rings: [&[[f64; 2]]; 5] = [
+            &[[0.1, 0.2], [3.3, -0.7], [2.0, 5.5]], // convex ccw
+            &[[2.0, 5.5], [3.3, -0.7], [0.1, 0.2]], // convex cw
+            &[[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]], // straight angle
+            &[
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [2.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 2.0],
+                [0.0, 2.0],
+            ], // L
+            &[[-1e-3, 7.0], [1e3, 7.5], [0.25, 9.0], [-1e-3, 7.0]], // closing vertex
+        ];
+        for (k, r) in rings.iter().enumerate() {
+            let opts = PolygonOptions {
+                merge_collinear: true,
+            };
+            let p = Polygon::with_options(r, opts).unwrap();
+            assert_eq!(p.extents(), fold(p.vertices()), "ring {k}");
+        }
+    }
 
     #[test]
     fn errors_name_the_bad_value() {

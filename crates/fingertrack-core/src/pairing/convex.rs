@@ -39,6 +39,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
+use crate::polygon::Polygon;
 use crate::predicates::CCW_ERRBOUND_A;
 use rayon::prelude::*;
 
@@ -166,12 +167,21 @@ pub(crate) const CHUNK: usize = 1 << 15;
 /// The stripped band range of every edge of a strictly convex polygon (counter-clockwise).
 /// Chunks of [`CHUNK`] edges run in parallel (rayon); each chunk's first search starts from
 /// the middle, the others from the previous edge's answers.
-pub(crate) fn band_ranges(v: &[Point], well_scaled: bool) -> Result<BandRanges> {
-    band_ranges_chunked(v, CHUNK, well_scaled)
+pub(crate) fn band_ranges(p: &Polygon) -> Result<BandRanges> {
+    let ext = p.is_well_scaled().then(|| p.extents());
+    band_ranges_with(p.vertices(), CHUNK, ext)
 }
 
 /// [`band_ranges`] with chunks of `chunk` edges (any `chunk >= 1` gives the same ranges).
+#[cfg(test)]
 fn band_ranges_chunked(v: &[Point], chunk: usize, well_scaled: bool) -> Result<BandRanges> {
+    band_ranges_with(v, chunk, well_scaled.then(|| extents(v)))
+}
+
+/// [`band_ranges`] of the vertices `v` with chunks of `chunk` edges; `ext` the extents of a
+/// well-scaled polygon ([`Polygon::extents`]), None for the generic searches.
+fn band_ranges_with(v: &[Point], chunk: usize, ext: Option<(f64, f64)>) -> Result<BandRanges> {
+    let (well_scaled, ext) = (ext.is_some(), ext.unwrap_or((0.0, 0.0)));
     let n = v.len();
     if n > u32::MAX as usize / 2 {
         return Err(Error::InvalidInput(format!(
@@ -181,7 +191,6 @@ fn band_ranges_chunked(v: &[Point], chunk: usize, well_scaled: bool) -> Result<B
     let mut lo = vec![0u32; n];
     let mut hi = vec![0u32; n];
     let mut acute = vec![0u8; n];
-    let ext = if well_scaled { extents(v) } else { (0.0, 0.0) };
     let maybe_long = if n > chunk {
         lo.par_chunks_mut(chunk)
             .zip(hi.par_chunks_mut(chunk))
@@ -750,7 +759,9 @@ fn walk_first(
     None
 }
 
-/// `(fl(xmax - xmin), fl(ymax - ymin))` over the vertices (chunks in parallel).
+/// `(fl(xmax - xmin), fl(ymax - ymin))` over the vertices (chunks in parallel): the tests'
+/// reference for [`Polygon::extents`].
+#[cfg(test)]
 fn extents(v: &[Point]) -> (f64, f64) {
     let fold = |c: &[Point]| {
         let mut b = (
@@ -1427,6 +1438,8 @@ mod tests {
                 if !p.is_convex() || !p.is_well_scaled() {
                     continue;
                 }
+                // the extents found by validation are those of the canonical vertices
+                assert_eq!(p.extents(), extents(p.vertices()));
                 for size in [CHUNK, 37] {
                     let fast = band_ranges_chunked(p.vertices(), size, true).unwrap();
                     let generic = band_ranges_chunked(p.vertices(), size, false).unwrap();

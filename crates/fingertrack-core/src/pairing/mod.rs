@@ -243,7 +243,7 @@ fn literal_pairs_with<T: Send>(
 ) -> Result<Vec<T>> {
     Ok(match resolve(p, method)? {
         Method::BinarySearch => {
-            let r = convex::band_ranges(p.vertices(), p.is_well_scaled())?;
+            let r = convex::band_ranges(p)?;
             convex::literal_pairs(&r, false, &keep, &keep)
         }
         _ => general::literal_pairs(p, keep),
@@ -326,7 +326,7 @@ pub fn strict_pairs(p: &Polygon) -> Result<Vec<(usize, usize)>> {
     }
     let v = p.vertices();
     let n = v.len();
-    let r = convex::band_ranges(v, p.is_well_scaled())?;
+    let r = convex::band_ranges(p)?;
     // neighbours: strict exactly at an acute vertex (`convex::BandRanges::acute`): the apex
     // is the shared vertex (a = 0) and both edges lie on their rays
     let adjacent = |i: usize, j: usize| {
