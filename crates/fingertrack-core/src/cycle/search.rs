@@ -300,6 +300,7 @@ fn edge_continuation_n<const N: usize>(
     let mut outdeg = [0u32; N];
     let mut prev: Option<(usize, usize)> = None;
     let mut top = 0usize;
+    let (mut has_in, mut has_out) = (0u64, 0u64);
     for &(i, j) in pairs {
         if !(i < j && j < N) || prev.is_some_and(|q| q >= (i, j)) {
             return None;
@@ -314,20 +315,30 @@ fn edge_continuation_n<const N: usize>(
         succ[x] |= 1u64 << y;
         indeg[y] += 1;
         outdeg[x] += 1;
+        has_out |= 1u64 << x;
+        has_in |= 1u64 << y;
         top = top.max(j + 1);
     }
     let m = 2 * pairs.len();
-    let (mut sq_deg, mut arcs) = (0usize, 0usize);
     // vertices with arcs in and out (sources and sinks are on no cycle)
-    let mut alive = 0u64;
-    for e in 0..top {
-        let (o, d) = (outdeg[e] as usize, indeg[e] as usize);
-        sq_deg += (o + d) * (o + d);
-        arcs += 2 * o * d;
-        alive |= u64::from(o * d != 0) << e;
+    let mut alive = has_in & has_out;
+    // (below 16 edges a degree is at most 15, so sum deg^2 <= 15 m: always cheap)
+    if N > 16 {
+        let mut sq_deg = 0usize;
+        for e in 0..top {
+            let d = (outdeg[e] + indeg[e]) as usize;
+            sq_deg += d * d;
+        }
+        if sq_deg > 16 * m + 1024 {
+            return Some((false, false, 0));
+        }
     }
-    if sq_deg > 16 * m + 1024 {
-        return Some((false, false, 0));
+    let mut arcs = 0usize;
+    let mut rest = alive;
+    while rest != 0 {
+        let v = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        arcs += 2 * (outdeg[v] * indeg[v]) as usize;
     }
     // peel sinks (of the remaining graph)
     loop {
@@ -526,23 +537,19 @@ struct Residual {
     converged: bool,
 }
 
-/// The f64 greatest fixed point (the nodes' intervals filled first, unless the graph is
-/// acyclic, which needs none of them).
+/// The f64 greatest fixed point (the intervals of the nodes of cyclic components filled
+/// first: nothing reads the others). With no cyclic node, only the counts are set.
 fn fixed_point(ctx: &Ctx, g: &mut Graph) -> Residual {
     let nn = g.nodes.len();
-    let acyclic = nn <= SMALL_GRAPH && step_graph_acyclic_small(g);
-    if !acyclic {
-        g.fill_intervals();
-    }
-    let g: &Graph = g;
-    if acyclic {
+    if nn <= SMALL_GRAPH && step_graph_acyclic_small(g) {
         // no cyclic component: every set is empty from the start (no arc of a cyclic
         // component has a step set), nothing is updated; the same result as below
+        // (the caller reads nothing else when no node is cyclic)
         return Residual {
-            alive: vec![false; g.arcs.len()],
-            z: vec![Z::EMPTY; nn],
-            sa: vec![None; g.arcs.len()],
-            shift: vec![Interval::point(0.0); g.arcs.len()],
+            alive: Vec::new(),
+            z: Vec::new(),
+            sa: Vec::new(),
+            shift: Vec::new(),
             theta_max: 0.0,
             n_cyclic: 0,
             n_residual: 0,
@@ -588,6 +595,9 @@ fn fixed_point(ctx: &Ctx, g: &mut Graph) -> Residual {
         }
     };
     let n_cyclic = (0..nn).filter(|&v| cyclic(v)).count();
+    // the intervals of the cyclic nodes (the only ones read below and in the search)
+    g.fill_nodes(cyclic);
+    let g: &Graph = g;
     let na = g.arcs.len();
     let mut sa: Vec<Option<Z>> = vec![None; na];
     let mut shift: Vec<Interval> = vec![Interval::point(0.0); na];

@@ -631,7 +631,10 @@ impl Frame {
         // one sum: infinite or NaN iff some term is (or the sum overflows: then rejected too)
         let mut total = lam_i.v + lam_i.e + pos_i.v + pos_i.e + pos_j.v + pos_j.e;
         total += hi[0].v + hi[0].e + hi[1].v + hi[1].e;
-        for x in lo.iter().flatten() {
+        if let Some(x) = lo_i {
+            total += x.v + x.e;
+        }
+        if let Some(x) = lo_j {
             total += x.v + x.e;
         }
         if !total.is_finite() {
@@ -800,20 +803,29 @@ impl Coords {
         let zero = Ev::exact(0.0);
         let mut a = [zero; 2]; // images of the lower ends of rho
         let mut na = 0usize;
+        let image = |r: Ev| if sig > 0 { pos.add(r) } else { pos.sub(r) };
         let open = lo[0].is_none() && lo[1].is_none();
         if open {
             a[0] = pos;
             na = 1;
         } else {
-            for r in lo.into_iter().flatten() {
-                a[na] = if sig > 0 { pos.add(r) } else { pos.sub(r) };
+            if let Some(r) = lo[0] {
+                a[0] = image(r);
+                na = 1;
+            }
+            if let Some(r) = lo[1] {
+                a[na] = image(r);
                 na += 1;
             }
         }
         let mut b = [zero; 2]; // images of the upper ends
         let mut nb = 0usize;
-        for r in hi.into_iter().flatten() {
-            b[nb] = if sig > 0 { pos.add(r) } else { pos.sub(r) };
+        if let Some(r) = hi[0] {
+            b[0] = image(r);
+            nb = 1;
+        }
+        if let Some(r) = hi[1] {
+            b[nb] = image(r);
             nb += 1;
         }
         if sig > 0 {
@@ -967,6 +979,17 @@ impl Graph {
                 f.fill(nd);
             }
             self.filled = true;
+        }
+    }
+
+    /// [`Graph::fill_intervals`] for the nodes `v` with `which(v)` only.
+    pub(crate) fn fill_nodes(&mut self, which: impl Fn(usize) -> bool) {
+        if !self.filled {
+            for (v, (nd, f)) in self.nodes.iter_mut().zip(&self.nf).enumerate() {
+                if which(v) {
+                    f.fill(nd);
+                }
+            }
         }
     }
 
