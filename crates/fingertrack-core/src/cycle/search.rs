@@ -5,9 +5,10 @@
 //! 1. strict pairs; none: no step at all;
 //! 2. the same-sense continuation graph (signs only: `(i, j) -> (j, k)`, `k != i`, equal
 //!    senses; built while its size stays linear): it contains the step graph, so no closed
-//!    walk there is already the proof, before any length is computed (up to 64 nodes as
-//!    `u64` successor masks without allocation, acyclicity by peeling sinks; the common case
-//!    of small polygons);
+//!    walk there is already the proof, before any length is computed (polygons of up to 64
+//!    edges: on the digraph of the edges with one arc per strict pair, oriented by its
+//!    sense, which is acyclic exactly when the continuations are, as `u64` successor masks
+//!    without allocation, acyclicity by peeling sinks; the common case of small polygons);
 //! 3. the step graph (exact compatibility, a per-edge sweep of the landing intervals);
 //! 4. Tarjan's strongly connected components: an endless run eventually stays inside one
 //!    cyclic component, using its internal arcs only; no cyclic component: no cycle;

@@ -2,8 +2,12 @@
 //! compatible same-sense continuation.
 //!
 //! Internally every node keeps certified f64 enclosures of its interval ends and apex
-//! positions; every decision (sense, compatibility) is exact: interval filter first, then the
-//! radical forms of [`super::quantity`].
+//! positions; every decision (sense, compatibility) is exact: a certified f64 filter first,
+//! then the radical forms of [`super::quantity`]. On well-scaled polygons the step graph's
+//! nodes are computed in plain f64 with a running error bound ([`Ev`], [`Frame`]; exact
+//! level-1 quantities on lattice coordinates) and compatibility compares the deciding bounds
+//! as coordinates along the shared edge line; otherwise the rounded interval arithmetic of
+//! [`NodeData::new_without_theta`] gives the enclosures.
 
 use super::quantity::{det, det_sign, dot, dot_sgn, dvec, tau, touches_line, vtx, Ctx, Form, Prim};
 use crate::error::Result;
@@ -1187,8 +1191,9 @@ pub(crate) fn compatible(ctx: &Ctx, a: &NodeData, b: &NodeData, exact_count: &mu
     nonempty(ctx, &lows, &ups).unwrap_or(true)
 }
 
-/// [`compatible`] with the plain-f64 coordinates of both nodes as the filter (the same exact
-/// answer; the exact path only where a comparison is undecided).
+/// Is the arc `a -> b` compatible (Def 3.5)? Exact: the plain-f64 coordinates of both nodes
+/// ([`compat_coords`]) decide when they can, else the exact radical forms; an undecided
+/// exact sign keeps the arc (an over-approximation, sound for every later proof).
 fn compatible_f(
     ctx: &Ctx,
     a: &NodeData,
