@@ -243,7 +243,7 @@ fn check_certificate(p: &Polygon, c: &RobustCycle) {
         LapMap::Reflection => assert!(m % 2 == 1 && c.free_range.is_none()),
         LapMap::Identity => {
             let (lo, hi) = c.free_range.unwrap();
-            assert!(m % 2 == 0 && lo < hi);
+            assert!(m.is_multiple_of(2) && lo < hi);
             assert!((c.landing_distances[0] - 0.5 * (lo + hi)).abs() <= tol);
         }
     }

@@ -745,7 +745,7 @@ pub fn grip(data: &[u8]) {
             }
         };
         let q = a + (c - a) * s;
-        if b.u8() % 4 == 0 {
+        if b.u8().is_multiple_of(4) {
             // pushed off the edge line by a tiny or adversarial amount
             let d = b.f64(&[]);
             let nrm = p.inward_normal(e % n);

@@ -1286,7 +1286,7 @@ mod tests {
             }
             // a filter that keeps every third pair keeps the order
             let third = {
-                let f = |i: usize, j: usize| ((i + j) % 3 == 0).then_some((i, j));
+                let f = |i: usize, j: usize| (i + j).is_multiple_of(3).then_some((i, j));
                 literal_pairs_chunked(&whole, false, f, f, 5)
             };
             let want: Vec<_> = reference
