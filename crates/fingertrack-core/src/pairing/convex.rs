@@ -555,9 +555,12 @@ fn window_edge<const W: usize, const BACK: usize>(
     let n = v.len();
     // the window starts at offset s = ps - 1 - BACK >= 3 (the rare edges with ps < BACK + 4
     // take the fallback) and ends at s + W - 1 <= n - 1 without wrapping around vertex n - 1
-    let s = ps.wrapping_sub(1 + BACK);
+    if ps < BACK + 4 {
+        return None;
+    }
+    let s = ps - 1 - BACK;
     let k = if i + s >= n { i + s - n } else { i + s };
-    if (ps < BACK + 4) | (pt - ps > SHORT_BAND) | (k + W > n) | (s + W > n) {
+    if (pt - ps > SHORT_BAND) | (k + W > n) | (s + W > n) {
         return None;
     }
     let x = window_values::<W>(v[k..k + W].try_into().ok()?, a, d);
