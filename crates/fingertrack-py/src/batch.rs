@@ -133,7 +133,10 @@ impl Columns {
     }
 
     /// The columns of consecutive runs, in order.
-    fn concat(parts: Vec<Columns>, rings: usize) -> Columns {
+    fn concat(mut parts: Vec<Columns>, rings: usize) -> Columns {
+        if parts.len() == 1 {
+            return parts.pop().unwrap_or_else(|| Columns::with_capacity(0));
+        }
         let mut all = Columns::with_capacity(rings);
         for part in parts {
             let base = *all.cycle_offsets.last().unwrap_or(&0);
@@ -255,19 +258,27 @@ fn analyze_batch<'py>(
         let opts = AnalysisOptions { max_length, budget };
         let rings = off.len() - 1;
         let bounds = chunk_bounds(&off);
+        let fill = |cols: &mut Columns, rings: std::ops::Range<usize>| {
+            let mut last = Instant::now();
+            for r in rings {
+                cols.push(r, analyse_ring(&xy[off[r]..off[r + 1]], &opts, &mut last));
+            }
+        };
         let chunk = |c: usize| -> Columns {
             let range = bounds[c]..bounds[c + 1];
             let mut cols = Columns::with_capacity(range.len());
-            let mut last = Instant::now();
-            for r in range {
-                cols.push(r, analyse_ring(&xy[off[r]..off[r + 1]], &opts, &mut last));
-            }
+            fill(&mut cols, range);
             cols
         };
         let chunks = bounds.len() - 1;
         let parts: Vec<Columns> = py.detach(|| -> PyResult<Vec<Columns>> {
             match workers {
-                Some(1) => Ok((0..chunks).map(chunk).collect()),
+                // one worker: straight into the final columns (no parts to concatenate)
+                Some(1) => {
+                    let mut cols = Columns::with_capacity(rings);
+                    fill(&mut cols, 0..rings);
+                    Ok(vec![cols])
+                }
                 Some(w) => {
                     let pool = rayon::ThreadPoolBuilder::new()
                         .num_threads(w)
