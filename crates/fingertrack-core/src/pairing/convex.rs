@@ -164,12 +164,26 @@ fn exact_dot_sign(a: &Point, b: &Point, o: &Point, w: &Point) -> i8 {
 /// Edges per parallel work item (and the size below which everything runs on one thread).
 pub(crate) const CHUNK: usize = 1 << 15;
 
+/// Edges from which a polygon's passes are split over two work items at least (below it one
+/// thread does everything: the work, about 20 ns per edge, would not pay for the hand-off).
+const PARALLEL_MIN: usize = 1 << 10;
+
+/// The work-item size for `n` edges: [`CHUNK`], or half the edges between [`PARALLEL_MIN`]
+/// and `2 CHUNK` (so that the two cores share mid-sized polygons too), or all of them.
+fn chunk_size(n: usize) -> usize {
+    if n < PARALLEL_MIN {
+        n.max(1)
+    } else {
+        n.div_ceil(2).min(CHUNK)
+    }
+}
+
 /// The stripped band range of every edge of a strictly convex polygon (counter-clockwise).
-/// Chunks of [`CHUNK`] edges run in parallel (rayon); each chunk's first search starts from
+/// Chunks of [`chunk_size`] edges run in parallel (rayon); each chunk's first search starts from
 /// the middle, the others from the previous edge's answers.
 pub(crate) fn band_ranges(p: &Polygon) -> Result<BandRanges> {
     let ext = p.is_well_scaled().then(|| p.extents());
-    band_ranges_with(p.vertices(), CHUNK, ext)
+    band_ranges_with(p.vertices(), chunk_size(p.n()), ext)
 }
 
 /// [`band_ranges`] with chunks of `chunk` edges (any `chunk >= 1` gives the same ranges).
@@ -1072,7 +1086,7 @@ pub(crate) fn literal_pairs<T: Send>(
     adjacent: impl Fn(usize, usize) -> Option<T> + Sync,
     keep: impl Fn(usize, usize) -> Option<T> + Sync,
 ) -> Vec<T> {
-    literal_pairs_chunked(r, acute_only, adjacent, keep, CHUNK)
+    literal_pairs_chunked(r, acute_only, adjacent, keep, chunk_size(r.lo.len()))
 }
 
 /// [`literal_pairs`] with chunks of `size` edges (any `size >= 1` gives the same list).
