@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import json
 import math
 import os
 import platform
@@ -310,12 +311,11 @@ def figure_read_pass(rep: Report, n: int, cfg: Config) -> None:
     )
 
 
-def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
-    """2. The growth exponent of analyze on the three families."""
-    rows: list[list[str]] = []
-    slopes: dict[str, float] = {}
+def growth_times(ns: list[int], cfg: Config) -> dict[str, list[tuple[int, Timing, Timing]]]:
+    """`ft.analyze(P)` and the read pass on each family at each n (in this process)."""
+    out: dict[str, list[tuple[int, Timing, Timing]]] = {}
     for name, make in FAMILIES.items():
-        ts: list[float] = []
+        out[name] = []
         for n in ns:
             P = make(n)
             coords = np.ascontiguousarray(P.vertices)
@@ -324,60 +324,98 @@ def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
                 min_time=cfg.min_time,
                 repeats=cfg.repeats,
             )
-            tm, read = both["analyze"], both["read"]
-            local = (
-                f"{math.log10(tm.best / ts[-1]) / math.log10(n / ns[len(ts) - 1]):.2f}"
-                if ts
-                else ""
-            )
-            ts.append(tm.best)
+            out[name].append((n, both["analyze"], both["read"]))
+            del P, coords
+    return out
+
+
+def one_thread_growth(ns: list[int], cfg: Config) -> dict[str, list[tuple[int, float]]]:
+    """The best `ft.analyze(P)` times of [`growth_times`] in a child process whose thread pool
+    has one thread (`RAYON_NUM_THREADS=1`): the algorithm's growth, without the second core
+    that only polygons of more than 1024 edges use."""
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--growth-json", "--max-n", str(ns[-1])]
+    if cfg.quick:
+        cmd.append("--quick")
+    env = {**os.environ, "RAYON_NUM_THREADS": "1"}
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+    data = json.loads(done.stdout.strip().splitlines()[-1])
+    return {k: [(int(n), float(t)) for n, t in v] for k, v in data.items()}
+
+
+def slope_of(ns: list[int], ts: list[float]) -> float:
+    """Least-squares slope of log t against log n (NaN for fewer than two sizes)."""
+    if len(ns) < 2:
+        return float("nan")
+    return float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
+
+
+def figure_growth(rep: Report, ns: list[int], cfg: Config) -> None:
+    """2. The growth exponent of analyze on the three families: on one thread (the goal:
+    the algorithm's growth) and with every core (as users call it)."""
+    rows: list[list[str]] = []
+    wall = growth_times(ns, cfg)
+    single = one_thread_growth(ns, cfg)
+    slopes: dict[str, tuple[float, float]] = {}
+    for name, runs in wall.items():
+        one = dict(single[name])
+        prev: tuple[int, float] | None = None
+        for n, tm, read in runs:
+            local = f"{math.log10(one[n] / prev[1]) / math.log10(n / prev[0]):.2f}" if prev else ""
+            prev = (n, one[n])
             rows.append(
                 [
                     name,
                     fmt_n(n),
+                    fmt_time(one[n]),
+                    fmt_time(one[n] / n),
+                    local,
                     fmt_time(tm.best),
                     fmt_time(tm.median),
                     f"{tm.noise:.0%}",
-                    fmt_time(tm.best / n),
                     f"{tm.best / read.best:.0f}",
-                    local,
                 ]
             )
-            del P, coords
-        if len(ns) >= 2:
-            slope = float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
-        else:
-            slope = float("nan")
-        slopes[name] = slope
+        slopes[name] = (
+            slope_of(ns, [one[n] for n in ns]),
+            slope_of(ns, [tm.best for _, tm, _ in runs]),
+        )
     lines = [
         f"`ft.analyze(P)` on prebuilt polygons, n = {', '.join(fmt_n(n) for n in ns)}; slope of "
-        "log(min time) against log n by least squares.",
+        "log(min time) against log n by least squares. The goal is read on one thread (a child "
+        "process with `RAYON_NUM_THREADS=1`): polygons of more than 1024 edges are split over "
+        "both cores, smaller ones cannot be, so with every core the large sizes run up to 2x "
+        "faster than the algorithm's growth alone would give (the last columns, this process).",
         "",
         *table(
             [
                 "family",
                 "n",
-                "min",
+                "1 thread min",
+                "per vertex",
+                "exponent from the previous n",
+                "all cores min",
                 "median",
                 "noise",
-                "per vertex",
                 "x read pass",
-                "exponent from the previous n",
             ],
             rows,
         ),
         "",
-        *table(["family", "growth exponent"], [[k, f"{v:.3f}"] for k, v in slopes.items()]),
+        *table(
+            ["family", "growth exponent, 1 thread", "all cores"],
+            [[k, f"{a:.3f}", f"{b:.3f}"] for k, (a, b) in slopes.items()],
+        ),
     ]
     rep.section(f"2. growth of analyze ({fmt_n(ns[0])} to {fmt_n(ns[-1])})", lines)
-    for name, s in slopes.items():
+    for name, (s, s_all) in slopes.items():
         ok = None if math.isnan(s) else 0.95 <= s <= 1.10
         rep.goals.append(
             Goal(
-                f"growth exponent of analyze, {name}, {fmt_n(ns[0])}..{fmt_n(ns[-1])}",
+                f"growth exponent of analyze, {name}, {fmt_n(ns[0])}..{fmt_n(ns[-1])}, 1 thread",
                 f"{s:.3f}",
                 "0.95 to 1.10",
                 ok,
+                f"all cores {s_all:.3f}",
             )
         )
 
@@ -869,6 +907,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--out", type=Path, default=ROOT / "benches" / "RESULTS.md", help="the Markdown report"
     )
+    ap.add_argument("--growth-json", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     raw_argv = list(sys.argv[1:] if argv is None else argv)
     quick = bool(args.quick)
@@ -883,6 +922,11 @@ def main(argv: list[str] | None = None) -> int:
         timeit_number=500 if quick else 2_000,
         timeit_repeat=10 if quick else 60,
     )
+    if args.growth_json:
+        # the child of `one_thread_growth`: best times, one JSON line
+        times = growth_times(sizes(1000, max_n), cfg)
+        print(json.dumps({k: [[n, tm.best] for n, tm, _ in v] for k, v in times.items()}))
+        return 0
     start = time.perf_counter()
     load_before = load_average()
     when = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
