@@ -286,7 +286,7 @@ pub(crate) fn track_factor<T: Field>(p: &Polygon, i: u32, j: u32, k: u32, w: u8)
 
 /// A certified enclosure of a prim's value ([`Ctx::form`] computes the same enclosure with
 /// cached subexpressions; this is its reference).
-#[cfg_attr(not(test), allow(dead_code))]
+#[cfg(test)] // the reference the tests compare the in-place code with
 #[inline]
 pub(crate) fn prim_iv(p: &Polygon, prim: Prim) -> Interval {
     let c = coeff::<Interval>(p, prim);

@@ -80,7 +80,7 @@ pub(crate) fn insert(ctx: &Ctx, cur: &mut Option<Bound>, cand: Bound, lower: boo
 
 /// Adds `cand` to a list of lower (or upper) bounds, dropping what the filter proves
 /// dominated (an equal closed bound is dominated by an equal open one).
-#[cfg_attr(not(test), allow(dead_code))]
+#[cfg(test)] // the reference the tests compare the in-place code with
 fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
     if add_bound_keeps(list, &cand, lower) {
         list.push(cand);
@@ -89,7 +89,7 @@ fn add_bound(list: &mut Vec<Bound>, cand: Bound, lower: bool) {
 
 /// [`add_bound`] without the push: drops what `cand` dominates and tells whether `cand`
 /// itself is to be added (the caller pushes it).
-#[cfg_attr(not(test), allow(dead_code))]
+#[cfg(test)] // the reference the tests compare the in-place code with
 fn add_bound_keeps(list: &mut Vec<Bound>, cand: &Bound, lower: bool) -> bool {
     let civ = cand.form.iv();
     let mut keep = true;
@@ -201,7 +201,7 @@ impl WalkState {
     /// Intersects `J` with the conditions `set` of the current step (bounds on `rho_t`).
     /// (The walk checks use [`WalkState::constrain_in_place`]; this copying form stays for
     /// other callers and as the reference of the tests.)
-    #[cfg_attr(not(test), allow(dead_code))]
+    #[cfg(test)] // the reference the tests compare the in-place code with
     pub(crate) fn constrain(&self, ctx: &Ctx, set: &StepSet, with_tracker: bool) -> Adv {
         if set.empty {
             return Adv::Empty;
@@ -328,7 +328,7 @@ impl WalkState {
 
     /// Moves to the next step through the transfer `rho' = sigma rho + shift` (the walk
     /// checks use [`WalkState::move_in_place`]).
-    #[cfg_attr(not(test), allow(dead_code))]
+    #[cfg(test)] // the reference the tests compare the in-place code with
     pub(crate) fn moved(&self, sigma: i8, shift: &Form) -> WalkState {
         let mut c = self.c.scaled(i64::from(sigma));
         c.add_form(shift, 1);
