@@ -1159,27 +1159,8 @@ mod tests {
                 h.iter().map(|&(x, y)| [x as f64, y as f64]).collect()
             };
             let Ok(p) = Polygon::new(&ring) else { continue };
-            let n = p.n() as u32;
             let ctx = Ctx::new(&p, crate::numeric::radical::DEFAULT_WORK_BUDGET);
-            let mut prims = Vec::new();
-            for e in 0..n {
-                prims.push(Prim::Len(e));
-                for o in 0..n {
-                    if o == e || det_sign(&p, e as usize, o as usize) == 0 {
-                        continue;
-                    }
-                    prims.push(Prim::Pos(e, o));
-                    prims.push(Prim::LowCos(e, o));
-                    for k in (0..n).filter(|&k| k != e && k != o) {
-                        for w in 0..4 {
-                            for b in 0..2 {
-                                let (i, j) = (e, o);
-                                prims.push(Prim::Track { i, j, k, w, b });
-                            }
-                        }
-                    }
-                }
-            }
+            let prims = all_prims(&p);
             for &prim in &prims {
                 let want = prim_iv(&p, prim);
                 for _ in 0..2 {

@@ -322,7 +322,7 @@ fn edge_continuation_n<const N: usize>(
     }
     let m = 2 * pairs.len();
     // vertices with arcs in and out (sources and sinks are on no cycle)
-    let mut alive = has_in & has_out;
+    let alive = has_in & has_out;
     // (below 16 edges a degree is at most 15, so sum deg^2 <= 15 m: always cheap)
     if N > 16 {
         let mut sq_deg = 0usize;
@@ -341,29 +341,20 @@ fn edge_continuation_n<const N: usize>(
         rest &= rest - 1;
         arcs += 2 * (outdeg[v] * indeg[v]) as usize;
     }
-    // peel sinks (of the remaining graph)
-    loop {
-        let mut peeled = 0u64;
-        let mut rest = alive;
-        while rest != 0 {
-            let v = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
-            if succ[v] & alive & !peeled == 0 {
-                peeled |= 1u64 << v;
-            }
-        }
-        if peeled == 0 {
-            break;
-        }
-        alive &= !peeled;
-    }
-    Some((true, alive == 0, arcs))
+    Some((true, remaining_after_peeling(alive, &succ) == 0, arcs))
 }
 
 /// Acyclicity of the `m`-node graph of successor masks `succ` by peeling sinks, with the
 /// arc count passed through.
 fn peel_sinks(m: usize, succ: &[u64; SMALL_GRAPH], arcs: usize) -> (bool, usize) {
-    let mut alive: u64 = if m == 64 { u64::MAX } else { (1u64 << m) - 1 };
+    let alive: u64 = if m == 64 { u64::MAX } else { (1u64 << m) - 1 };
+    (remaining_after_peeling(alive, succ) == 0, arcs)
+}
+
+/// The nodes of `alive` (a mask) left after repeatedly removing the sinks of the graph
+/// they span (`succ[v]`: the successor mask of node `v`): empty exactly when that graph is
+/// acyclic.
+fn remaining_after_peeling(mut alive: u64, succ: &[u64]) -> u64 {
     loop {
         let mut peeled = 0u64;
         let mut rest = alive;
@@ -379,7 +370,7 @@ fn peel_sinks(m: usize, succ: &[u64; SMALL_GRAPH], arcs: usize) -> (bool, usize)
         }
         alive &= !peeled;
     }
-    (alive == 0, arcs)
+    alive
 }
 
 /// Is the step graph (at most [`SMALL_GRAPH`] nodes) acyclic? By peeling sinks on successor

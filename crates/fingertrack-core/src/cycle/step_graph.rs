@@ -689,35 +689,16 @@ impl Frame {
         let (i, j) = (nd.i as usize, nd.j as usize);
         let (ei, ej, ek) = (self.edge(i), self.edge(j), self.edge(k));
         // tracker_dirs with the frame's signs
-        let s = nd.sense;
-        let det_ij = -s;
         let det_ik = self.det_sign(p, ei, ek, i, k);
         let det_jk = self.det_sign(p, ej, ek, j, k);
-        if det_ij == 0 || det_jk != det_ij || -det_ik != det_ij {
-            return None;
-        }
         let mu_i = self.dot1(ei.dx, ei.dy, ek.dx, ek.dy); // d_i . d_k
         let mu_j = self.dot1(ej.dx, ej.dy, ek.dx, ek.dy);
         let sgn_of = |m: Ev, a: usize| match m.sign() {
             Some(x) => x,
             None => dot_sgn(p, a, k),
         };
-        let mut dirs = [(0u8, 0i8); 4];
-        let mut count = 0;
-        dirs[count] = (0, nd.sig_i * sgn_of(mu_i, i));
-        count += 1;
-        dirs[count] = (1, nd.sig_j * sgn_of(mu_j, j));
-        count += 1;
-        let a = nd.sig_i * det_ik;
-        let b = -nd.sig_j * det_jk;
-        if a == s && b == s {
-            dirs[count] = (2, 1);
-            count += 1;
-        }
-        if a == -s && b == -s {
-            dirs[count] = (3, -1);
-            count += 1;
-        }
+        let (dirs, count) =
+            tracker_dirs_of(nd, det_ik, det_jk, || (sgn_of(mu_i, i), sgn_of(mu_j, j)))?;
         let mut lo = nd.lo_enc();
         let mut hi = nd.hi_enc();
         // tau = (dot(v_i - v_k, d_k) + lambda dot(d_i, d_k)) / D_k
@@ -1635,19 +1616,31 @@ pub(crate) enum StepFailure {
 /// `w . d_k` (`w` codes of [`Prim::Track`]). `None` when the normals do not span.
 fn tracker_dirs(p: &Polygon, nd: &NodeData, k: usize) -> Option<([(u8, i8); 4], usize)> {
     let (i, j) = (nd.i as usize, nd.j as usize);
+    tracker_dirs_of(nd, det_sign(p, i, k), det_sign(p, j, k), || {
+        (dot_sgn(p, i, k), dot_sgn(p, j, k))
+    })
+}
+
+/// [`tracker_dirs`] from the signs `det_ik = sign det(d_i, d_k)`, `det_jk` and, asked only
+/// when the normals span, `dots() = (sign d_i . d_k, sign d_j . d_k)`.
+fn tracker_dirs_of(
+    nd: &NodeData,
+    det_ik: i8,
+    det_jk: i8,
+    dots: impl FnOnce() -> (i8, i8),
+) -> Option<([(u8, i8); 4], usize)> {
     let s = nd.sense;
     let det_ij = -s;
-    let det_ik = det_sign(p, i, k);
-    let det_jk = det_sign(p, j, k);
     // normals positively span: det(d_i,d_j), det(d_j,d_k), det(d_k,d_i) one strict sign
     if det_ij == 0 || det_jk != det_ij || -det_ik != det_ij {
         return None;
     }
+    let (dot_ik, dot_jk) = dots();
     let mut v = [(0u8, 0i8); 4];
     let mut n = 0;
-    v[n] = (0, nd.sig_i * dot_sgn(p, i, k));
+    v[n] = (0, nd.sig_i * dot_ik);
     n += 1;
-    v[n] = (1, nd.sig_j * dot_sgn(p, j, k));
+    v[n] = (1, nd.sig_j * dot_jk);
     n += 1;
     // +t_k strictly inside the arc: det(u_i, t_k) and det(t_k, u_j) have the arc's sense
     let a = nd.sig_i * det_ik;

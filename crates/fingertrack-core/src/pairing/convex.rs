@@ -643,11 +643,7 @@ fn walk_edge(
     pt: usize,
 ) -> Option<(usize, usize)> {
     let n = v.len();
-    let dd = d.0 * d.0 + d.1 * d.1;
-    let bound = (2.0 * CCW_ERRBOUND_A) * (d.0.abs() * ext.0 + d.1.abs() * ext.1);
-    let slack = 4.0 * f64::EPSILON; // 8u
-    let end_lo = (dd - slack * dd) - 2.0 * bound;
-    let end_hi = (dd + slack * dd) + 2.0 * bound;
+    let [end_lo, end_hi, _, bound] = thresholds(d, ext);
     let x_at = |k: usize| {
         let w = &v[k];
         d.0 * (w.x - a.x) + d.1 * (w.y - a.y)
