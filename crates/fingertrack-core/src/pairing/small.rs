@@ -108,7 +108,7 @@ fn min(a: f64, b: f64) -> f64 {
 /// # The static error bound
 /// Let `x_k, y_k` be the computed components of `d_k = v_{k+1} - v_k` (each one rounded
 /// difference of two coordinates), `W` the larger of the computed extents `max x - min x`,
-/// `max y - min y` of the vertices, `m_k = |x_k| + |y_k|` and `h_k = 16u m_k W` (computed;
+/// `max y - min y` of the vertices ([`Polygon::extents`]), `m_k = |x_k| + |y_k|` and `h_k = 16u m_k W` (computed;
 /// `u = 2^-53`). Rounding is monotone, so every computed difference of two coordinates of
 /// the polygon (an edge component, or `v_j - v_i`) has magnitude at most `W`. The
 /// polygon is well scaled: every coordinate is 0 or of magnitude in `[2^-300, 2^300]`, so a
@@ -150,12 +150,9 @@ fn strict_pairs_n<const N: usize, const M: usize>(p: &Polygon) -> Vec<(usize, us
         px[k] = v[0].x;
         py[k] = v[0].y;
     }
-    let (mut x0, mut x1, mut y0, mut y1) = (px[0], px[0], py[0], py[0]);
-    for k in 0..N {
-        (x0, x1) = (min(x0, px[k]), max(x1, px[k]));
-        (y0, y1) = (min(y0, py[k]), max(y1, py[k]));
-    }
-    let w = max(x1 - x0, y1 - y0);
+    // the extents found by validation (`fl(max - min)` per axis)
+    let (ex, ey) = p.extents();
+    let w = max(ex, ey);
     let c = H_FACTOR * w;
     let mut dx = [0.0f64; N];
     let mut dy = [0.0f64; N];
